@@ -1,0 +1,55 @@
+cmake_minimum_required(VERSION 3.25)
+project(bsgen VERSION 0.1.0 LANGUAGES CXX)
+
+# Load-balancing-aware block-structured grids for ocean domains (Zint et al., IMR 2022).
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(BSGEN_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+option(BSGEN_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(BSGEN_BUILD_BENCH "Build the Google Benchmark programs" ON)
+set(BSGEN_MESH_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/meshes" CACHE PATH
+    "Folder with the real ocean meshes used by end-to-end tests and benchmarks (env BSGEN_MESH_DIR overrides)")
+
+add_compile_options(-Wall -Wextra)
+if(BSGEN_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(OpenMesh REQUIRED)
+find_package(CGAL REQUIRED)
+find_package(nanoflann REQUIRED)
+find_package(fmt REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(OpenMP REQUIRED)
+
+# The library: one folder per pipeline stage under src/bsgen, one algorithm per file.
+file(GLOB_RECURSE BSGEN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/bsgen/*.cpp)
+add_library(bsgen_lib STATIC ${BSGEN_SOURCES})
+set_target_properties(bsgen_lib PROPERTIES OUTPUT_NAME bsgen)
+target_include_directories(bsgen_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(bsgen_lib PUBLIC OpenMeshCore fmt::fmt nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
+                                PRIVATE CGAL::CGAL nanoflann::nanoflann)
+target_compile_definitions(bsgen_lib PUBLIC _USE_MATH_DEFINES)
+
+# The CLI: thin; <build>/bsgen.
+add_executable(bsgen apps/bsgen/main.cpp)
+target_link_libraries(bsgen PRIVATE bsgen_lib spdlog::spdlog CLI11::CLI11)
+set_target_properties(bsgen PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+if(BSGEN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(BSGEN_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

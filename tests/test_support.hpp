@@ -1,0 +1,46 @@
+#pragma once
+// Shared helpers for the test suite: where the real meshes are, temporary folders, the CLI path.
+
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace bsgen::test {
+
+/// The folder with the shared real meshes: $BSGEN_MESH_DIR, else the CMake setting (default ../shared/meshes).
+std::filesystem::path mesh_dir();
+
+/// Path of a shared mesh file, or empty if the folder or file is absent.
+std::filesystem::path shared_mesh(const std::string& name);
+
+/// A fresh temporary folder removed when the object dies.
+class TempDir {
+public:
+  TempDir();
+  ~TempDir();
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+
+private:
+  std::filesystem::path path_;
+};
+
+/// Writes `content` to `path` (for malformed-input tests).
+void write_file(const std::filesystem::path& path, const std::string& content);
+
+/// Path of the bsgen CLI built with the tests.
+std::string cli_path();
+
+/// Runs a shell command; returns its exit code and captures stdout+stderr in `output`.
+int run_command(const std::string& command, std::string* output = nullptr);
+
+} // namespace bsgen::test
+
+/// Skips the current test with a message when the shared mesh `name` is not available.
+#define BSGEN_REQUIRE_MESH(var, name)                                                                              \
+  const auto var = ::bsgen::test::shared_mesh(name);                                                               \
+  if (var.empty()) GTEST_SKIP() << "shared mesh " << (name) << " not found in " << ::bsgen::test::mesh_dir()        \
+                                << " (set BSGEN_MESH_DIR)"
