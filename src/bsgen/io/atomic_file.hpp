@@ -1,0 +1,31 @@
+#pragma once
+// Output files appear whole or not at all: data is written to "<name>.tmp-<pid>" and renamed on commit().
+// If the writer throws (or the object dies without commit), the temporary file is removed.
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+namespace bsgen::io {
+
+class AtomicFile {
+public:
+  /// Opens the temporary file; throws std::runtime_error naming `path` if it cannot be created.
+  explicit AtomicFile(std::filesystem::path path);
+  ~AtomicFile();
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  std::FILE* handle() { return file_; }
+  void write(std::string_view data);
+  /// Flushes, closes and renames onto the final path; throws on I/O failure (disk full, …).
+  void commit();
+
+private:
+  std::filesystem::path path_;
+  std::filesystem::path tmp_;
+  std::FILE* file_ = nullptr;
+};
+
+} // namespace bsgen::io
