@@ -46,10 +46,47 @@ int run_command(const std::string& command, std::string* output) {
   if (!pipe) return -1;
   char buf[4096];
   std::string out;
-  while (size_t n = fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
+  while (size_t n = fread(buf, 1, sizeof buf, pipe))
+    out.append(buf, n);
   int status = pclose(pipe);
   if (output) *output = out;
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+} // namespace bsgen::test
+
+namespace bsgen::test {
+OceanMesh grid_mesh(int nx, int ny, double h, bool hole) {
+  OceanMesh m;
+  m.title = "grid";
+  auto id = [&](int i, int j) { return j * (nx + 1) + i; };
+  for (int j = 0; j <= ny; ++j)
+    for (int i = 0; i <= nx; ++i) {
+      m.xy.push_back({i * h, j * h});
+      m.depth.push_back(10.0 + i);
+    }
+  std::vector<char> used((nx + 1) * (ny + 1), 0);
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      if (hole && i >= nx / 3 && i < 2 * nx / 3 && j >= ny / 3 && j < 2 * ny / 3) continue;
+      m.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      m.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  // Drop the nodes the hole left unused so the OceanMesh invariants hold.
+  for (const auto& t : m.triangles)
+    for (int v : t)
+      used[v] = 1;
+  std::vector<int> index(used.size(), -1);
+  OceanMesh c;
+  c.title = m.title;
+  for (std::size_t v = 0; v < used.size(); ++v)
+    if (used[v]) {
+      index[v] = static_cast<int>(c.xy.size());
+      c.xy.push_back(m.xy[v]);
+      c.depth.push_back(m.depth[v]);
+    }
+  for (auto t : m.triangles)
+    c.triangles.push_back({index[t[0]], index[t[1]], index[t[2]]});
+  return c;
+}
 } // namespace bsgen::test

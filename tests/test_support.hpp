@@ -40,7 +40,15 @@ int run_command(const std::string& command, std::string* output = nullptr);
 } // namespace bsgen::test
 
 /// Skips the current test with a message when the shared mesh `name` is not available.
-#define BSGEN_REQUIRE_MESH(var, name)                                                                              \
-  const auto var = ::bsgen::test::shared_mesh(name);                                                               \
-  if (var.empty()) GTEST_SKIP() << "shared mesh " << (name) << " not found in " << ::bsgen::test::mesh_dir()        \
-                                << " (set BSGEN_MESH_DIR)"
+#define BSGEN_REQUIRE_MESH(var, name)                                                                                  \
+  const auto var = ::bsgen::test::shared_mesh(name);                                                                   \
+  if (var.empty())                                                                                                     \
+  GTEST_SKIP() << "shared mesh " << (name) << " not found in " << ::bsgen::test::mesh_dir() << " (set BSGEN_MESH_DIR)"
+
+#include "bsgen/mesh/ocean_mesh.hpp"
+
+namespace bsgen::test {
+/// A structured (nx+1)×(ny+1)-node grid of spacing h, each cell split into two CCW triangles; with `hole`, the cells
+/// of the central block [nx/3, 2nx/3)×[ny/3, 2ny/3) are left out (an island). Depth = 10 + x/h. No segments.
+OceanMesh grid_mesh(int nx, int ny, double h = 1.0, bool hole = false);
+} // namespace bsgen::test

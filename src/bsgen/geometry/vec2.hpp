@@ -13,9 +13,21 @@ struct Vec2 {
   constexpr Vec2 operator-(Vec2 o) const { return {x - o.x, y - o.y}; }
   constexpr Vec2 operator*(double s) const { return {x * s, y * s}; }
   constexpr Vec2 operator/(double s) const { return {x / s, y / s}; }
-  constexpr Vec2& operator+=(Vec2 o) { x += o.x; y += o.y; return *this; }
-  constexpr Vec2& operator-=(Vec2 o) { x -= o.x; y -= o.y; return *this; }
-  constexpr Vec2& operator*=(double s) { x *= s; y *= s; return *this; }
+  constexpr Vec2& operator+=(Vec2 o) {
+    x += o.x;
+    y += o.y;
+    return *this;
+  }
+  constexpr Vec2& operator-=(Vec2 o) {
+    x -= o.x;
+    y -= o.y;
+    return *this;
+  }
+  constexpr Vec2& operator*=(double s) {
+    x *= s;
+    y *= s;
+    return *this;
+  }
   constexpr bool operator==(const Vec2&) const = default;
 };
 
@@ -36,8 +48,10 @@ struct BBox {
   Vec2 lo{INFINITY, INFINITY};
   Vec2 hi{-INFINITY, -INFINITY};
   void add(Vec2 p) {
-    lo.x = std::fmin(lo.x, p.x); lo.y = std::fmin(lo.y, p.y);
-    hi.x = std::fmax(hi.x, p.x); hi.y = std::fmax(hi.y, p.y);
+    lo.x = std::fmin(lo.x, p.x);
+    lo.y = std::fmin(lo.y, p.y);
+    hi.x = std::fmax(hi.x, p.x);
+    hi.y = std::fmax(hi.y, p.y);
   }
   bool empty() const { return lo.x > hi.x; }
   Vec2 size() const { return hi - lo; }

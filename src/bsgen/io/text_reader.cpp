@@ -14,8 +14,10 @@ bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' |
 
 std::string_view trim(std::string_view s) {
   std::size_t b = 0, e = s.size();
-  while (b < e && is_space(s[b])) ++b;
-  while (e > b && is_space(s[e - 1])) --e;
+  while (b < e && is_space(s[b]))
+    ++b;
+  while (e > b && is_space(s[e - 1]))
+    --e;
   return s.substr(b, e - b);
 }
 
@@ -76,9 +78,11 @@ std::vector<std::string_view> TextReader::split(std::string_view line) {
   std::vector<std::string_view> out;
   std::size_t i = 0;
   while (i < line.size()) {
-    while (i < line.size() && is_space(line[i])) ++i;
+    while (i < line.size() && is_space(line[i]))
+      ++i;
     std::size_t b = i;
-    while (i < line.size() && !is_space(line[i])) ++i;
+    while (i < line.size() && !is_space(line[i]))
+      ++i;
     if (i > b) out.push_back(line.substr(b, i - b));
   }
   return out;

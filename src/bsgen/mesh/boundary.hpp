@@ -8,14 +8,14 @@ namespace bsgen {
 
 /// What a boundary edge of the domain is. The order is stable: it is written as an integer into .vtu/UGRID files.
 enum class BoundaryKind : std::uint8_t {
-  Interior = 0,   ///< not a boundary edge
-  OpenSea = 1,    ///< elevation-specified open boundary (ADCIRC NOPE segments)
-  Land = 2,       ///< mainland / external no-flow boundary (IBTYPE 0, 10, 20, …)
-  Island = 3,     ///< internal no-flow boundary around an island (IBTYPE 1, 11, 21)
-  River = 4,      ///< specified normal flux (IBTYPE 2, 12, 22, 52; NOPE segment flagged 100)
-  Radiation = 5,  ///< radiation / outflow (IBTYPE 30, 32; fort.17 radiation edges)
-  Barrier = 6,    ///< external or internal barrier / weir (IBTYPE 3, 13, 23, 4, 24, 5, 25, 64)
-  Other = 7,      ///< any other listed type (e.g. generic boundaries)
+  Interior = 0,  ///< not a boundary edge
+  OpenSea = 1,   ///< elevation-specified open boundary (ADCIRC NOPE segments)
+  Land = 2,      ///< mainland / external no-flow boundary (IBTYPE 0, 10, 20, …)
+  Island = 3,    ///< internal no-flow boundary around an island (IBTYPE 1, 11, 21)
+  River = 4,     ///< specified normal flux (IBTYPE 2, 12, 22, 52; NOPE segment flagged 100)
+  Radiation = 5, ///< radiation / outflow (IBTYPE 30, 32; fort.17 radiation edges)
+  Barrier = 6,   ///< external or internal barrier / weir (IBTYPE 3, 13, 23, 4, 24, 5, 25, 64)
+  Other = 7,     ///< any other listed type (e.g. generic boundaries)
 };
 
 inline constexpr int kBoundaryKindCount = 8;
@@ -32,8 +32,8 @@ int ibtype_extra_columns(int ibtype);
 /// True for internal barriers whose node lines pair each node with a node on the other side (IBCONN).
 bool ibtype_has_paired_node(int ibtype);
 
-/// The boundary code the authors' code and ExaStencils/GHODDESS use (LAND −100, ISLAND −101, OPEN_SEA −1100, RIVER −1101,
-/// RADIATION −1102); barriers and other land types are written as LAND, Interior as 0.
+/// The boundary code the authors' code and ExaStencils/GHODDESS use (LAND −100, ISLAND −101, OPEN_SEA −1100, RIVER
+/// −1101, RADIATION −1102); barriers and other land types are written as LAND, Interior as 0.
 int exastencils_code(BoundaryKind kind);
 
 /// The masked-element code of the ExaStencils mask files.

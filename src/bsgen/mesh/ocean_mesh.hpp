@@ -22,14 +22,14 @@ enum class CoordinateKind : std::uint8_t {
 
 /// ADCIRC's Carte Parallelogrammatique Projection: x = R(λ−λ0)cos φ0, y = Rφ, angles in radians.
 struct CppProjection {
-  double lon0_deg = 0.0; ///< SLAM0
-  double lat0_deg = 0.0; ///< SFEA0
+  double lon0_deg = 0.0;     ///< SLAM0
+  double lat0_deg = 0.0;     ///< SFEA0
   double radius = 6378206.4; ///< ADCIRC's earth radius in metres
 };
 
 struct CoordinateSystem {
   CoordinateKind kind = CoordinateKind::Cartesian;
-  CppProjection projection; ///< meaningful for ProjectedCpp (and the centre to use when projecting Geographic)
+  CppProjection projection;  ///< meaningful for ProjectedCpp (and the centre to use when projecting Geographic)
   bool centre_known = false; ///< the CPP centre came from a fort.15 (SLAM0/SFEA0) rather than the domain
 };
 
@@ -46,13 +46,13 @@ enum class SegmentSource : std::uint8_t {
 struct BoundarySegment {
   SegmentSource source = SegmentSource::LandList;
   BoundaryKind kind = BoundaryKind::Land;
-  int code = 0;                ///< IBTYPE (land/generic), the optional flag of an open segment (0 or 100), or the Gmsh tag
-  std::string name;            ///< Gmsh physical name, if any
-  std::vector<int> nodes;      ///< 0-based node indices in file order
-  std::vector<int> paired;     ///< internal barriers: IBCONN per node (0-based), else empty
-  std::vector<double> extra;   ///< barrier parameters, `extra_stride` values per node (row-major), else empty
+  int code = 0;            ///< IBTYPE (land/generic), the optional flag of an open segment (0 or 100), or the Gmsh tag
+  std::string name;        ///< Gmsh physical name, if any
+  std::vector<int> nodes;  ///< 0-based node indices in file order
+  std::vector<int> paired; ///< internal barriers: IBCONN per node (0-based), else empty
+  std::vector<double> extra; ///< barrier parameters, `extra_stride` values per node (row-major), else empty
   int extra_stride = 0;
-  bool closed = false;         ///< the last node connects back to the first (island loops)
+  bool closed = false; ///< the last node connects back to the first (island loops)
 };
 
 /// The mesh: nodes (x, y, depth), counter-clockwise triangles, boundary segments.
@@ -61,10 +61,10 @@ struct BoundarySegment {
 struct OceanMesh {
   std::string title;
   CoordinateSystem crs;
-  std::vector<Vec2> xy;                    ///< node coordinates in `crs`
-  std::vector<double> depth;               ///< positive below the datum (ADCIRC convention); negative = dry land
+  std::vector<Vec2> xy;                      ///< node coordinates in `crs`
+  std::vector<double> depth;                 ///< positive below the datum (ADCIRC convention); negative = dry land
   std::vector<std::array<int, 3>> triangles; ///< 0-based, counter-clockwise
-  std::vector<BoundarySegment> segments;   ///< in file order (open lists first for fort.14)
+  std::vector<BoundarySegment> segments;     ///< in file order (open lists first for fort.14)
 
   std::size_t num_nodes() const { return xy.size(); }
   std::size_t num_triangles() const { return triangles.size(); }
@@ -74,10 +74,10 @@ struct OceanMesh {
 struct BoundaryEdge {
   int a = -1;
   int b = -1;
-  int triangle = -1;            ///< the triangle it belongs to
+  int triangle = -1; ///< the triangle it belongs to
   BoundaryKind kind = BoundaryKind::Land;
-  int segment = -1;             ///< index into OceanMesh::segments, or −1 when no segment lists this edge
-  int loop = -1;                ///< index of the boundary loop (see boundary_loops)
+  int segment = -1; ///< index into OceanMesh::segments, or −1 when no segment lists this edge
+  int loop = -1;    ///< index of the boundary loop (see boundary_loops)
 };
 
 /// The boundary edges of `mesh` with their kinds. An edge named by several segments takes the last one (fort.17-style
@@ -86,8 +86,9 @@ struct BoundaryEdge {
 /// Precondition: the invariants of OceanMesh hold.
 std::vector<BoundaryEdge> boundary_edges(const OceanMesh& mesh);
 
-/// Builds segments from per-edge kinds, one per maximal run of equal kind along each loop, in ADCIRC order (open sea and
-/// river first, then land, then islands); used by writers for generated meshes. `edges` as returned by boundary_edges.
+/// Builds segments from per-edge kinds, one per maximal run of equal kind along each loop, in ADCIRC order (open sea
+/// and river first, then land, then islands); used by writers for generated meshes. `edges` as returned by
+/// boundary_edges.
 std::vector<BoundarySegment> segments_from_edges(const OceanMesh& mesh, const std::vector<BoundaryEdge>& edges);
 
 } // namespace bsgen
