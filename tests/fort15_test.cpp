@@ -1,0 +1,508 @@
+#include "bsgen/io/fort15.hpp"
+
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "test_support.hpp"
+
+using namespace bsgen;
+using bsgen::io::Fort15;
+using bsgen::io::Fort15Variant;
+using bsgen::io::read_fort15;
+using bsgen::io::read_fort15_text;
+
+namespace {
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::vector<std::string> split(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);)
+    out.push_back(l);
+  return out;
+}
+
+std::string join(const std::vector<std::string>& lines) {
+  std::string s;
+  for (const auto& l : lines)
+    s += l + "\n";
+  return s;
+}
+
+/// 1-based number of the first line containing `needle`.
+std::size_t line_of(const std::vector<std::string>& lines, const std::string& needle) {
+  for (std::size_t i = 0; i < lines.size(); ++i)
+    if (lines[i].find(needle) != std::string::npos) return i + 1;
+  ADD_FAILURE() << "no line contains " << needle;
+  return 0;
+}
+
+std::string strip_comments(const std::string& text) {
+  std::string out;
+  for (const auto& l : split(text))
+    out += l.substr(0, l.find('!')) + "\n";
+  return out;
+}
+
+/// The NETA line of a fort.14 (the line after NOPE), read with a tiny local parser.
+int fort14_neta(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::string line;
+  std::getline(in, line);
+  std::getline(in, line);
+  long ne = 0, np = 0;
+  std::istringstream(line) >> ne >> np;
+  for (long i = 0; i < ne + np + 1; ++i)
+    std::getline(in, line); // nodes, elements, NOPE
+  int neta = -1;
+  std::getline(in, line);
+  std::istringstream(line) >> neta;
+  return neta;
+}
+
+/// Expects an InputError whose location is `line` and whose message contains `part`.
+template <class F> void expect_error(F&& f, std::size_t line, const std::string& part) {
+  try {
+    f();
+    ADD_FAILURE() << "no InputError (expected line " << line << ": " << part << ")";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), line) << e.what();
+    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(":" + std::to_string(line) + ":"), std::string::npos) << e.what();
+  }
+}
+
+// A hand-written plain ADCIRC fort.15: NWP 1 attribute, NTIF 1, NBFR 2 with 3 open-boundary nodes, 2 stations.
+const char* const kPlain = R"(test run                         ! RUNDES
+run01                            ! RUNID
+1                                ! NFOVER
+0                                ! NABOUT
+1                                ! NSCREEN
+0                                ! IHOT
+2                                ! ICS
+0                                ! IM
+1                                ! NOLIBF
+2                                ! NOLIFA
+1                                ! NOLICA
+1                                ! NOLICAT
+1                                ! NWP
+mannings_n_at_sea_floor
+1                                ! NCOR
+1                                ! NTIP
+0                                ! NWS
+1                                ! NRAMP
+9.81                             ! G
+0.005                            ! TAU0
+2.0                              ! DTDP
+0.0                              ! STATIM
+0.0                              ! REFTIM
+3.5                              ! RNDAY
+0.5                              ! DRAMP
+0.35 0.30 0.35                   ! A00 B00 C00
+0.05 0 0 0.01                    ! H0 ...
+-70.5 40.25                      ! SLAM0 SFEA0
+0.0025                           ! CF
+5.0                              ! ESLM
+0.0                              ! CORI
+1                                ! NTIF
+M2                               ! TIPOTAG
+0.242334 0.000140518902509 0.69 1.0 0.0
+2                                ! NBFR
+M2
+0.000140518902509 0.98 12.5
+K1
+0.000072921158358 1.05 -3.0
+M2
+0.5 10.0
+0.6 11.0
+0.7 12.0
+K1
+0.1 200.0
+0.2 201.0
+0.3 202.0
+110.0                            ! ANGINN
+1 0.0 3.5 30                     ! NOUTE TOUTSE TOUTFE NSPOOLE
+2                                ! NSTAE
+-70.1 40.1                       ! Pier A
+-70.2 40.2                       ! Buoy B
+0 0.0 3.5 30                     ! NOUTV TOUTSV TOUTFV NSPOOLV
+0                                ! NSTAV
+1 0.0 3.5 300                    ! NOUTGE
+0 0.0 3.5 300                    ! NOUTGV
+0                                ! NFREQ
+0.0 3.5 30 0.0                   ! THAS THAF NHAINC FMV
+0 0 0 0                          ! NHALE NHALV NHAGE NHAGV
+0 0                              ! NHSTAR NHSINC
+1 0 1.0E-5 25                    ! ITITER ISLDIA CONVCR ITMAX
+)";
+
+} // namespace
+
+TEST(Fort15Plain, HandWrittenFileParses) {
+  Diagnostics d;
+  const Fort15 f = read_fort15_text("plain.15", kPlain, d);
+  EXPECT_EQ(f.variant, Fort15Variant::Plain);
+  EXPECT_EQ(f.rundes, "test run");
+  EXPECT_EQ(f.runid, "run01");
+  EXPECT_TRUE(f.has_plain_controls);
+  EXPECT_FALSE(f.has_dg_controls);
+  EXPECT_EQ(f.nfover, 1);
+  EXPECT_EQ(f.nabout, 0);
+  EXPECT_EQ(f.ics, 2);
+  EXPECT_TRUE(f.spherical());
+  EXPECT_EQ(f.nolifa, 2);
+  ASSERT_EQ(f.nodal_attributes.size(), 1u);
+  EXPECT_EQ(f.nodal_attributes[0], "mannings_n_at_sea_floor");
+  EXPECT_EQ(f.ncor, 1);
+  EXPECT_DOUBLE_EQ(f.tau0, 0.005);
+  EXPECT_DOUBLE_EQ(f.dt, 2.0);
+  EXPECT_DOUBLE_EQ(f.rnday, 3.5);
+  EXPECT_DOUBLE_EQ(f.b00, 0.30);
+  EXPECT_DOUBLE_EQ(f.h0, 0.05);
+  EXPECT_DOUBLE_EQ(f.slam0, -70.5);
+  EXPECT_DOUBLE_EQ(f.sfea0, 40.25);
+  EXPECT_TRUE(f.has_cf);
+  EXPECT_FALSE(f.has_tau);
+  EXPECT_DOUBLE_EQ(f.cf, 0.0025);
+  EXPECT_DOUBLE_EQ(f.eslm, 5.0);
+  ASSERT_EQ(f.tidal_potential.size(), 1u);
+  EXPECT_EQ(f.tidal_potential[0].name, "M2");
+  EXPECT_DOUBLE_EQ(f.tidal_potential[0].tpk, 0.242334);
+  EXPECT_DOUBLE_EQ(f.tidal_potential[0].etrf, 0.69);
+  ASSERT_EQ(f.boundary_forcing.size(), 2u);
+  const auto& k1 = f.boundary_forcing[1];
+  EXPECT_EQ(k1.name, "K1");
+  EXPECT_DOUBLE_EQ(k1.frequency, 0.000072921158358);
+  EXPECT_DOUBLE_EQ(k1.nodal_factor, 1.05);
+  EXPECT_DOUBLE_EQ(k1.equilibrium_arg_deg, -3.0);
+  EXPECT_TRUE(f.has_forcing_tables);
+  EXPECT_EQ(f.forcing_nodes, 3u);
+  EXPECT_EQ(f.boundary_forcing[0].amplitude, (std::vector<double>{0.5, 0.6, 0.7}));
+  EXPECT_EQ(f.boundary_forcing[0].phase_deg, (std::vector<double>{10.0, 11.0, 12.0}));
+  EXPECT_EQ(k1.amplitude, (std::vector<double>{0.1, 0.2, 0.3}));
+  EXPECT_EQ(k1.phase_deg, (std::vector<double>{200.0, 201.0, 202.0}));
+  EXPECT_DOUBLE_EQ(f.anginn, 110.0);
+  EXPECT_FALSE(f.has_flux_section);
+  ASSERT_EQ(f.elevation_stations.size(), 2u);
+  EXPECT_EQ(f.elevation_stations[0].name, "Pier A");
+  EXPECT_EQ(f.elevation_stations[1].name, "Buoy B");
+  EXPECT_DOUBLE_EQ(f.elevation_stations[1].x, -70.2);
+  EXPECT_DOUBLE_EQ(f.elevation_stations[1].y, 40.2);
+  EXPECT_TRUE(f.velocity_stations.empty());
+  EXPECT_TRUE(f.meteorological_station_lines.empty());
+
+  // Section ranges (0-based, half-open) point at the right lines.
+  const auto lines = split(kPlain);
+  ASSERT_EQ(f.lines.size(), lines.size());
+  EXPECT_EQ(f.tidal_potential_lines.begin, line_of(lines, "! NTIF") - 1);
+  EXPECT_EQ(f.tidal_potential_lines.end, line_of(lines, "! NBFR") - 1);
+  EXPECT_EQ(f.boundary_forcing_lines.begin, line_of(lines, "! NBFR") - 1);
+  EXPECT_EQ(f.forcing_table_lines.begin, line_of(lines, "! NBFR") - 1 + 5);
+  EXPECT_EQ(f.forcing_table_lines.end, line_of(lines, "! ANGINN") - 1);
+  EXPECT_EQ(f.boundary_forcing_lines.end, f.forcing_table_lines.end);
+  EXPECT_EQ(f.elevation_station_lines.begin, line_of(lines, "! NOUTE") - 1);
+  EXPECT_EQ(f.elevation_station_lines.end, line_of(lines, "! NOUTV") - 1);
+  EXPECT_EQ(f.velocity_station_lines.end, line_of(lines, "! NOUTGE") - 1);
+  EXPECT_EQ(f.tail_begin, line_of(lines, "! NFREQ") - 1);
+  EXPECT_TRUE(d.warnings.empty());
+}
+
+TEST(Fort15Plain, StructureDetectsVariantWithoutComments) {
+  Diagnostics d;
+  const Fort15 f = read_fort15_text("plain.15", strip_comments(kPlain), d, 3);
+  EXPECT_EQ(f.variant, Fort15Variant::Plain);
+  EXPECT_EQ(f.boundary_forcing[1].amplitude.size(), 3u);
+  // Without comments the stations have no names.
+  EXPECT_EQ(f.elevation_stations[0].name, "station_1");
+  EXPECT_EQ(f.elevation_stations[1].name, "station_2");
+}
+
+TEST(Fort15Plain, HybridFrictionIdenWtimincAndFluxSection) {
+  auto lines = split(kPlain);
+  auto set = [&](const std::string& key, const std::string& value) { lines[line_of(lines, key) - 1] = value; };
+  set("! IM", "21   ! IM");
+  lines.insert(lines.begin() + static_cast<long>(line_of(lines, "! IM")), "1  ! IDEN");
+  set("! NOLIBF", "2  ! NOLIBF");
+  set("! CF", "0.003 10.0 10.0 0.3333 ! CF HBREAK FTHETA FGAMMA");
+  set("! NWS", "2  ! NWS");
+  lines.insert(lines.begin() + static_cast<long>(line_of(lines, "! REFTIM")), "3600.0 ! WTIMINC");
+  // Flux boundary forcing after ANGINN: NFFR 1, one table with two flux nodes.
+  const auto ang = static_cast<long>(line_of(lines, "! ANGINN"));
+  lines.insert(lines.begin() + ang, {"1  ! NFFR", "M2", "0.000140518902509 1.0 0.0", "M2", "0.1 5.0", "0.2 6.0"});
+  // NWS != 0: meteorological stations after the velocity stations.
+  const auto ge = static_cast<long>(line_of(lines, "! NOUTGE")) - 1;
+  lines.insert(lines.begin() + ge, {"1 0.0 3.5 30 ! NOUTM", "1 ! NSTAM", "-70.3 40.3 ! Met C"});
+  lines.insert(lines.begin() + static_cast<long>(line_of(lines, "! NOUTGV")), "0 0.0 3.5 300 ! NOUTGW");
+
+  Diagnostics d;
+  const Fort15 f = read_fort15_text("hybrid.15", join(lines), d, 3);
+  EXPECT_TRUE(f.has_iden);
+  EXPECT_EQ(f.iden, 1);
+  EXPECT_TRUE(f.has_hybrid_friction);
+  EXPECT_DOUBLE_EQ(f.cf, 0.003);
+  EXPECT_DOUBLE_EQ(f.hbreak, 10.0);
+  EXPECT_DOUBLE_EQ(f.fgamma, 0.3333);
+  EXPECT_DOUBLE_EQ(f.rnday, 3.5); // WTIMINC was skipped, not taken for RNDAY
+  EXPECT_TRUE(f.has_flux_section);
+  EXPECT_EQ(f.nffr, 1);
+  EXPECT_EQ(f.flux_lines.end - f.flux_lines.begin, 6u);
+  ASSERT_EQ(f.elevation_stations.size(), 2u);
+  ASSERT_EQ(f.meteorological_stations.size(), 1u);
+  EXPECT_EQ(f.meteorological_stations[0].name, "Met C");
+  EXPECT_DOUBLE_EQ(f.meteorological_stations[0].y, 40.3);
+}
+
+TEST(Fort15Plain, TableLengthMustMatchNeta) {
+  const auto lines = split(kPlain);
+  Diagnostics d;
+  // NETA = 4: the M2 table ends at the K1 name line.
+  expect_error([&] { read_fort15_text("plain.15", kPlain, d, 4); }, line_of(lines, "0.1 200.0") - 1,
+               "ends after 3 lines, expected 4");
+  // NETA = 2: the third row is one too many.
+  expect_error([&] { read_fort15_text("plain.15", kPlain, d, 2); }, line_of(lines, "0.7 12.0"), "more than 2 lines");
+}
+
+TEST(Fort15Plain, InferredTablesMustAgree) {
+  auto lines = split(kPlain);
+  const std::size_t k1_last = line_of(lines, "0.3 202.0");
+  lines.erase(lines.begin() + static_cast<long>(k1_last) - 1); // K1 table now has 2 rows
+  Diagnostics d;
+  expect_error([&] { read_fort15_text("plain.15", join(lines), d); }, k1_last, "ends after 2 lines, expected 3");
+}
+
+TEST(Fort15Errors, NonNumericNanTruncatedAndCounts) {
+  auto lines = split(kPlain);
+  Diagnostics d;
+  auto with = [&](const std::string& key, const std::string& value) {
+    auto l = lines;
+    l[line_of(l, key) - 1] = value;
+    return join(l);
+  };
+  expect_error([&] { read_fort15_text("p.15", with("! DTDP", "two ! DTDP"), d); }, line_of(lines, "! DTDP"),
+               "expected a number");
+  expect_error([&] { read_fort15_text("p.15", with("! G", "nan ! G"), d); }, line_of(lines, "! G"), "G");
+  expect_error([&] { read_fort15_text("p.15", with("! ICS", "x ! ICS"), d); }, line_of(lines, "! ICS"),
+               "expected an integer");
+  // NBFR larger than the list: the first table name is taken as a third constituent, then its first row fails as
+  // "AMIG FF FACE".
+  expect_error([&] { read_fort15_text("p.15", with("! NBFR", "3 ! NBFR"), d); }, line_of(lines, "0.5 10.0"),
+               "AMIG FF FACE");
+  // NSTAE larger than the station list.
+  expect_error([&] { read_fort15_text("p.15", with("! NSTAE", "3 ! NSTAE"), d); }, line_of(lines, "! NOUTV"),
+               "NSTAE = 3 but only 2");
+  // NSTAE smaller than the station list.
+  expect_error([&] { read_fort15_text("p.15", with("! NSTAE", "1 ! NSTAE"), d); }, line_of(lines, "Buoy B"),
+               "more station lines");
+  expect_error([&] { read_fort15_text("p.15", with("! NTIF", "-1 ! NTIF"), d); }, line_of(lines, "! NTIF"),
+               "negative count");
+  // Truncated in the middle of the station list.
+  const std::size_t cut = line_of(lines, "Pier A");
+  std::vector<std::string> head(lines.begin(), lines.begin() + static_cast<long>(cut));
+  expect_error([&] { read_fort15_text("p.15", join(head), d); }, cut, "unexpected end of file");
+  EXPECT_THROW(read_fort15("/nonexistent/fort.15", d), InputError);
+}
+
+TEST(Fort15Shared, Bahamas) {
+  BSGEN_REQUIRE_MESH(path, "bahamas.15");
+  BSGEN_REQUIRE_MESH(mesh, "bahamas.14");
+  const int neta = fort14_neta(mesh);
+  EXPECT_EQ(neta, 39);
+  Diagnostics d;
+  const Fort15 f = read_fort15(path.string(), d, neta);
+  EXPECT_EQ(f.variant, Fort15Variant::Dg);
+  EXPECT_EQ(f.rundes, "BAHAMA_G02");
+  EXPECT_EQ(f.runid, "R02");
+  EXPECT_EQ(f.ics, 1);
+  EXPECT_DOUBLE_EQ(f.slam0, 282.5);
+  EXPECT_DOUBLE_EQ(f.sfea0, 24.0);
+  EXPECT_DOUBLE_EQ(f.g, 9.81);
+  EXPECT_DOUBLE_EQ(f.dt, 5.0);
+  EXPECT_DOUBLE_EQ(f.rnday, 12.0);
+  EXPECT_DOUBLE_EQ(f.dramp, 2.0);
+  EXPECT_DOUBLE_EQ(f.h0, 0.25);
+  EXPECT_DOUBLE_EQ(f.tau, 0.0001);
+  EXPECT_DOUBLE_EQ(f.cf, 0.009);
+  EXPECT_DOUBLE_EQ(f.cori, 3.19e-5);
+  ASSERT_EQ(f.quadrature_points.size(), 3u);
+  EXPECT_DOUBLE_EQ(f.quadrature_points[2][0], 0.5);
+  EXPECT_EQ(f.islope, 2);
+  EXPECT_DOUBLE_EQ(f.convcr, 1e-5);
+  EXPECT_TRUE(f.tidal_potential.empty());
+  const std::vector<std::string> names = {"O1", "K1", "N2", "M2", "S2"};
+  const std::vector<double> freq = {0.000067597751162, 0.000072921165921, 0.000137879713787, 0.000140518917083,
+                                    0.000145444119418};
+  ASSERT_EQ(f.boundary_forcing.size(), 5u);
+  for (std::size_t k = 0; k < 5; ++k) {
+    EXPECT_EQ(f.boundary_forcing[k].name, names[k]);
+    EXPECT_DOUBLE_EQ(f.boundary_forcing[k].frequency, freq[k]);
+    EXPECT_DOUBLE_EQ(f.boundary_forcing[k].nodal_factor, 1.0);
+    EXPECT_TRUE(f.boundary_forcing[k].amplitude.empty()); // the forcing is in bahamas.17
+  }
+  EXPECT_FALSE(f.has_forcing_tables);
+  EXPECT_TRUE(f.forcing_table_lines.empty());
+  ASSERT_EQ(f.elevation_stations.size(), 4u);
+  EXPECT_EQ(f.elevation_stations[0].name, "station_1"); // the first-line comment describes the columns
+  EXPECT_DOUBLE_EQ(f.elevation_stations[0].x, 38666.66);
+  EXPECT_DOUBLE_EQ(f.elevation_stations[3].y, 41149.62);
+  EXPECT_EQ(f.velocity_stations.size(), 4u);
+  EXPECT_NE(f.lines[f.boundary_forcing_lines.begin].find("NBFR"), std::string::npos);
+  EXPECT_NE(f.lines[f.elevation_station_lines.begin].find("NOUTE"), std::string::npos);
+  EXPECT_NE(f.lines[f.elevation_station_lines.end - 1].find("59594.66"), std::string::npos);
+  EXPECT_NE(f.lines[f.tail_begin].find("hot start"), std::string::npos);
+  EXPECT_EQ(f.tail_begin + 1, f.lines.size());
+  EXPECT_TRUE(d.warnings.empty());
+
+  // The same file without any comment is still recognised by its structure.
+  Diagnostics d2;
+  const Fort15 g = read_fort15_text("bahamas-nocomment.15", strip_comments(slurp(path)), d2);
+  EXPECT_EQ(g.variant, Fort15Variant::Dg);
+  EXPECT_DOUBLE_EQ(g.slam0, 282.5);
+  EXPECT_EQ(g.boundary_forcing.size(), 5u);
+  EXPECT_EQ(g.elevation_stations.size(), 4u);
+
+  // G written as an integer and no comments: the structure suggests plain ADCIRC, which fails, so the DG layout is
+  // tried and a warning says so.
+  auto lines = split(strip_comments(slurp(path)));
+  lines.at(10) = "10";
+  Diagnostics d3;
+  const Fort15 h = read_fort15_text("bahamas-g10.15", join(lines), d3);
+  EXPECT_EQ(h.variant, Fort15Variant::Dg);
+  EXPECT_DOUBLE_EQ(h.g, 10.0);
+  EXPECT_EQ(h.boundary_forcing.size(), 5u);
+  ASSERT_EQ(d3.warnings.size(), 1u);
+  EXPECT_NE(d3.warnings[0].find("read as DG-ADCIRC/UTBEST"), std::string::npos) << d3.warnings[0];
+}
+
+TEST(Fort15Shared, BahamasWithTablesAppended) {
+  // The DG dialect may also carry EMO/EFA tables after the constituent list.
+  BSGEN_REQUIRE_MESH(path, "bahamas.15");
+  auto lines = split(slurp(path));
+  const std::size_t at = line_of(lines, "NOUTE") - 1;
+  std::vector<std::string> tables;
+  for (const char* name : {"O1", "K1", "N2", "M2", "S2"}) {
+    tables.push_back(name);
+    for (int j = 0; j < 39; ++j)
+      tables.push_back(std::to_string(0.01 * j) + " " + std::to_string(j));
+  }
+  lines.insert(lines.begin() + static_cast<long>(at), tables.begin(), tables.end());
+  Diagnostics d;
+  const Fort15 f = read_fort15_text("bahamas+tables.15", join(lines), d, 39);
+  EXPECT_TRUE(f.has_forcing_tables);
+  EXPECT_EQ(f.forcing_nodes, 39u);
+  ASSERT_EQ(f.boundary_forcing[4].amplitude.size(), 39u);
+  EXPECT_DOUBLE_EQ(f.boundary_forcing[4].amplitude[38], 0.38);
+  EXPECT_DOUBLE_EQ(f.boundary_forcing[4].phase_deg[38], 38.0);
+  EXPECT_EQ(f.forcing_table_lines.begin, at);
+  EXPECT_EQ(f.forcing_table_lines.end, at + tables.size());
+  EXPECT_EQ(f.elevation_stations.size(), 4u);
+  // With the wrong NETA the table length is reported at the first line that does not fit.
+  expect_error([&] { read_fort15_text("bahamas+tables.15", join(lines), d, 40); }, at + 41,
+               "ends after 39 lines, expected 40");
+}
+
+TEST(Fort15Shared, GulfOfMexico) {
+  BSGEN_REQUIRE_MESH(path, "gulf_of_mexico.15");
+  BSGEN_REQUIRE_MESH(mesh, "gulf_of_mexico.14");
+  const int neta = fort14_neta(mesh);
+  EXPECT_EQ(neta, 20);
+  Diagnostics d;
+  const Fort15 f = read_fort15(path.string(), d, neta);
+  EXPECT_EQ(f.variant, Fort15Variant::Dg);
+  EXPECT_EQ(f.ics, 2);
+  EXPECT_DOUBLE_EQ(f.slam0, -94.5);
+  EXPECT_DOUBLE_EQ(f.sfea0, 29.0);
+  EXPECT_EQ(f.ihot_file, "OUTPUT/GOM.hot");
+  EXPECT_EQ(f.ncor, 1);
+  EXPECT_DOUBLE_EQ(f.h0, 2e-3);
+  const std::vector<std::string> names = {"K1", "O1", "P1", "M2", "S2"};
+  ASSERT_EQ(f.tidal_potential.size(), 5u);
+  ASSERT_EQ(f.boundary_forcing.size(), 5u);
+  for (std::size_t k = 0; k < 5; ++k) {
+    EXPECT_EQ(f.tidal_potential[k].name, names[k]);
+    EXPECT_EQ(f.boundary_forcing[k].name, names[k]);
+    EXPECT_DOUBLE_EQ(f.tidal_potential[k].amigt, f.boundary_forcing[k].frequency);
+  }
+  EXPECT_DOUBLE_EQ(f.tidal_potential[0].tpk, 0.141565);
+  EXPECT_DOUBLE_EQ(f.tidal_potential[0].etrf, 0.736);
+  EXPECT_DOUBLE_EQ(f.boundary_forcing[2].frequency, 0.000072522946);
+  EXPECT_FALSE(f.has_forcing_tables);
+  ASSERT_EQ(f.elevation_stations.size(), 20u);
+  EXPECT_DOUBLE_EQ(f.elevation_stations[0].x, -81.800003);
+  EXPECT_DOUBLE_EQ(f.elevation_stations[0].y, 24.716);
+  EXPECT_EQ(f.elevation_stations[0].name, "station_1");
+  EXPECT_EQ(f.velocity_stations.size(), 30u);
+}
+
+TEST(Fort15Shared, WesternNorthAtlantic) {
+  BSGEN_REQUIRE_MESH(path, "wnat_east.15");
+  BSGEN_REQUIRE_MESH(mesh, "wnat_east.14");
+  const int neta = fort14_neta(mesh);
+  EXPECT_EQ(neta, 77);
+  Diagnostics d;
+  const Fort15 f = read_fort15(path.string(), d, neta);
+  EXPECT_EQ(f.variant, Fort15Variant::Dg);
+  EXPECT_EQ(f.runid, "RUN GG4");
+  EXPECT_EQ(f.ics, 2);
+  EXPECT_DOUBLE_EQ(f.slam0, 265.5);
+  EXPECT_DOUBLE_EQ(f.sfea0, 29.0);
+  ASSERT_EQ(f.tidal_potential.size(), 1u);
+  EXPECT_EQ(f.tidal_potential[0].name, "M2");
+  ASSERT_EQ(f.boundary_forcing.size(), 1u);
+  EXPECT_EQ(f.boundary_forcing[0].name, "M2");
+  EXPECT_DOUBLE_EQ(f.boundary_forcing[0].frequency, 0.000140518917083);
+  EXPECT_FALSE(f.has_forcing_tables);
+  ASSERT_EQ(f.elevation_stations.size(), 147u);
+  EXPECT_DOUBLE_EQ(f.elevation_stations[0].x, -66.116666666667);
+  EXPECT_DOUBLE_EQ(f.elevation_stations[146].y, 36.588590);
+  EXPECT_EQ(f.elevation_stations[146].name, "station_147");
+  EXPECT_EQ(f.velocity_stations.size(), 147u);
+}
+
+TEST(Fort15Shared, Galveston) {
+  BSGEN_REQUIRE_MESH(path, "galveston_utm.15");
+  Diagnostics d;
+  const Fort15 f = read_fort15(path.string(), d);
+  EXPECT_EQ(f.variant, Fort15Variant::Dg);
+  EXPECT_EQ(f.rundes, "GALVESTON BAY");
+  EXPECT_EQ(f.ihot, 1);
+  EXPECT_EQ(f.ihot_file, "swe/initialConditions/galv10dStartup_lin.mat");
+  EXPECT_EQ(f.ics, 1);
+  EXPECT_DOUBLE_EQ(f.slam0, 282.5);
+  EXPECT_TRUE(f.quadrature_points.empty());
+  EXPECT_DOUBLE_EQ(f.statim, 10.0);
+  EXPECT_EQ(f.boundary_forcing.size(), 5u);
+  EXPECT_EQ(f.boundary_forcing[3].name, "M2");
+  EXPECT_TRUE(f.elevation_stations.empty());
+  EXPECT_TRUE(f.velocity_stations.empty());
+  EXPECT_NE(f.lines[f.tail_begin].find("hot start"), std::string::npos);
+}
+
+TEST(Fort15Errors, SharedFileDamaged) {
+  BSGEN_REQUIRE_MESH(path, "bahamas.15");
+  const auto lines = split(slurp(path));
+  Diagnostics d;
+  auto with = [&](const std::string& key, const std::string& value) {
+    auto l = lines;
+    l[line_of(l, key) - 1] = value;
+    return join(l);
+  };
+  expect_error([&] { read_fort15_text("b.15", with("! DT -", " 5.0x ! DT - TIME STEP"), d); }, line_of(lines, "! DT -"),
+               "DT");
+  expect_error([&] { read_fort15_text("b.15", with("SLAM0", " 282.5 nan ! SLAM0,SFEA0"), d); }, line_of(lines, "SLAM0"),
+               "SFEA0");
+  // NBFR 6 with 5 constituents: a number is found where the sixth name should be.
+  expect_error([&] { read_fort15_text("b.15", with("NBFR", " 6 ! NBFR"), d); }, line_of(lines, "NOUTE"),
+               "expected a constituent name");
+  expect_error([&] { read_fort15_text("b.15", with("ELEVATION RECORDING", " 5 ! NSTAE"), d); }, line_of(lines, "NOUTV"),
+               "NSTAE = 5 but only 4");
+  std::vector<std::string> head(lines.begin(), lines.begin() + 30);
+  expect_error([&] { read_fort15_text("b.15", join(head), d); }, 30, "unexpected end of file");
+}

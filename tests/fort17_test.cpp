@@ -1,0 +1,279 @@
+#include "bsgen/io/fort17.hpp"
+
+#include <algorithm>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "test_support.hpp"
+
+using namespace bsgen;
+using bsgen::io::Fort17;
+using bsgen::io::read_fort17;
+using bsgen::io::read_fort17_text;
+
+namespace {
+
+/// The parts of a fort.14 these tests need, read with a tiny local parser (0-based nodes).
+struct Mini14 {
+  std::vector<std::array<int, 3>> triangles;
+  std::vector<std::vector<int>> open_segments;
+  std::vector<std::vector<int>> land_segments;
+};
+
+std::vector<long> ints_of(const std::string& line) {
+  std::istringstream in(line.substr(0, line.find('!')));
+  std::vector<long> v;
+  for (long x; in >> x;)
+    v.push_back(x);
+  return v;
+}
+
+Mini14 read_mini14(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::string line;
+  std::getline(in, line);
+  std::getline(in, line);
+  const auto nn = ints_of(line);
+  Mini14 m;
+  for (long i = 0; i < nn.at(1); ++i)
+    std::getline(in, line);
+  for (long i = 0; i < nn.at(0); ++i) {
+    std::getline(in, line);
+    const auto v = ints_of(line);
+    m.triangles.push_back(
+        {static_cast<int>(v.at(2) - 1), static_cast<int>(v.at(3) - 1), static_cast<int>(v.at(4) - 1)});
+  }
+  for (auto* segs : {&m.open_segments, &m.land_segments}) {
+    std::getline(in, line);
+    const long nseg = ints_of(line).at(0);
+    std::getline(in, line); // total nodes
+    for (long s = 0; s < nseg; ++s) {
+      std::getline(in, line);
+      const long n = ints_of(line).at(0);
+      segs->emplace_back();
+      for (long j = 0; j < n; ++j) {
+        std::getline(in, line);
+        segs->back().push_back(static_cast<int>(ints_of(line).at(0) - 1));
+      }
+    }
+  }
+  return m;
+}
+
+std::array<int, 2> key(int a, int b) { return {std::min(a, b), std::max(a, b)}; }
+
+template <class F> void expect_error(F&& f, std::size_t line, const std::string& part) {
+  try {
+    f();
+    ADD_FAILURE() << "no InputError (expected line " << line << ": " << part << ")";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), line) << e.what();
+    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+  }
+}
+
+// Unit square split along 1-3: triangles (1,2,3) and (1,3,4); edge j of a triangle is opposite its vertex j.
+// Edges: 1=(2,3) 2=(3,1) interior 3=(1,2) 4=(3,4) 5=(4,1). Sea: edges 3 and 4; land: 1 and 5.
+const char* const kSquare = R"(5  ! edges
+1 2 3 1 0
+2 3 1 1 2
+3 1 2 1 0
+4 3 4 2 0
+5 4 1 2 0
+1 1 2 3
+2 4 5 2
+1 ! interior
+1 2
+2 ! land
+1 1
+2 5
+0 ! radiation
+0 ! river
+2 ! sea
+1 3
+2 4
+0.5 10.0
+0.6 20.0
+0.1 30.0
+0.2 40.0
+)";
+
+std::vector<std::string> split(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);)
+    out.push_back(l);
+  return out;
+}
+
+std::string join(const std::vector<std::string>& lines) {
+  std::string s;
+  for (const auto& l : lines)
+    s += l + "\n";
+  return s;
+}
+
+std::string with(std::size_t line, const std::string& value) {
+  auto l = split(kSquare);
+  l.at(line - 1) = value;
+  return join(l);
+}
+
+} // namespace
+
+TEST(Fort17Square, HandWrittenFileParses) {
+  Diagnostics d;
+  const Fort17 f = read_fort17_text("square.17", kSquare, d);
+  ASSERT_EQ(f.edges.size(), 5u);
+  EXPECT_EQ(f.edges[1].nodes, (std::array<int, 2>{2, 0}));
+  EXPECT_EQ(f.edges[1].elements, (std::array<int, 2>{0, 1}));
+  EXPECT_EQ(f.edges[3].elements, (std::array<int, 2>{1, -1}));
+  ASSERT_EQ(f.element_edges.size(), 2u);
+  EXPECT_EQ(f.element_edges[1], (std::array<int, 3>{3, 4, 1}));
+  EXPECT_EQ(f.interior, std::vector<int>{1});
+  EXPECT_EQ(f.land, (std::vector<int>{0, 4}));
+  EXPECT_TRUE(f.radiation.empty());
+  EXPECT_TRUE(f.river.empty());
+  EXPECT_EQ(f.sea, (std::vector<int>{2, 3}));
+  ASSERT_EQ(f.constituents.size(), 2u);
+  EXPECT_EQ(f.constituents[0].emo, (std::vector<double>{0.5, 0.6}));
+  EXPECT_EQ(f.constituents[1].efa, (std::vector<double>{30.0, 40.0}));
+  EXPECT_TRUE(d.warnings.empty());
+
+  const auto b = io::fort17_boundary_edges(f);
+  ASSERT_EQ(b.size(), 4u);
+  EXPECT_EQ(b[0].first, (std::array<int, 2>{1, 2}));
+  EXPECT_EQ(b[0].second, BoundaryKind::Land);
+  EXPECT_EQ(b[3].first, (std::array<int, 2>{2, 3}));
+  EXPECT_EQ(b[3].second, BoundaryKind::OpenSea);
+}
+
+TEST(Fort17Square, RadiationAndRiverKinds) {
+  auto l = split(kSquare);
+  // Move land edge 5 to radiation and sea edge 4 to river; drop the forcing of the moved sea edge.
+  l = {l.begin(), l.begin() + 10};
+  for (const char* s : {"1 ! land", "1 1", "1 ! radiation", "1 5", "1 ! river", "1 4", "1 ! sea", "1 3", "0.5 10.0"})
+    l.push_back(s);
+  Diagnostics d;
+  const Fort17 f = read_fort17_text("square.17", join(l), d);
+  const auto b = io::fort17_boundary_edges(f);
+  ASSERT_EQ(b.size(), 4u);
+  EXPECT_EQ(b[1].second, BoundaryKind::Radiation);
+  EXPECT_EQ(b[1].first, (std::array<int, 2>{3, 0}));
+  EXPECT_EQ(b[2].second, BoundaryKind::River);
+  EXPECT_EQ(b[3].second, BoundaryKind::OpenSea);
+  ASSERT_EQ(f.constituents.size(), 1u);
+  EXPECT_EQ(f.constituents[0].emo, std::vector<double>{0.5});
+}
+
+TEST(Fort17Errors, BadInputsNameTheLine) {
+  Diagnostics d;
+  auto rd = [&](const std::string& text) { read_fort17_text("bad.17", text, d); };
+  expect_error([&] { rd(with(3, "2 3 x 1 2")); }, 3, "expected an integer");
+  expect_error([&] { rd(with(20, "0.6 nan")); }, 20, "not a finite number");
+  expect_error([&] { rd(with(1, "6")); }, 7, "edge line"); // the first element line is read as a sixth edge
+  expect_error([&] { rd(with(3, "1 3 1 1 2")); }, 3, "edge id 1 listed twice");
+  expect_error([&] { rd(with(8, "2 4 5 3")); }, 8, "does not border it");
+  expect_error([&] { rd(with(10, "1 3")); }, 10, "interior list names boundary edge 3");
+  expect_error([&] { rd(with(13, "2 3")); }, 17, "edge 3 listed twice");
+  expect_error([&] { rd(with(11, "7 ! land")); }, 11, "exceeds");
+  expect_error([&] { rd(with(3, "2 3 1 1 99")); }, 3, "out of range");
+  // Truncated: the last constituent lacks its second value.
+  auto l = split(kSquare);
+  l.pop_back();
+  expect_error([&] { rd(join(l)); }, 21, "has 1 of 2 open-sea values");
+  // Truncated inside the element list.
+  l = {l.begin(), l.begin() + 7};
+  expect_error([&] { rd(join(l)); }, 7, "unexpected end of file");
+  // Forcing values with no sea edges.
+  l = split(kSquare);
+  l.at(16 - 1) = "0 ! sea";
+  l.erase(l.begin() + 16, l.begin() + 18);
+  expect_error([&] { rd(join(l)); }, 17, "no open-sea edges");
+  // A land entry naming the interior edge (the interior list emptied first).
+  l = split(kSquare);
+  l.at(9 - 1) = "0 ! interior";
+  l.erase(l.begin() + 9);
+  l.at(11 - 1) = "1 2";
+  expect_error([&] { rd(join(l)); }, 11, "land list names interior edge 2");
+  EXPECT_THROW(read_fort17("/nonexistent/fort.17", d), InputError);
+}
+
+TEST(Fort17Shared, BahamasMatchesTheMesh) {
+  BSGEN_REQUIRE_MESH(path, "bahamas.17");
+  BSGEN_REQUIRE_MESH(mesh14, "bahamas.14");
+  const Mini14 m = read_mini14(mesh14);
+  ASSERT_EQ(m.triangles.size(), 1696u);
+  std::map<std::array<int, 2>, int> uses;
+  for (const auto& t : m.triangles)
+    for (int j = 0; j < 3; ++j)
+      ++uses[key(t[j], t[(j + 1) % 3])];
+  const auto boundary =
+      static_cast<std::size_t>(std::count_if(uses.begin(), uses.end(), [](const auto& kv) { return kv.second == 1; }));
+  EXPECT_EQ(uses.size(), (3 * m.triangles.size() + boundary) / 2);
+
+  Diagnostics d;
+  const Fort17 f = read_fort17(path.string(), d);
+  EXPECT_TRUE(d.warnings.empty());
+  EXPECT_EQ(f.edges.size(), uses.size());
+  EXPECT_EQ(f.edges.size(), 2622u);
+  EXPECT_EQ(f.element_edges.size(), m.triangles.size());
+  EXPECT_EQ(f.interior.size(), 2466u);
+  EXPECT_EQ(f.land.size(), 118u);
+  EXPECT_TRUE(f.radiation.empty());
+  EXPECT_TRUE(f.river.empty());
+  EXPECT_EQ(f.sea.size(), 38u);
+  EXPECT_EQ(f.land.size() + f.sea.size(), boundary);
+
+  // Every edge is a mesh edge, on the boundary exactly when t2 is absent; edge j of element t is opposite vertex j.
+  for (const auto& e : f.edges) {
+    auto it = uses.find(key(e.nodes[0], e.nodes[1]));
+    ASSERT_NE(it, uses.end());
+    EXPECT_EQ(it->second == 1, e.elements[1] < 0);
+  }
+  for (std::size_t t = 0; t < m.triangles.size(); ++t)
+    for (int j = 0; j < 3; ++j) {
+      const auto& e = f.edges[static_cast<std::size_t>(f.element_edges[t][j])];
+      const auto& tri = m.triangles[t];
+      EXPECT_EQ(key(e.nodes[0], e.nodes[1]), key(tri[(j + 1) % 3], tri[(j + 2) % 3])) << "element " << t + 1;
+    }
+
+  // The sea edges are exactly the 38 edges of the 39-node open boundary; land edges lie on the land lists.
+  ASSERT_EQ(m.open_segments.size(), 1u);
+  ASSERT_EQ(m.open_segments[0].size(), 39u);
+  std::set<std::array<int, 2>> open;
+  for (std::size_t j = 0; j + 1 < m.open_segments[0].size(); ++j)
+    open.insert(key(m.open_segments[0][j], m.open_segments[0][j + 1]));
+  std::set<int> land_nodes;
+  for (const auto& s : m.land_segments)
+    land_nodes.insert(s.begin(), s.end());
+  const auto b = io::fort17_boundary_edges(f);
+  ASSERT_EQ(b.size(), 156u);
+  std::size_t sea = 0;
+  for (const auto& [nodes, kind] : b) {
+    if (kind == BoundaryKind::OpenSea) {
+      ++sea;
+      EXPECT_TRUE(open.count(key(nodes[0], nodes[1])));
+    } else {
+      EXPECT_EQ(kind, BoundaryKind::Land);
+      EXPECT_TRUE(land_nodes.count(nodes[0]) && land_nodes.count(nodes[1]));
+    }
+  }
+  EXPECT_EQ(sea, 38u);
+
+  // Five constituents (O1 K1 N2 M2 S2 in bahamas.15), one value per sea edge.
+  ASSERT_EQ(f.constituents.size(), 5u);
+  for (const auto& c : f.constituents) {
+    EXPECT_EQ(c.emo.size(), 38u);
+    EXPECT_EQ(c.efa.size(), 38u);
+  }
+  EXPECT_DOUBLE_EQ(f.constituents[0].emo[0], 0.075);
+  EXPECT_DOUBLE_EQ(f.constituents[0].efa[37], 194.806);
+  EXPECT_DOUBLE_EQ(f.constituents[1].emo[0], 0.095);
+  EXPECT_DOUBLE_EQ(f.constituents[4].emo[37], 0.06);
+  EXPECT_DOUBLE_EQ(f.constituents[4].efa[37], 42.9718);
+}
