@@ -1,0 +1,289 @@
+#include "bsgen/mesh/validate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <numeric>
+#include <string>
+
+namespace bsgen {
+
+namespace {
+
+std::size_t line_at(const std::vector<std::size_t>& lines, std::size_t i) { return i < lines.size() ? lines[i] : 0; }
+
+std::size_t segment_line(const SourceLines& lines, std::size_t s, std::size_t j) {
+  return s < lines.segment.size() ? line_at(lines.segment[s], j) : 0;
+}
+
+/// "line 12" when the line is known, else "#k" (1-based entity number), for messages naming a second entity.
+std::string where(std::size_t line, std::size_t index, const char* what) {
+  if (line > 0) return std::string(what) + " on line " + std::to_string(line);
+  return std::string(what) + " #" + std::to_string(index + 1);
+}
+
+struct UnionFind {
+  std::vector<int> parent;
+  explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+  int find(int x) {
+    while (parent[x] != x) {
+      parent[x] = parent[parent[x]];
+      x = parent[x];
+    }
+    return x;
+  }
+  void unite(int a, int b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  }
+};
+
+/// Half-edges (3·t + i spans triangle t's nodes i → i+1) grouped by undirected edge. Bucketing by the smaller end node
+/// (counting sort) and sorting each small bucket by the larger end keeps this O(n) for bounded vertex degree, O(n log
+/// n) in the worst case, without a hash map.
+struct HalfEdge {
+  int hi; ///< larger end node
+  int h;  ///< 3·t + i
+  bool operator<(const HalfEdge& o) const { return hi != o.hi ? hi < o.hi : h < o.h; }
+};
+struct EdgeGroups {
+  std::vector<HalfEdge> half; ///< equal undirected edges adjacent
+  std::vector<int> start;     ///< group g is half[start[g] .. start[g+1])
+};
+
+EdgeGroups group_edges(const std::vector<std::array<int, 3>>& tris, std::size_t num_nodes) {
+  const std::size_t nt = tris.size();
+  std::vector<int> offset(num_nodes + 1, 0);
+  for (const auto& t : tris)
+    for (int i = 0; i < 3; ++i)
+      ++offset[std::min(t[i], t[(i + 1) % 3]) + 1];
+  for (std::size_t v = 0; v < num_nodes; ++v)
+    offset[v + 1] += offset[v];
+  EdgeGroups g;
+  g.half.resize(3 * nt);
+  {
+    std::vector<int> fill(offset.begin(), offset.end() - 1);
+    for (std::size_t t = 0; t < nt; ++t)
+      for (int i = 0; i < 3; ++i) {
+        const int a = tris[t][i], b = tris[t][(i + 1) % 3];
+        g.half[fill[std::min(a, b)]++] = {std::max(a, b), static_cast<int>(3 * t) + i};
+      }
+  }
+  g.start.reserve(3 * nt / 2 + 2);
+  for (std::size_t v = 0; v < num_nodes; ++v) {
+    const auto b = g.half.begin() + offset[v], e = g.half.begin() + offset[v + 1];
+    if (e - b <= 16) { // insertion sort: buckets hold about six half-edges
+      for (auto it = b; it != e; ++it)
+        for (auto j = it; j != b && *j < *(j - 1); --j)
+          std::iter_swap(j, j - 1);
+    } else {
+      std::sort(b, e);
+    }
+    for (auto it = b; it != e; ++it)
+      if (it == b || it->hi != (it - 1)->hi) g.start.push_back(static_cast<int>(it - g.half.begin()));
+  }
+  g.start.push_back(static_cast<int>(3 * nt));
+  return g;
+}
+
+std::uint64_t undirected_key(int a, int b) {
+  if (a > b) std::swap(a, b);
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
+}
+
+} // namespace
+
+void validate_mesh(OceanMesh& mesh, const std::string& file, SourceLines& lines, Diagnostics& diag) {
+  const std::size_t nn = mesh.xy.size();
+  auto& tris = mesh.triangles;
+  auto node_line = [&](std::size_t i) { return line_at(lines.node, i); };
+  auto elem_line = [&](std::size_t t) { return line_at(lines.element, t); };
+
+  if (!mesh.depth.empty() && mesh.depth.size() != nn)
+    throw InputError(file, 0,
+                     "mesh has " + std::to_string(nn) + " nodes but " + std::to_string(mesh.depth.size()) + " depths");
+  if (nn > static_cast<std::size_t>(INT32_MAX) / 2 || tris.size() > static_cast<std::size_t>(INT32_MAX) / 4)
+    throw InputError(file, 0, "mesh too large");
+
+  // 1. Finite values (the readers normally reject these while parsing; other producers may not).
+  for (std::size_t i = 0; i < nn; ++i) {
+    if (!is_finite(mesh.xy[i])) throw InputError(file, node_line(i), "node coordinate is not a finite number");
+    if (!mesh.depth.empty() && !std::isfinite(mesh.depth[i]))
+      throw InputError(file, node_line(i), "node depth is not a finite number");
+  }
+  if (tris.empty()) throw InputError(file, 0, "mesh has no triangles");
+
+  // 2. Element node indices.
+  std::vector<char> used(nn, 0);
+  for (std::size_t t = 0; t < tris.size(); ++t) {
+    const auto& tr = tris[t];
+    for (int k = 0; k < 3; ++k)
+      if (tr[k] < 0 || static_cast<std::size_t>(tr[k]) >= nn)
+        throw InputError(file, elem_line(t),
+                         "element node index " + std::to_string(tr[k] + 1) + " out of range (mesh has " +
+                             std::to_string(nn) + " nodes)");
+    if (tr[0] == tr[1] || tr[1] == tr[2] || tr[0] == tr[2])
+      throw InputError(file, elem_line(t), "element repeats a node (degenerate triangle)");
+    used[tr[0]] = used[tr[1]] = used[tr[2]] = 1;
+  }
+
+  // 3. Coinciding used nodes: sort by coordinates, compare neighbours.
+  {
+    struct Key {
+      double x, y;
+      int i;
+      bool operator<(const Key& o) const { return x != o.x ? x < o.x : (y != o.y ? y < o.y : i < o.i); }
+    };
+    std::vector<Key> order;
+    order.reserve(nn);
+    for (std::size_t i = 0; i < nn; ++i)
+      if (used[i]) order.push_back({mesh.xy[i].x, mesh.xy[i].y, static_cast<int>(i)});
+    std::sort(order.begin(), order.end());
+    for (std::size_t k = 1; k < order.size(); ++k)
+      if (order[k].x == order[k - 1].x && order[k].y == order[k - 1].y) {
+        const int first = std::min(order[k].i, order[k - 1].i), second = std::max(order[k].i, order[k - 1].i);
+        throw InputError(file, node_line(second),
+                         "duplicate node coordinates: same position as " + where(node_line(first), first, "node"));
+      }
+  }
+
+  // 4. Area and orientation. Negligible area is judged relative to the longest edge so that it is unit-free.
+  std::size_t flipped = 0, first_flipped = 0;
+  for (std::size_t t = 0; t < tris.size(); ++t) {
+    auto& tr = tris[t];
+    const Vec2 a = mesh.xy[tr[0]], b = mesh.xy[tr[1]], c = mesh.xy[tr[2]];
+    const double area2 = orient2d(a, b, c);
+    const double l2max = std::max({norm2(b - a), norm2(c - b), norm2(a - c)});
+    if (!(std::abs(area2) > 1e-12 * l2max))
+      throw InputError(file, elem_line(t), "degenerate triangle: zero or negligible area (collinear nodes)");
+    if (area2 < 0) {
+      std::swap(tr[1], tr[2]);
+      if (flipped++ == 0) first_flipped = t;
+    }
+  }
+  if (flipped > 0)
+    diag.warn(file, elem_line(first_flipped),
+              std::to_string(flipped) + " clockwise triangle(s) reoriented to counter-clockwise (first here)");
+
+  // 5. Segment nodes exist and lie on triangles.
+  for (std::size_t s = 0; s < mesh.segments.size(); ++s) {
+    const auto& seg = mesh.segments[s];
+    auto check = [&](int v, std::size_t j, const char* what) {
+      if (v < 0 || static_cast<std::size_t>(v) >= nn)
+        throw InputError(file, segment_line(lines, s, j),
+                         std::string("boundary segment ") + std::to_string(s + 1) + " names a missing " + what +
+                             " (index " + std::to_string(v + 1) + ", mesh has " + std::to_string(nn) + " nodes)");
+      if (!used[v])
+        throw InputError(file, segment_line(lines, s, j),
+                         std::string("boundary segment ") + std::to_string(s + 1) + " names a " + what +
+                             " that is in no triangle");
+    };
+    for (std::size_t j = 0; j < seg.nodes.size(); ++j)
+      check(seg.nodes[j], j, "node");
+    for (std::size_t j = 0; j < seg.paired.size(); ++j)
+      check(seg.paired[j], j, "paired node");
+  }
+
+  // 6. Edge manifoldness and consistent orientation.
+  const EdgeGroups groups = group_edges(tris, nn);
+  const std::size_t ng = groups.start.size() - 1;
+  std::vector<std::uint64_t> boundary_keys;
+  UnionFind corners(3 * tris.size());
+  for (std::size_t g = 0; g < ng; ++g) {
+    const int b = groups.start[g], e = groups.start[g + 1];
+    const int h0 = groups.half[b].h;
+    const auto& t0 = tris[h0 / 3];
+    const int a0 = t0[h0 % 3], b0 = t0[(h0 % 3 + 1) % 3];
+    if (e - b == 1) {
+      boundary_keys.push_back(undirected_key(a0, b0));
+      continue;
+    }
+    if (e - b > 2) {
+      int third = groups.half[b + 2].h;
+      for (int k = b; k < e; ++k)
+        third = std::max(third, groups.half[k].h);
+      throw InputError(file, elem_line(third / 3),
+                       "non-manifold edge: the edge between nodes " + std::to_string(a0 + 1) + " and " +
+                           std::to_string(b0 + 1) + " is shared by " + std::to_string(e - b) + " triangles");
+    }
+    const int h1 = groups.half[b + 1].h;
+    const auto& t1 = tris[h1 / 3];
+    const int a1 = t1[h1 % 3];
+    if (a1 == a0)
+      throw InputError(file, elem_line(h1 / 3),
+                       "overlapping triangles: this triangle and " + where(elem_line(h0 / 3), h0 / 3, "the element") +
+                           " use the edge between nodes " + std::to_string(a0 + 1) + " and " + std::to_string(b0 + 1) +
+                           " in the same direction");
+    // Corners of the two triangles at each shared end node belong to the same fan around that node.
+    corners.unite(h0 / 3 * 3 + h0 % 3, h1 / 3 * 3 + (h1 % 3 + 1) % 3); // node a0
+    corners.unite(h0 / 3 * 3 + (h0 % 3 + 1) % 3, h1 / 3 * 3 + h1 % 3); // node b0
+  }
+
+  // 7. Vertex manifoldness: all triangles around a node must form one fan.
+  {
+    std::vector<int> fan(nn, -1);
+    for (std::size_t c = 0; c < 3 * tris.size(); ++c) {
+      const int v = tris[c / 3][c % 3];
+      const int r = corners.find(static_cast<int>(c));
+      if (fan[v] < 0) {
+        fan[v] = r;
+      } else if (fan[v] != r) {
+        throw InputError(file, node_line(v),
+                         "non-manifold (bow-tie) vertex: the triangles around node " + std::to_string(v + 1) +
+                             " form more than one fan (see " + where(elem_line(c / 3), c / 3, "element") + ")");
+      }
+    }
+  }
+
+  // 8. Consecutive segment nodes span boundary edges.
+  std::sort(boundary_keys.begin(), boundary_keys.end());
+  auto is_boundary_edge = [&](int a, int b) {
+    return std::binary_search(boundary_keys.begin(), boundary_keys.end(), undirected_key(a, b));
+  };
+  for (std::size_t s = 0; s < mesh.segments.size(); ++s) {
+    const auto& nodes = mesh.segments[s].nodes;
+    const std::size_t n = nodes.size();
+    const std::size_t edges = (mesh.segments[s].closed && n > 2) ? n : (n > 0 ? n - 1 : 0);
+    for (std::size_t j = 0; j < edges; ++j) {
+      const int a = nodes[j], b = nodes[(j + 1) % n];
+      if (!is_boundary_edge(a, b))
+        throw InputError(file, segment_line(lines, s, (j + 1) % n),
+                         "boundary segment " + std::to_string(s + 1) + ": nodes " + std::to_string(a + 1) + " and " +
+                             std::to_string(b + 1) + " do not span a boundary edge of the mesh");
+    }
+  }
+
+  // 9. Remove unused nodes, renumbering everything that refers to nodes.
+  const std::size_t nused = static_cast<std::size_t>(std::count(used.begin(), used.end(), 1));
+  if (nused < nn) {
+    const std::size_t first_unused = static_cast<std::size_t>(std::find(used.begin(), used.end(), 0) - used.begin());
+    const std::size_t first_unused_line = node_line(first_unused);
+    std::vector<int> remap(nn, -1);
+    int next = 0;
+    for (std::size_t i = 0; i < nn; ++i) {
+      if (!used[i]) continue;
+      remap[i] = next;
+      mesh.xy[next] = mesh.xy[i];
+      if (!mesh.depth.empty()) mesh.depth[next] = mesh.depth[i];
+      if (i < lines.node.size()) lines.node[next] = lines.node[i];
+      ++next;
+    }
+    diag.warn(file, first_unused_line,
+              std::to_string(nn - nused) + " node(s) used by no triangle removed (first here); nodes renumbered");
+    mesh.xy.resize(nused);
+    if (!mesh.depth.empty()) mesh.depth.resize(nused);
+    if (lines.node.size() > nused) lines.node.resize(std::min(lines.node.size(), nused));
+    for (auto& tr : tris)
+      for (int& v : tr)
+        v = remap[v];
+    for (auto& seg : mesh.segments) {
+      for (int& v : seg.nodes)
+        v = remap[v];
+      for (int& v : seg.paired)
+        v = remap[v];
+    }
+  }
+}
+
+} // namespace bsgen

@@ -1,0 +1,600 @@
+// fort.14 reader and writer: format coverage, one test per kind of bad input (each checks the line number and a word
+// about the problem), real meshes, and read → write → read round trips.
+
+#include "bsgen/io/fort14.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "bsgen/mesh/validate.hpp"
+#include "test_support.hpp"
+
+namespace {
+
+using bsgen::BoundaryKind;
+using bsgen::Diagnostics;
+using bsgen::InputError;
+using bsgen::OceanMesh;
+using bsgen::SegmentSource;
+using bsgen::io::read_fort14;
+using bsgen::io::write_fort14;
+
+/// Lines of a grid mesh: (nx+1)×(ny+1) nodes at integer coordinates, ids row by row from 1, two CCW triangles per
+/// cell except `skip` cells (index r·nx + c). Title on line 1, sizes on line 2, nodes from line 3, then elements.
+std::vector<std::string> grid_lines(int nx, int ny, std::vector<int> skip = {}) {
+  std::vector<std::string> nodes, elems;
+  for (int r = 0; r <= ny; ++r)
+    for (int c = 0; c <= nx; ++c)
+      nodes.push_back(std::to_string(r * (nx + 1) + c + 1) + " " + std::to_string(c) + ".0 " + std::to_string(r) +
+                      ".0 " + std::to_string(10 + r * (nx + 1) + c) + ".5");
+  int e = 0;
+  for (int r = 0; r < ny; ++r)
+    for (int c = 0; c < nx; ++c) {
+      if (std::find(skip.begin(), skip.end(), r * nx + c) != skip.end()) continue;
+      const int a = r * (nx + 1) + c + 1, b = a + 1, d = a + nx + 2, cc = a + nx + 1;
+      elems.push_back(std::to_string(++e) + " 3 " + std::to_string(a) + " " + std::to_string(b) + " " +
+                      std::to_string(d));
+      elems.push_back(std::to_string(++e) + " 3 " + std::to_string(a) + " " + std::to_string(d) + " " +
+                      std::to_string(cc));
+    }
+  std::vector<std::string> out{"  test grid  ", std::to_string(elems.size()) + " " + std::to_string(nodes.size())};
+  out.insert(out.end(), nodes.begin(), nodes.end());
+  out.insert(out.end(), elems.begin(), elems.end());
+  return out;
+}
+
+/// The 2×2-cell square (9 nodes, lines 3–11; 8 triangles, lines 12–19) with an open segment along the bottom
+/// (NOPE line 20, NETA 21, header 22, nodes 23–25) and a mainland segment around the rest (NBOU 26, NVEL 27,
+/// header 28, nodes 29–35).
+std::vector<std::string> square_lines() {
+  auto l = grid_lines(2, 2);
+  for (const char* s :
+       {"1 ! NOPE", "3 ! NETA", "3", "1", "2", "3", "1 ! NBOU", "7 ! NVEL", "7 0", "3", "6", "9", "8", "7", "4", "1"})
+    l.push_back(s);
+  return l;
+}
+
+/// 3×3 cells with the centre cell removed: a hole bounded by nodes 6 7 11 10. Nodes lines 3–18, elements 19–34.
+std::vector<std::string> holed_lines() { return grid_lines(3, 3, {4}); }
+
+std::string join(const std::vector<std::string>& lines) {
+  std::string s;
+  for (const auto& l : lines)
+    s += l + "\n";
+  return s;
+}
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+  return s;
+}
+
+/// Expects reading `text` to throw an InputError on `line` whose message mentions `word`.
+void expect_error(const std::string& text, std::size_t line, const std::string& word) {
+  Diagnostics diag;
+  try {
+    read_fort14("bad.14", text, diag);
+    ADD_FAILURE() << "no error; expected line " << line << " '" << word << "'";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), line) << e.what();
+    EXPECT_EQ(e.file(), "bad.14");
+    EXPECT_NE(lower(e.message()).find(lower(word)), std::string::npos) << e.what();
+    const std::string prefix = line > 0 ? "bad.14:" + std::to_string(line) + ": " : "bad.14: ";
+    EXPECT_EQ(std::string(e.what()).rfind(prefix, 0), 0u) << e.what();
+  }
+}
+
+std::string truncated(const std::vector<std::string>& lines, std::size_t keep) {
+  return join(std::vector<std::string>(lines.begin(), lines.begin() + static_cast<long>(keep)));
+}
+
+OceanMesh read_text(const std::vector<std::string>& lines, Diagnostics& diag) {
+  return read_fort14("t.14", join(lines), diag);
+}
+
+void expect_same_mesh(const OceanMesh& a, const OceanMesh& b) {
+  EXPECT_EQ(a.title, b.title);
+  ASSERT_EQ(a.xy.size(), b.xy.size());
+  for (std::size_t i = 0; i < a.xy.size(); ++i) {
+    ASSERT_EQ(a.xy[i].x, b.xy[i].x) << "node " << i;
+    ASSERT_EQ(a.xy[i].y, b.xy[i].y) << "node " << i;
+  }
+  EXPECT_EQ(a.depth, b.depth);
+  EXPECT_EQ(a.triangles, b.triangles);
+  ASSERT_EQ(a.segments.size(), b.segments.size());
+  for (std::size_t s = 0; s < a.segments.size(); ++s) {
+    const auto &p = a.segments[s], &q = b.segments[s];
+    EXPECT_EQ(p.source, q.source) << "segment " << s;
+    EXPECT_EQ(p.kind, q.kind) << "segment " << s;
+    EXPECT_EQ(p.code, q.code) << "segment " << s;
+    EXPECT_EQ(p.nodes, q.nodes) << "segment " << s;
+    EXPECT_EQ(p.paired, q.paired) << "segment " << s;
+    EXPECT_EQ(p.extra, q.extra) << "segment " << s;
+    EXPECT_EQ(p.extra_stride, q.extra_stride) << "segment " << s;
+    EXPECT_EQ(p.closed, q.closed) << "segment " << s;
+  }
+}
+
+OceanMesh round_trip(const OceanMesh& m, Diagnostics& diag) {
+  bsgen::test::TempDir dir;
+  const auto path = (dir / "out.14").string();
+  write_fort14(m, path);
+  return read_fort14(path, diag);
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Format coverage
+
+TEST(Fort14Read, SquareWithOpenAndLandSegments) {
+  Diagnostics diag;
+  const OceanMesh m = read_text(square_lines(), diag);
+  EXPECT_TRUE(diag.warnings.empty());
+  EXPECT_EQ(m.title, "test grid");
+  EXPECT_EQ(m.crs.kind, bsgen::CoordinateKind::Cartesian);
+  ASSERT_EQ(m.num_nodes(), 9u);
+  ASSERT_EQ(m.num_triangles(), 8u);
+  EXPECT_EQ(m.xy[5], (bsgen::Vec2{2.0, 1.0}));
+  EXPECT_EQ(m.depth[5], 15.5);
+  EXPECT_EQ(m.triangles[0], (std::array<int, 3>{0, 1, 4}));
+  ASSERT_EQ(m.segments.size(), 2u);
+  EXPECT_EQ(m.segments[0].source, SegmentSource::OpenList);
+  EXPECT_EQ(m.segments[0].kind, BoundaryKind::OpenSea);
+  EXPECT_EQ(m.segments[0].nodes, (std::vector<int>{0, 1, 2}));
+  EXPECT_FALSE(m.segments[0].closed);
+  EXPECT_EQ(m.segments[1].source, SegmentSource::LandList);
+  EXPECT_EQ(m.segments[1].kind, BoundaryKind::Land);
+  EXPECT_EQ(m.segments[1].code, 0);
+  EXPECT_EQ(m.segments[1].nodes, (std::vector<int>{2, 5, 8, 7, 6, 3, 0}));
+  EXPECT_FALSE(m.segments[1].closed); // 1 → 3 is no edge
+}
+
+TEST(Fort14Read, EndsAfterElements) {
+  auto l = square_lines();
+  Diagnostics diag;
+  const OceanMesh m = read_fort14("t.14", truncated(l, 19), diag);
+  EXPECT_EQ(m.num_triangles(), 8u);
+  EXPECT_TRUE(m.segments.empty());
+}
+
+TEST(Fort14Read, EndsAfterOpenSection) {
+  auto l = square_lines();
+  Diagnostics diag;
+  const OceanMesh m = read_fort14("t.14", truncated(l, 25), diag);
+  ASSERT_EQ(m.segments.size(), 1u);
+  EXPECT_EQ(m.segments[0].source, SegmentSource::OpenList);
+}
+
+TEST(Fort14Read, CommentsAnnotationsAndSparseIds) {
+  // Ids 10, 20, … in scrambled order; count lines annotated as real files do ("= …", "| …", "! …").
+  std::vector<std::string> l{"title with ! a comment kept verbatim",
+                             "2 4   ! NE NP",
+                             "40 0 1 5",
+                             "10 0 0 1.5D0",
+                             "30 1 1 -2",
+                             "20 1 0 3e1 ! node",
+                             "1 3 10 20 30",
+                             "2 3 10 30 40",
+                             "1 = Number of open boundaries",
+                             "2 | total",
+                             "2 100 = river segment",
+                             "10",
+                             "20",
+                             "1 = Number of land boundaries",
+                             "3 = total",
+                             "3 20 = segment",
+                             "20",
+                             "30",
+                             "40"};
+  Diagnostics diag;
+  const OceanMesh m = read_text(l, diag);
+  EXPECT_EQ(m.title, "title with ! a comment kept verbatim");
+  ASSERT_EQ(m.num_nodes(), 4u);
+  EXPECT_EQ(m.depth[1], 1.5);
+  EXPECT_EQ(m.depth[3], 30.0);
+  EXPECT_EQ(m.triangles[0], (std::array<int, 3>{1, 3, 2}));
+  ASSERT_EQ(m.segments.size(), 2u);
+  EXPECT_EQ(m.segments[0].kind, BoundaryKind::River);
+  EXPECT_EQ(m.segments[0].code, 100);
+  EXPECT_EQ(m.segments[0].nodes, (std::vector<int>{1, 3}));
+  EXPECT_EQ(m.segments[1].code, 20);
+  EXPECT_EQ(m.segments[1].kind, BoundaryKind::Land);
+  EXPECT_EQ(m.segments[1].nodes, (std::vector<int>{3, 2, 0}));
+}
+
+TEST(Fort14Read, IslandListedOnceIsClosed) {
+  auto l = holed_lines();
+  for (const char* s : {"0", "0", "1", "4", "4 1", "6", "7", "11", "10"})
+    l.push_back(s);
+  Diagnostics diag;
+  const OceanMesh m = read_text(l, diag);
+  ASSERT_EQ(m.segments.size(), 1u);
+  EXPECT_EQ(m.segments[0].kind, BoundaryKind::Island);
+  EXPECT_EQ(m.segments[0].nodes, (std::vector<int>{5, 6, 10, 9}));
+  EXPECT_TRUE(m.segments[0].closed);
+}
+
+TEST(Fort14Read, IslandRepeatingFirstNodeIsClosedWithoutRepetition) {
+  auto l = holed_lines();
+  for (const char* s : {"0", "0", "1", "5", "5 21", "6", "10", "11", "7", "6"})
+    l.push_back(s);
+  Diagnostics diag;
+  const OceanMesh m = read_text(l, diag);
+  ASSERT_EQ(m.segments.size(), 1u);
+  EXPECT_EQ(m.segments[0].code, 21);
+  EXPECT_EQ(m.segments[0].nodes, (std::vector<int>{5, 9, 10, 6}));
+  EXPECT_TRUE(m.segments[0].closed);
+}
+
+TEST(Fort14Read, MainlandClosedOnlyWhenClosingEdgeIsUnnamed) {
+  // Open segment 2 → 1 is a single edge; the mainland list 1 … 2 must not be closed over it.
+  auto l = grid_lines(1, 1);
+  for (const char* s : {"1", "2", "2", "2", "1", "1", "4", "4 0", "1", "3", "4", "2"})
+    l.push_back(s);
+  Diagnostics diag;
+  const OceanMesh m = read_text(l, diag);
+  ASSERT_EQ(m.segments.size(), 2u);
+  EXPECT_FALSE(m.segments[1].closed);
+  // Without the open segment the same list is a closed loop.
+  auto l2 = grid_lines(1, 1);
+  for (const char* s : {"0", "0", "1", "4", "4 0", "1", "3", "4", "2"})
+    l2.push_back(s);
+  EXPECT_TRUE(read_text(l2, diag).segments[0].closed);
+}
+
+TEST(Fort14Read, BarrierColumnsAndGenericTail) {
+  auto l = holed_lines();
+  // IBTYPE 24 (IBCONN + 3 values) on 6 → 7, paired with 10, 11; IBTYPE 3 (2 values) on 7 → 11; NVEL counts pairs twice.
+  for (const char* s : {"0", "0", "2", "6", "2 24", "6 10 1.5 0.8 0.9", "7 11 2.5 0.7 0.6", "2 3", "7 3.25 1", "11 4 1",
+                        "1 ! NGEN", "2 ! NNGEN", "2 5", "10", "6"})
+    l.push_back(s);
+  Diagnostics diag;
+  const OceanMesh m = read_text(l, diag);
+  EXPECT_TRUE(diag.warnings.empty());
+  ASSERT_EQ(m.segments.size(), 3u);
+  const auto& w = m.segments[0];
+  EXPECT_EQ(w.kind, BoundaryKind::Barrier);
+  EXPECT_EQ(w.nodes, (std::vector<int>{5, 6}));
+  EXPECT_EQ(w.paired, (std::vector<int>{9, 10}));
+  EXPECT_EQ(w.extra_stride, 3);
+  EXPECT_EQ(w.extra, (std::vector<double>{1.5, 0.8, 0.9, 2.5, 0.7, 0.6}));
+  const auto& b = m.segments[1];
+  EXPECT_EQ(b.code, 3);
+  EXPECT_TRUE(b.paired.empty());
+  EXPECT_EQ(b.extra_stride, 2);
+  EXPECT_EQ(b.extra, (std::vector<double>{3.25, 1, 4, 1}));
+  const auto& g = m.segments[2];
+  EXPECT_EQ(g.source, SegmentSource::GenericList);
+  EXPECT_EQ(g.kind, BoundaryKind::Other);
+  EXPECT_EQ(g.code, 5);
+  EXPECT_EQ(g.nodes, (std::vector<int>{9, 5}));
+
+  // Round trip keeps every column.
+  expect_same_mesh(m, round_trip(m, diag));
+
+  // NVEL counting each pair once is accepted with a warning.
+  ASSERT_EQ(l[37], "6");
+  l[37] = "4";
+  Diagnostics diag2;
+  EXPECT_EQ(read_text(l, diag2).segments.size(), 3u);
+  ASSERT_EQ(diag2.warnings.size(), 1u);
+  EXPECT_NE(diag2.warnings[0].find("NVEL"), std::string::npos);
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Bad input: each names its line and the problem.
+
+TEST(Fort14Errors, TruncatedFile) {
+  const auto l = square_lines();
+  expect_error("", 0, "end of file");
+  expect_error(truncated(l, 1), 1, "end of file");     // title only
+  expect_error(truncated(l, 6), 6, "end of file");     // inside the node lines
+  expect_error(truncated(l, 15), 15, "end of file");   // inside the element lines
+  expect_error(truncated(l, 20), 20, "NETA");          // after NOPE
+  expect_error(truncated(l, 24), 24, "open boundary"); // inside an open segment
+  expect_error(truncated(l, 26), 26, "NVEL");          // after NBOU
+  expect_error(truncated(l, 27), 27, "land boundary"); // before a land segment header
+  expect_error(truncated(l, 32), 32, "land boundary"); // inside a land segment
+}
+
+TEST(Fort14Errors, NodeCountLargerThanNodeLines) {
+  auto l = square_lines();
+  l[1] = "8 10";
+  expect_error(join(l), 12, "NP");
+}
+
+TEST(Fort14Errors, NodeCountSmallerThanNodeLines) {
+  auto l = square_lines();
+  l[1] = "8 8";
+  expect_error(join(l), 11, "NE/NP");
+}
+
+TEST(Fort14Errors, ElementCountLargerThanElementLines) {
+  auto l = square_lines();
+  l[1] = "9 9";
+  expect_error(join(l), 20, "NE/NP");
+}
+
+TEST(Fort14Errors, ElementCountSmallerThanElementLines) {
+  auto l = square_lines();
+  l[1] = "7 9";
+  expect_error(join(l), 19, "NE");
+}
+
+TEST(Fort14Errors, NegativeAndNonNumericCounts) {
+  auto l = square_lines();
+  l[1] = "8 -9";
+  expect_error(join(l), 2, "negative");
+  l[1] = "8 nine";
+  expect_error(join(l), 2, "integer");
+  l[1] = "8";
+  expect_error(join(l), 2, "fields");
+}
+
+TEST(Fort14Errors, NonNumericField) {
+  auto l = square_lines();
+  l[4] = "3 2.0 abc 12.5";
+  expect_error(join(l), 5, "expected a number");
+  l = square_lines();
+  l[13] = "3 3 2 x 6";
+  expect_error(join(l), 14, "integer");
+  l = square_lines();
+  l[22] = "one";
+  expect_error(join(l), 23, "integer");
+}
+
+TEST(Fort14Errors, NaNAndInfinity) {
+  for (const char* bad : {"nan", "NaN", "inf", "-inf", "1e999"}) {
+    auto l = square_lines();
+    l[6] = std::string("5 1.0 ") + bad + " 14.5";
+    expect_error(join(l), 7, std::string(bad) == "1e999" ? "out of range" : "finite");
+    l = square_lines();
+    l[7] = std::string("6 2.0 1.0 ") + bad;
+    expect_error(join(l), 8, std::string(bad) == "1e999" ? "out of range" : "finite");
+  }
+}
+
+TEST(Fort14Errors, ElementIndexOutOfRange) {
+  auto l = square_lines();
+  l[16] = "5 3 4 5 12";
+  expect_error(join(l), 17, "out of range");
+  l[16] = "5 3 4 0 8";
+  expect_error(join(l), 17, "does not exist");
+}
+
+TEST(Fort14Errors, ElementNotATriangle) {
+  auto l = square_lines();
+  l[12] = "2 4 1 5 4 2";
+  expect_error(join(l), 13, "triangles");
+}
+
+TEST(Fort14Errors, DuplicateNodeId) {
+  auto l = square_lines();
+  l[6] = "2 1.0 1.0 14.5"; // node on line 7 reuses id 2 (line 4)
+  expect_error(join(l), 7, "duplicate node id 2");
+}
+
+TEST(Fort14Errors, DuplicateCoordinates) {
+  auto l = square_lines();
+  l[10] = "9 0.0 2.0 18.5"; // node 9 at the position of node 7
+  expect_error(join(l), 11, "duplicate node coordinates");
+}
+
+TEST(Fort14Errors, DegenerateTriangle) {
+  auto l = square_lines();
+  l[6] = "5 0.5 0.0 14.5"; // node 5 moved onto the bottom edge: triangle 1 2 5 (line 12) is collinear
+  expect_error(join(l), 12, "degenerate");
+}
+
+TEST(Fort14Errors, BoundaryNamesMissingNode) {
+  auto l = square_lines();
+  l[23] = "10";
+  expect_error(join(l), 24, "does not exist");
+  l = square_lines();
+  l[30] = "0";
+  expect_error(join(l), 31, "does not exist");
+}
+
+TEST(Fort14Errors, BoundaryNamesNonBoundaryEdge) {
+  auto l = square_lines();
+  l[23] = "5"; // 1 → 5 is an interior diagonal
+  expect_error(join(l), 24, "boundary edge");
+  l = square_lines();
+  l[31] = "5"; // 9 → 5 interior, named on line 32
+  expect_error(join(l), 32, "boundary edge");
+}
+
+TEST(Fort14Errors, TotalMismatch) {
+  auto l = square_lines();
+  l[20] = "4 ! NETA";
+  expect_error(join(l), 21, "NETA");
+  l = square_lines();
+  l[26] = "6 ! NVEL";
+  expect_error(join(l), 27, "NVEL");
+  l = square_lines();
+  for (const char* s : {"1", "3", "2 0", "1", "2"})
+    l.push_back(s);
+  expect_error(join(l), 37, "NNGEN");
+}
+
+TEST(Fort14Errors, LandHeaderWithoutIbtypeAndShortBarrierLine) {
+  auto l = square_lines();
+  l[27] = "7";
+  expect_error(join(l), 28, "IBTYPE");
+  l = holed_lines();
+  for (const char* s : {"0", "0", "1", "4", "2 24", "6 10 1.5 0.8"})
+    l.push_back(s);
+  expect_error(join(l), 40, "fields");
+}
+
+TEST(Fort14Errors, GarbageBytesNeverCrash) {
+  // Random mutations of a valid file must either parse or throw InputError.
+  const std::string base = join(square_lines());
+  std::uint32_t state = 12345;
+  auto rnd = [&] { return state = state * 1664525u + 1013904223u; };
+  int errors = 0;
+  for (int it = 0; it < 300; ++it) {
+    std::string t = base;
+    for (int k = 0; k < 3; ++k)
+      t[rnd() % t.size()] = static_cast<char>(rnd() % 256);
+    Diagnostics diag;
+    try {
+      read_fort14("fuzz.14", t, diag);
+    } catch (const InputError&) {
+      ++errors;
+    }
+  }
+  EXPECT_GT(errors, 0);
+}
+
+TEST(Fort14Errors, MissingFile) {
+  Diagnostics diag;
+  EXPECT_THROW(read_fort14("/nonexistent/dir/x.14", diag), InputError);
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Writer
+
+TEST(Fort14Write, RoundTripSquareAndTextLayout) {
+  Diagnostics diag;
+  OceanMesh m = read_text(square_lines(), diag);
+  m.xy[4] = {0.1 + 0.2, 1.0 / 3.0}; // needs all 17 digits
+  m.depth[4] = -1e-300;
+  bsgen::test::TempDir dir;
+  const auto path = (dir / "sq.14").string();
+  write_fort14(m, path);
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  for (std::string s; std::getline(in, s);)
+    lines.push_back(s);
+  ASSERT_GE(lines.size(), 35u);
+  EXPECT_EQ(lines[0], "test grid");
+  EXPECT_EQ(lines[1], "8 9");
+  EXPECT_EQ(lines[2], "1 0 0 10.5");
+  EXPECT_EQ(lines[11], "1 3 1 2 5");
+  EXPECT_EQ(lines[27], "7 0");
+  expect_same_mesh(m, read_fort14(path, diag));
+  EXPECT_TRUE(diag.warnings.empty());
+}
+
+TEST(Fort14Write, DerivedSegmentsGoToTheirSections) {
+  Diagnostics diag;
+  OceanMesh m = read_text(holed_lines(), diag);
+  auto seg = [](BoundaryKind k, std::vector<int> nodes, bool closed = false) {
+    bsgen::BoundarySegment s;
+    s.source = SegmentSource::Derived;
+    s.kind = k;
+    s.nodes = std::move(nodes);
+    s.closed = closed;
+    return s;
+  };
+  m.segments = {seg(BoundaryKind::Island, {5, 6, 10, 9}, true), seg(BoundaryKind::OpenSea, {0, 1, 2}),
+                seg(BoundaryKind::River, {2, 3}), seg(BoundaryKind::Land, {3, 7, 11, 15, 14, 13, 12, 8, 4, 0})};
+  const OceanMesh r = round_trip(m, diag);
+  ASSERT_EQ(r.segments.size(), 4u);
+  EXPECT_EQ(r.segments[0].kind, BoundaryKind::OpenSea);
+  EXPECT_EQ(r.segments[0].nodes, (std::vector<int>{0, 1, 2}));
+  EXPECT_EQ(r.segments[1].kind, BoundaryKind::River);
+  EXPECT_EQ(r.segments[1].code, 100);
+  EXPECT_EQ(r.segments[2].kind, BoundaryKind::Island);
+  EXPECT_EQ(r.segments[2].code, 1);
+  EXPECT_TRUE(r.segments[2].closed);
+  EXPECT_EQ(r.segments[2].nodes, (std::vector<int>{5, 6, 10, 9}));
+  EXPECT_EQ(r.segments[3].kind, BoundaryKind::Land);
+  EXPECT_EQ(r.segments[3].code, 0);
+  EXPECT_FALSE(r.segments[3].closed);
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Real meshes
+
+struct RealMesh {
+  const char* file;
+  std::size_t nodes, triangles, open, islands;
+};
+
+class Fort14RealMesh : public ::testing::TestWithParam<RealMesh> {};
+
+TEST_P(Fort14RealMesh, ReadsAndRoundTrips) {
+  const RealMesh& want = GetParam();
+  BSGEN_REQUIRE_MESH(path, want.file);
+  Diagnostics diag;
+  const auto t0 = std::chrono::steady_clock::now();
+  const OceanMesh m = read_fort14(path.string(), diag);
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  std::cout << "[ info ] " << want.file << ": read in " << ms << " ms, " << diag.warnings.size() << " warning(s)\n";
+  for (const auto& w : diag.warnings)
+    std::cout << "[ info ]   " << w << "\n";
+  EXPECT_EQ(m.num_nodes(), want.nodes);
+  EXPECT_EQ(m.num_triangles(), want.triangles);
+  std::size_t open = 0, islands = 0;
+  for (const auto& s : m.segments) {
+    open += s.source == SegmentSource::OpenList;
+    islands += s.kind == BoundaryKind::Island;
+    if (s.kind == BoundaryKind::Island) {
+      EXPECT_TRUE(s.closed) << want.file;
+    }
+  }
+  EXPECT_EQ(open, want.open);
+  EXPECT_EQ(islands, want.islands);
+  for (const auto& t : m.triangles)
+    ASSERT_GT(bsgen::orient2d(m.xy[t[0]], m.xy[t[1]], m.xy[t[2]]), 0.0);
+
+  Diagnostics diag2;
+  const OceanMesh r = round_trip(m, diag2);
+  EXPECT_TRUE(diag2.warnings.empty());
+  expect_same_mesh(m, r);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Shared, Fort14RealMesh,
+    ::testing::Values(RealMesh{"bahamas.14", 926, 1696, 1, 1}, RealMesh{"gulf_of_mexico.14", 8006, 14269, 2, 12},
+                      RealMesh{"gulf_of_mexico_3k.14", 1798, 3325, 2, 0}, RealMesh{"wnat_east.14", 10147, 18578, 1, 2},
+                      RealMesh{"wnat_east_3k.14", 2068, 3420, 1, 2}, RealMesh{"galveston_utm.14", 2113, 3397, 1, 17},
+                      RealMesh{"mediterranean.14", 83010, 134059, 1, 369}),
+    [](const auto& info) {
+      std::string n = info.param.file;
+      return n.substr(0, n.find('.'));
+    });
+
+TEST(Fort14RealMeshDetail, BahamasSegments) {
+  BSGEN_REQUIRE_MESH(path, "bahamas.14");
+  Diagnostics diag;
+  const OceanMesh m = read_fort14(path.string(), diag);
+  ASSERT_EQ(m.segments.size(), 3u);
+  EXPECT_EQ(m.segments[0].kind, BoundaryKind::OpenSea);
+  EXPECT_EQ(m.segments[0].nodes.size(), 39u);
+  EXPECT_EQ(m.segments[0].nodes.front(), 925); // node 926
+  EXPECT_EQ(m.segments[1].kind, BoundaryKind::Land);
+  EXPECT_EQ(m.segments[1].nodes.size(), 101u);
+  EXPECT_FALSE(m.segments[1].closed);
+  EXPECT_EQ(m.segments[2].kind, BoundaryKind::Island);
+  EXPECT_EQ(m.segments[2].nodes.size(), 18u);
+  EXPECT_TRUE(m.segments[2].closed);
+  EXPECT_EQ(m.xy[0], (bsgen::Vec2{56666.672, 5500.0}));
+  EXPECT_EQ(m.depth[0], 1.0);
+}
+
+TEST(Fort14RealMeshDetail, MediterraneanValidatesFast) {
+  BSGEN_REQUIRE_MESH(path, "mediterranean.14");
+  Diagnostics diag;
+  OceanMesh m = read_fort14(path.string(), diag);
+  bsgen::SourceLines lines;
+  double best = 1e9;
+  for (int rep = 0; rep < 3; ++rep) {
+    const auto t0 = std::chrono::steady_clock::now();
+    bsgen::validate_mesh(m, "med", lines, diag);
+    best = std::min(best, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::cout << "[ info ] validate_mesh on mediterranean (83k nodes): " << best << " ms\n";
+  EXPECT_LT(best, 1000.0); // loose: catches quadratic behaviour on a loaded machine; typical is far below 100 ms
+}
+
+} // namespace
