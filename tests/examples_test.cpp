@@ -13,6 +13,7 @@
 #include "bsgen/examples/cgal_mesher.hpp"
 #include "bsgen/examples/example_domains.hpp"
 #include "bsgen/examples/mesh_improve.hpp"
+#include "bsgen/mesh/validate.hpp"
 
 namespace bsgen {
 namespace {
@@ -486,6 +487,18 @@ TEST(ExamplesDomains, ArchipelagoTriangleCountScalesAsInverseSquareOfSize) {
   const double ratio = static_cast<double>(fine.num_triangles()) / coarse.num_triangles();
   EXPECT_GT(ratio, 3.0);
   EXPECT_LT(ratio, 5.0);
+}
+
+TEST(ExamplesDomains, LibraryValidatorAcceptsExamplesUnchanged) {
+  for (const auto& opt : {ExampleOptions{"harbour", 0, 1}, ExampleOptions{"archipelago", 0, 4}}) {
+    const OceanMesh m = make_example(opt);
+    OceanMesh copy = m;
+    SourceLines lines;
+    Diagnostics diag;
+    EXPECT_NO_THROW(validate_mesh(copy, opt.name, lines, diag));
+    EXPECT_TRUE(diag.warnings.empty()) << opt.name << ": " << (diag.warnings.empty() ? "" : diag.warnings.front());
+    EXPECT_EQ(copy.triangles, m.triangles);
+  }
 }
 
 } // namespace
