@@ -102,8 +102,9 @@ TEST(CflTest, GulfOfMexicoMatchesPaperRange) {
   const OceanMesh m = project_to_metres(geo, CppProjection{-94.5, 29.0});
   const CflStats s = cfl_stats(cfl_quotients(m));
   EXPECT_EQ(s.dry, 0u);
-  EXPECT_NEAR(s.min, 36.0, 1.0);
-  EXPECT_NEAR(s.max, 11580.0, 0.01 * 11580.0);
+  // Measured 36.51 and 11580.52: the authors' per-edge rule reproduces the paper's figures.
+  EXPECT_NEAR(s.min, 36.5, 0.5);
+  EXPECT_NEAR(s.max, 11580.5, 1.0);
 }
 
 } // namespace
