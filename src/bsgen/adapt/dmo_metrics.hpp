@@ -1,0 +1,264 @@
+#pragma once
+// Vertex quality metrics for Discrete Mesh Optimization (Zint & Grosso, IMR 2019), as small inlineable functors.
+//
+// A metric rates a free vertex v at a batch of candidate positions given its ordered one-ring fan (higher = better).
+// Interface (what the DMO engine calls, once per level with all NQ×NQ candidates, and with one candidate for the
+// starting quality):
+//
+//   template <class T> void operator()(const FanView<T>& fan, const T* cx, const T* cy, int m, T* q) const;
+//
+// cx, cy are the m candidate positions in the fan's *local frame* (absolute = fan.origin + fan.scale·local); q receives
+// m qualities. Working in the local frame (origin at the vertex, unit ≈ ring radius) keeps float evaluation accurate
+// for coordinates in metres and makes every purely geometric metric scale invariant by construction.
+//
+// Why batches: a loop "for each fan triangle: for each candidate: q[c] = min(q[c], ...)" has a fixed-length,
+// branch-free inner loop that the compiler vectorises (16 float lanes with AVX-512); the branchy "evaluate, if better
+// keep" form is about ten times slower (docs/performance-notes.md). Metrics are marked always_inline so that they
+// compile into the engine's ISA-specific kernels; custom metrics should be too (BSGEN_DMO_INLINE).
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <type_traits>
+
+#include "bsgen/geometry/vec2.hpp"
+
+#define BSGEN_DMO_INLINE [[gnu::always_inline]] inline
+
+namespace bsgen::dmo {
+
+/// Upper bound on NQ×NQ candidates per level (DmoParams::grid_size ≤ 16).
+inline constexpr int kMaxCandidates = 256;
+
+/// One free vertex's ordered one-ring, in a local frame, as the metrics see it.
+/// Fan triangles are (v, k, k+1) for k = 0 … n−2, counter-clockwise when the mesh is valid. A closed (interior) fan
+/// repeats its first neighbour at entry n−1; an open (boundary) fan lists its `n` distinct neighbours.
+template <class T> struct FanView {
+  const T* x = nullptr; ///< neighbour coordinates in the local frame, n entries
+  const T* y = nullptr;
+  int n = 0;
+  bool closed = false;
+  int vertex = -1;              ///< global index of v
+  const int* ring = nullptr;    ///< global neighbour indices, n entries
+  const Vec2* points = nullptr; ///< all absolute positions (for metrics that need absolute coordinates)
+  Vec2 origin;                  ///< v's current position: local (0, 0)
+  double scale = 1.0;           ///< local unit length
+  T* scratch = nullptr;         ///< for the metric's own use: at least n + 4·kMaxCandidates entries
+
+  int triangles() const { return n - 1; }
+  /// Number of distinct neighbours.
+  int spokes() const { return closed ? n - 1 : n; }
+  Vec2 absolute(double lx, double ly) const { return {origin.x + scale * lx, origin.y + scale * ly}; }
+};
+
+namespace detail {
+
+/// sqrt without the errno side path: the project builds with the default -fmath-errno, under which GCC refuses to
+/// vectorise std::sqrt (and no per-function attribute changes that). Bit-trick seed + Newton steps on 1/√a give full
+/// float precision in 3 steps and double precision in 4; exact 0 for a = 0. Precondition: a ≥ 0 and finite.
+template <class T> BSGEN_DMO_INLINE T newton_sqrt(T a) {
+  if constexpr (std::is_same_v<T, float>) {
+    T y = std::bit_cast<float>(std::uint32_t{0x5f3759dfu} - (std::bit_cast<std::uint32_t>(a) >> 1));
+    for (int i = 0; i < 3; ++i)
+      y = y * (T(1.5) - T(0.5) * a * y * y);
+    return a * y;
+  } else {
+    T y = std::bit_cast<double>(std::uint64_t{0x5fe6eb50c7b537a9ull} - (std::bit_cast<std::uint64_t>(a) >> 1));
+    for (int i = 0; i < 4; ++i)
+      y = y * (T(1.5) - T(0.5) * a * y * y);
+    return a * y;
+  }
+}
+
+} // namespace detail
+
+namespace detail {
+
+// Explicit SIMD through GCC/Clang vector extensions: one 64-byte vector of candidates (16 floats / 8 doubles) that
+// compiles to one zmm register in the AVX-512 kernels, two ymm in the AVX2 ones and four xmm in the baseline ones.
+// The auto-vectoriser did not keep per-candidate accumulators in registers across the fan's triangles.
+template <class T> struct Simd;
+template <> struct Simd<float> {
+  typedef float type __attribute__((vector_size(64)));
+  typedef std::int32_t itype __attribute__((vector_size(64)));
+};
+template <> struct Simd<double> {
+  typedef double type __attribute__((vector_size(64)));
+  typedef std::int64_t itype __attribute__((vector_size(64)));
+};
+
+} // namespace detail
+
+/// Candidates per SIMD block.
+template <class T> inline constexpr int kBlock = 64 / static_cast<int>(sizeof(T));
+
+namespace detail {
+
+template <class T> BSGEN_DMO_INLINE void min_mean_ratio_simd(const FanView<T>& fan, const T* cx, const T* cy, T* q) {
+  using V = typename Simd<T>::type;
+  V px, py;
+  __builtin_memcpy(&px, cx, sizeof(V));
+  __builtin_memcpy(&py, cy, sizeof(V));
+  // The running minimum is kept as a fraction num/den (den > 0) and compared by cross-multiplication: two multiplies
+  // instead of a division per triangle and candidate (the division's throughput bounded the sweep).
+  V num = px * T(0) + T(1), den = num;
+  const T tiny = std::numeric_limits<T>::min();
+  for (int t = 0; t + 1 < fan.n; ++t) {
+    const T ax = fan.x[t], ay = fan.y[t], bx = fan.x[t + 1], by = fan.y[t + 1];
+    const T lab = (bx - ax) * (bx - ax) + (by - ay) * (by - ay);
+    const V dax = ax - px, day = ay - py, dbx = bx - px, dby = by - py;
+    const V a2 = dax * dby - day * dbx;
+    V s = dax * dax + day * day + dbx * dbx + dby * dby + lab;
+    s = s > tiny ? s : tiny; // only a duplicate ring vertex under the candidate gives 0/0; it yields quality 0
+    const auto smaller = a2 * den < num * s;
+    num = smaller ? a2 : num;
+    den = smaller ? s : den;
+  }
+  // a2/s ≤ 1/(2√3) < 1 for every triangle, so the first one always replaces the initial 1/1.
+  const V q_out = num / den * T(3.4641016151377545870548926830117447); // 2√3 for the doubled area a2
+  __builtin_memcpy(q, &q_out, sizeof(V));
+}
+
+template <class T> BSGEN_DMO_INLINE T min_mean_ratio_one(const FanView<T>& fan, T px, T py) {
+  T acc = std::numeric_limits<T>::max();
+  for (int t = 0; t + 1 < fan.n; ++t) {
+    const T ax = fan.x[t], ay = fan.y[t], bx = fan.x[t + 1], by = fan.y[t + 1];
+    const T lab = (bx - ax) * (bx - ax) + (by - ay) * (by - ay);
+    const T dax = ax - px, day = ay - py, dbx = bx - px, dby = by - py;
+    const T a2 = dax * dby - day * dbx;
+    const T s = std::max(dax * dax + day * day + dbx * dbx + dby * dby + lab, std::numeric_limits<T>::min());
+    acc = std::min(acc, a2 / s);
+  }
+  return acc * T(3.4641016151377545870548926830117447);
+}
+
+} // namespace detail
+
+/// q[c] = min over the fan triangles (v at candidate c, k, k+1) of the signed mean ratio 4√3·A/Σl² (Eq. 1 of the
+/// paper; 1 for equilateral, ≤ 0 for degenerate or inverted triangles, so untangling is an improvement).
+template <class T>
+BSGEN_DMO_INLINE void fan_min_mean_ratio(const FanView<T>& fan, const T* __restrict cx, const T* __restrict cy, int m,
+                                         T* __restrict q) {
+  constexpr int B = kBlock<T>;
+  int c = 0;
+  for (; c + B <= m; c += B)
+    detail::min_mean_ratio_simd(fan, cx + c, cy + c, q + c);
+  for (; c < m; ++c)
+    q[c] = detail::min_mean_ratio_one(fan, cx[c], cy[c]);
+}
+
+/// Minimum mean ratio over the fan (the paper's mean-ratio vertex metric).
+struct MeanRatio {
+  template <class T>
+  BSGEN_DMO_INLINE void operator()(const FanView<T>& fan, const T* cx, const T* cy, int m, T* q) const {
+    fan_min_mean_ratio(fan, cx, cy, m, q);
+  }
+};
+
+/// q_iso (paper §3.2): mean ratio where it is below `threshold` (0.5), else threshold + 1/(|p̄ − x|²/h² + 1) with p̄
+/// the centroid of the distinct ring neighbours: a Laplace pull that only acts once the fan is well shaped.
+/// Unlike the authors' code (absolute units, so with metres the Laplace term is ≈ 0 everywhere), h is the mean length
+/// of the fan's outer (link) edges, which do not depend on x: the metric is scale invariant.
+struct Iso {
+  double threshold = 0.5;
+
+  template <class T>
+  BSGEN_DMO_INLINE void operator()(const FanView<T>& fan, const T* cx, const T* cy, int m, T* q) const {
+    fan_min_mean_ratio(fan, cx, cy, m, q);
+    const int k = fan.spokes();
+    T px = 0, py = 0, h = 0;
+    for (int i = 0; i < k; ++i) {
+      px += fan.x[i];
+      py += fan.y[i];
+    }
+    for (int i = 0; i + 1 < fan.n; ++i)
+      h += detail::newton_sqrt((fan.x[i + 1] - fan.x[i]) * (fan.x[i + 1] - fan.x[i]) +
+                               (fan.y[i + 1] - fan.y[i]) * (fan.y[i + 1] - fan.y[i]));
+    px /= T(k);
+    py /= T(k);
+    h /= T(std::max(1, fan.n - 1));
+    const T inv_h2 = T(1) / std::max(h * h, std::numeric_limits<T>::min());
+    const T thr = T(threshold);
+    for (int c = 0; c < m; ++c) {
+      const T d2 = ((px - cx[c]) * (px - cx[c]) + (py - cy[c]) * (py - cy[c])) * inv_h2;
+      const T lap = thr + T(1) / (d2 + T(1));
+      q[c] = q[c] < thr ? q[c] : lap;
+    }
+  }
+};
+
+/// Density quality with a mean-ratio floor (paper §4.1): q = mrm if mrm ≤ q̂, else q̂ + q_d with
+/// q_d = 1/(r_max − r_min + 1) over the relative spoke lengths r_k = |x − v_k| / h̄_k. Maximising q_d equalises the
+/// relative lengths around v, so edge lengths follow the size function h.
+/// h̄_k is the trapezoidal mean (h(x) + h(v_k))/2 of h along the spoke (exact for a linear h); h(v_k) is sampled once
+/// per evaluation, h(x) once per candidate. (The authors average h at v_k, its two ring neighbours and x; the paper
+/// says "+1" where their code has +1e-4 — we follow the paper.)
+/// SizeFn: any callable double(Vec2) returning h > 0 at absolute positions (e.g. a ScalarGrid sampler).
+template <class SizeFn> struct DensityMeanRatio {
+  SizeFn h;
+  double q_hat = 0.3;
+
+  template <class T>
+  BSGEN_DMO_INLINE void operator()(const FanView<T>& fan, const T* cx, const T* cy, int m, T* q) const {
+    fan_min_mean_ratio(fan, cx, cy, m, q);
+    const int k = fan.spokes();
+    T* __restrict hk = fan.scratch;
+    T* __restrict hx = hk + k;
+    T* __restrict rmin = hx + kMaxCandidates;
+    T* __restrict rmax = rmin + kMaxCandidates;
+    for (int i = 0; i < k; ++i)
+      hk[i] = T(h(fan.points[fan.ring[i]]));
+    for (int c = 0; c < m; ++c)
+      hx[c] = T(h(fan.absolute(double(cx[c]), double(cy[c]))));
+    for (int c = 0; c < m; ++c) {
+      rmin[c] = std::numeric_limits<T>::max();
+      rmax[c] = T(0);
+    }
+    const T two_scale = T(2.0 * fan.scale);
+    for (int i = 0; i < k; ++i) {
+      const T vx = fan.x[i], vy = fan.y[i], hv = hk[i];
+      for (int c = 0; c < m; ++c) {
+        const T len = detail::newton_sqrt((vx - cx[c]) * (vx - cx[c]) + (vy - cy[c]) * (vy - cy[c]));
+        const T r = len * two_scale / (hx[c] + hv);
+        rmin[c] = std::min(rmin[c], r);
+        rmax[c] = std::max(rmax[c], r);
+      }
+    }
+    const T qh = T(q_hat);
+    for (int c = 0; c < m; ++c) {
+      const T qd = qh + T(1) / (rmax[c] - rmin[c] + T(1));
+      q[c] = q[c] <= qh ? q[c] : qd;
+    }
+  }
+};
+
+template <class SizeFn> DensityMeanRatio(SizeFn, double) -> DensityMeanRatio<SizeFn>;
+
+/// −∞ wherever `pred` rejects the candidate, else the inner metric. Pred is callable as bool(Vec2 x) or as
+/// bool(Vec2 x, Vec2 start) with x the absolute candidate and start the vertex's current position (e.g. "signed
+/// distance does not increase"). A vertex whose start violates the predicate has quality −∞ and moves to any admissible
+/// candidate that the inner metric ranks best.
+template <class Inner, class Pred> struct Constrained {
+  Inner inner;
+  Pred pred;
+
+  template <class T>
+  BSGEN_DMO_INLINE void operator()(const FanView<T>& fan, const T* cx, const T* cy, int m, T* q) const {
+    inner(fan, cx, cy, m, q);
+    for (int c = 0; c < m; ++c) {
+      const Vec2 x = fan.absolute(double(cx[c]), double(cy[c]));
+      bool ok;
+      if constexpr (std::is_invocable_v<const Pred&, Vec2, Vec2>)
+        ok = pred(x, fan.origin);
+      else
+        ok = pred(x);
+      if (!ok) q[c] = -std::numeric_limits<T>::infinity();
+    }
+  }
+};
+
+template <class Inner, class Pred> Constrained(Inner, Pred) -> Constrained<Inner, Pred>;
+
+} // namespace bsgen::dmo
