@@ -435,23 +435,41 @@ TEST(Fort14Errors, LandHeaderWithoutIbtypeAndShortBarrierLine) {
 }
 
 TEST(Fort14Errors, GarbageBytesNeverCrash) {
-  // Random mutations of a valid file must either parse or throw InputError.
-  const std::string base = join(square_lines());
+  // Random byte and line mutations of valid files (one with barriers and a generic tail) must either parse or throw
+  // InputError, never crash or hang.
+  auto barrier = holed_lines();
+  for (const char* s : {"1", "2", "2", "6", "7", "2", "6", "2 24", "6 10 1.5 0.8 0.9", "7 11 2.5 0.7 0.6", "2 3",
+                        "7 3.25 1", "11 4 1", "1", "2", "2 5", "10", "6"})
+    barrier.push_back(s);
+  const std::vector<std::vector<std::string>> bases{square_lines(), barrier};
   std::uint32_t state = 12345;
-  auto rnd = [&] { return state = state * 1664525u + 1013904223u; };
-  int errors = 0;
-  for (int it = 0; it < 300; ++it) {
-    std::string t = base;
-    for (int k = 0; k < 3; ++k)
+  auto rnd = [&] { return (state = state * 1664525u + 1013904223u) >> 8; }; // high bits: the low ones cycle
+  int errors = 0, parsed = 0;
+  for (int it = 0; it < 1000; ++it) {
+    auto lines = bases[it % 2];
+    switch (rnd() % 4) {
+    case 0: lines.erase(lines.begin() + rnd() % lines.size()); break;
+    case 1: lines.insert(lines.begin() + rnd() % lines.size(), lines[rnd() % lines.size()]); break;
+    case 2: lines[rnd() % lines.size()] = std::to_string(static_cast<int>(rnd() % 40) - 5); break;
+    default: break;
+    }
+    std::string t = join(lines);
+    for (int k = 0, n = static_cast<int>(rnd() % 4); k < n; ++k)
       t[rnd() % t.size()] = static_cast<char>(rnd() % 256);
     Diagnostics diag;
     try {
-      read_fort14("fuzz.14", t, diag);
+      const OceanMesh m = read_fort14("fuzz.14", t, diag);
+      ++parsed;
+      EXPECT_EQ(m.depth.size(), m.num_nodes());
+      for (const auto& tr : m.triangles)
+        for (int v : tr)
+          ASSERT_TRUE(v >= 0 && static_cast<std::size_t>(v) < m.num_nodes());
     } catch (const InputError&) {
       ++errors;
     }
   }
-  EXPECT_GT(errors, 0);
+  EXPECT_GT(errors, 100);
+  EXPECT_GT(parsed, 10);
 }
 
 TEST(Fort14Errors, MissingFile) {
