@@ -171,5 +171,31 @@ TEST(CollapseRules, ThreeEdgeLoopIsKept) {
   EXPECT_STREQ(plan_collapse(hm, edge(hm, 0, 1), {}).reason, "boundary loop has three edges");
 }
 
+TEST(CollapseRules, LinkConditionAgreesWithOpenMesh) {
+  // Every halfedge of a grid with a hole and of a strip (all vertices on the boundary), before and after a few
+  // collapses that create valence-3 vertices.
+  for (auto om : {test::grid_mesh(6, 6, 1.0, true), test::grid_mesh(5, 1)}) {
+    auto hm = to_halfedge(om);
+    for (int round = 0; round < 4; ++round) {
+      std::size_t tested = 0;
+      for (auto h : hm.mesh.halfedges()) {
+        if (hm.mesh.status(h).deleted()) continue;
+        EXPECT_EQ(link_condition_ok(hm, h), hm.mesh.is_collapse_ok(h)) << h.idx();
+        ++tested;
+      }
+      EXPECT_GT(tested, 0u);
+      // Collapse the first interior edge that both tests allow, to vary the configurations.
+      for (auto e : hm.mesh.edges()) {
+        if (hm.mesh.status(e).deleted()) continue;
+        const auto p = plan_collapse(hm, e, {});
+        if (p.valid()) {
+          apply_collapse(hm, p);
+          break;
+        }
+      }
+    }
+  }
+}
+
 } // namespace
 } // namespace bsgen

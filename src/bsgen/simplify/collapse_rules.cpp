@@ -36,6 +36,35 @@ double turn(Vec2 a, Vec2 b, Vec2 c) {
 
 } // namespace
 
+bool link_condition_ok(const HalfedgeMesh& hm, HalfedgeHandle h) {
+  const auto& m = hm.mesh;
+  const VertexHandle v0 = m.from_vertex_handle(h);
+  const VertexHandle v1 = m.to_vertex_handle(h);
+  // Opposite vertices of the (one or two) faces of the edge: the only allowed common neighbours.
+  VertexHandle vl, vr;
+  if (!m.is_boundary(h)) vl = m.to_vertex_handle(m.next_halfedge_handle(h));
+  const HalfedgeHandle o = m.opposite_halfedge_handle(h);
+  if (!m.is_boundary(o)) vr = m.to_vertex_handle(m.next_halfedge_handle(o));
+  if (!vl.is_valid() && !vr.is_valid()) return false; // a dangling edge
+  if (vl == vr) return false;
+  // With the boundary closed by a virtual vertex at infinity, both endpoints on the boundary share it; only a
+  // boundary edge has it in its own link.
+  if (m.is_boundary(v0) && m.is_boundary(v1) && !m.is_boundary(m.edge_handle(h))) return false;
+  // Valences are small (≈ 6): a fixed buffer with a linear scan beats OpenMesh's tagging of both one-rings.
+  VertexHandle ring[64];
+  int n = 0;
+  for (auto u : m.vv_range(v0)) {
+    if (n == 64) return const_cast<TriHalfedge&>(m).is_collapse_ok(h); // pathological valence: the slow test
+    ring[n++] = u;
+  }
+  for (auto u : m.vv_range(v1)) {
+    if (u == vl || u == vr || u == v0) continue;
+    for (int i = 0; i < n; ++i)
+      if (ring[i] == u) return false;
+  }
+  return true;
+}
+
 bool same_boundary_class(BoundaryKind a, BoundaryKind b) {
   auto wall = [](BoundaryKind k) { return k == BoundaryKind::Land || k == BoundaryKind::Island; };
   return a == b || (wall(a) && wall(b));
@@ -101,9 +130,8 @@ const char* collapse_violation(const HalfedgeMesh& hm, HalfedgeHandle h, Vec2 x,
     if (m.to_vertex_handle(m.next_halfedge_handle(hb)) == m.from_vertex_handle(m.prev_halfedge_handle(hb)))
       return "boundary loop has three edges";
   }
-  // is_collapse_ok is non-const only because it uses status tags as scratch; the mesh is unchanged.
-  if (!const_cast<TriHalfedge&>(m).is_collapse_ok(h)) return "link condition";
   if (collapse_fan_quality(hm, h, x) < rules.min_mean_ratio) return "mean ratio below threshold";
+  if (!link_condition_ok(hm, h)) return "link condition";
   return nullptr;
 }
 

@@ -60,10 +60,16 @@ double boundary_turn_angle(const HalfedgeMesh& hm, OpenMesh::VertexHandle v);
 /// survivor moves to `x` (the ≤ 2 faces of the edge vanish and are skipped). −inf when no triangle would remain.
 double collapse_fan_quality(const HalfedgeMesh& hm, OpenMesh::HalfedgeHandle h, Vec2 x);
 
-/// Topological and quality test of collapsing `h` with the survivor at `x`: OpenMesh's link condition
-/// (is_collapse_ok), no interior edge between two boundary vertices, no merge of two features, a boundary loop keeps
-/// ≥ 3 edges, and collapse_fan_quality ≥ rules.min_mean_ratio. Returns nullptr if allowed, else the reason.
-/// For stages that choose their own position (remeshing); plan_collapse calls it.
+/// Link condition of Dey et al. [29] for collapsing `h` in a 2-manifold triangle mesh with boundary: the common
+/// neighbours of both endpoints are exactly the opposite vertices of the edge's faces, and an interior edge may not
+/// join two boundary vertices (the boundary counts as a virtual vertex). Equivalent to OpenMesh's is_collapse_ok on
+/// such meshes (tested), but without tagging both one-rings, which made it a third of the simplification time.
+bool link_condition_ok(const HalfedgeMesh& hm, OpenMesh::HalfedgeHandle h);
+
+/// Topological and quality test of collapsing `h` with the survivor at `x`: the link condition (link_condition_ok), no
+/// interior edge between two boundary vertices, no merge of two features, a boundary loop keeps ≥ 3 edges, and
+/// collapse_fan_quality ≥ rules.min_mean_ratio. Returns nullptr if allowed, else the reason. For stages that choose
+/// their own position (remeshing); plan_collapse calls it.
 const char* collapse_violation(const HalfedgeMesh& hm, OpenMesh::HalfedgeHandle h, Vec2 x, const CollapseRules& rules);
 
 /// Plans the collapse of edge `e` with the positioning of §3.1 / Figure 2 (see CollapsePositioning): the direction

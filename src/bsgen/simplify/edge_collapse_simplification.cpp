@@ -1,0 +1,400 @@
+#include "bsgen/simplify/edge_collapse_simplification.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <queue>
+#include <vector>
+
+#include "bsgen/core/error.hpp"
+#include "bsgen/metrics/quality.hpp"
+#include "bsgen/simplify/collapse_rules.hpp"
+#include "bsgen/simplify/virtual_contraction.hpp"
+
+namespace bsgen {
+
+using OpenMesh::EdgeHandle;
+using OpenMesh::HalfedgeHandle;
+using OpenMesh::VertexHandle;
+
+namespace {
+
+HalfedgeHandle boundary_out(const TriHalfedge& m, VertexHandle v) {
+  for (auto hh : m.voh_range(v))
+    if (m.is_boundary(hh)) return hh;
+  return HalfedgeHandle();
+}
+
+// One candidate operation in the heap. Lazy invalidation: an entry is live only while its version equals the
+// current version of its edge (collapse) or vertex (virtual contraction).
+struct Entry {
+  double cost;
+  std::uint32_t id;
+  std::uint32_t version;
+  bool is_virtual;
+};
+// Min-heap order with deterministic ties: cost, then collapses before bridges, then the handle index.
+struct EntryAfter {
+  bool operator()(const Entry& a, const Entry& b) const {
+    if (a.cost != b.cost) return a.cost > b.cost;
+    if (a.is_virtual != b.is_virtual) return a.is_virtual;
+    return a.id > b.id;
+  }
+};
+
+class Simplifier {
+public:
+  Simplifier(HalfedgeMesh& hm, const ScalarGrid& size, const SimplifyOptions& opt)
+      : hm_(hm), m_(hm.mesh), size_(size), opt_(opt) {
+    rules_.min_mean_ratio = opt.min_mean_ratio;
+    rules_.convex_angle_deg = opt.convex_angle_deg;
+    rules_.max_turn_sum_deg = opt.max_turn_sum_deg;
+  }
+
+  SimplifyStats run() {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (auto f : m_.faces())
+      if (!m_.status(f).deleted()) ++faces_;
+    stats_.input_faces = faces_;
+    vc_.resize(m_.n_vertices());
+    for (auto v : m_.vertices())
+      if (!m_.status(v).deleted()) vc_[v.idx()] = {hm_.point(v)};
+    vversion_.assign(m_.n_vertices(), 0);
+    vcversion_.assign(m_.n_vertices(), 0);
+    vpartner_.assign(m_.n_vertices(), -1);
+    eversion_.assign(m_.n_edges(), 0);
+    estamp_.assign(m_.n_edges(), 0);
+    live_.assign(m_.n_edges(), 0);
+    cache_.assign(m_.n_edges(), {});
+
+    if (opt_.close_small_holes) close_initial_holes();
+    for (auto e : m_.edges())
+      if (!m_.status(e).deleted()) evaluate_edge(e);
+    if (opt_.virtual_contractions) {
+      rebuild_index();
+      for (auto v : m_.vertices())
+        if (!m_.status(v).deleted() && m_.is_boundary(v)) evaluate_virtual(v);
+    }
+    // Bridges add faces; the cap (one per initial boundary vertex) rules out endless bridge/collapse cycles.
+    max_bridges_ = index_.size();
+
+    while (faces_ > opt_.target_faces && !heap_.empty()) {
+      const Entry top = heap_.top();
+      heap_.pop();
+      if (top.is_virtual)
+        pop_virtual(top);
+      else
+        pop_edge(top);
+    }
+
+    m_.garbage_collection();
+    stats_.faces = m_.n_faces();
+    stats_.vertices = m_.n_vertices();
+    stats_.reached_target = faces_ <= opt_.target_faces;
+    stats_.min_quality = check_mesh(hm_, opt_.min_mean_ratio).min_quality;
+    stats_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return stats_;
+  }
+
+private:
+  // ρ summed over V_c(a) ∪ V_c(b) at x (Eq. 6–8), h̄ the mean of `size_samples` field values along p→x (Eq. 4).
+  double cost_at(VertexHandle a, VertexHandle b, Vec2 x) const {
+    double sum = 0.0;
+    for (VertexHandle v : {a, b}) {
+      for (const Vec2& p : vc_[v.idx()]) {
+        const double d2 = norm2(x - p);
+        if (d2 == 0.0) continue;
+        const double hbar = size_.mean_along(p, x, opt_.size_samples);
+        if (!(hbar > 0.0)) return std::numeric_limits<double>::infinity();
+        sum += d2 / (hbar * hbar);
+      }
+    }
+    return sum;
+  }
+
+  // Cost of a planned collapse. Most edges re-evaluated after a collapse only changed in validity: when the
+  // position and both V_c are as at the last evaluation the cached sum is reused (this halves the run time).
+  double plan_cost(EdgeHandle e, const CollapsePlan& plan) {
+    const VertexHandle a = m_.from_vertex_handle(plan.halfedge), b = m_.to_vertex_handle(plan.halfedge);
+    CostCache& c = cache_[e.idx()];
+    if (c.halfedge == plan.halfedge.idx() && c.x == plan.position && c.vc_a == vcversion_[a.idx()] &&
+        c.vc_b == vcversion_[b.idx()])
+      return c.cost;
+    c = {cost_at(a, b, plan.position), plan.position, plan.halfedge.idx(), vcversion_[a.idx()], vcversion_[b.idx()]};
+    return c.cost;
+  }
+
+  void evaluate_edge(EdgeHandle e) {
+    const std::uint32_t version = ++eversion_[e.idx()];
+    live_[e.idx()] = 0;
+    const CollapsePlan plan = plan_collapse(hm_, e, rules_);
+    if (!plan.valid()) return;
+    const double cost = plan_cost(e, plan);
+    if (!std::isfinite(cost)) return;
+    heap_.push({cost, static_cast<std::uint32_t>(e.idx()), version, false});
+    live_[e.idx()] = 1;
+  }
+
+  void pop_edge(const Entry& top) {
+    const EdgeHandle e(static_cast<int>(top.id));
+    if (m_.status(e).deleted() || eversion_[top.id] != top.version) return;
+    // Re-plan: entries of 2-ring edges are kept without re-evaluation (update_around), so validity and error are
+    // checked here; a higher error goes back into the heap.
+    live_[top.id] = 0;
+    const CollapsePlan plan = plan_collapse(hm_, e, rules_);
+    if (!plan.valid()) return;
+    live_[top.id] = 1;
+    const VertexHandle v0 = m_.from_vertex_handle(plan.halfedge);
+    const VertexHandle v1 = m_.to_vertex_handle(plan.halfedge);
+    const double cost = plan_cost(e, plan);
+    if (cost > top.cost * (1.0 + 1e-12)) {
+      heap_.push({cost, top.id, top.version, false});
+      return;
+    }
+    const bool boundary_edge = m_.is_boundary(e);
+    apply_collapse(hm_, plan);
+    ++stats_.collapses;
+    faces_ -= boundary_edge ? 1 : 2;
+    if (boundary_edge) ++stats_.boundary_collapses;
+    // V_c(v1) ∪= V_c(v0); the larger list is kept so that appends stay O(n log n) overall.
+    auto& keep = vc_[v1.idx()];
+    auto& gone = vc_[v0.idx()];
+    if (keep.size() < gone.size()) keep.swap(gone);
+    keep.insert(keep.end(), gone.begin(), gone.end());
+    std::vector<Vec2>().swap(gone);
+    ++vcversion_[v1.idx()];
+    if (opt_.virtual_contractions && m_.is_boundary(v1)) {
+      index_.note_moved(v1, plan.position);
+      const HalfedgeHandle out = boundary_out(m_, v1);
+      index_.note_edge_length(distance(hm_.point(v1), hm_.point(m_.to_vertex_handle(out))));
+      index_.note_edge_length(distance(hm_.point(v1), hm_.point(m_.from_vertex_handle(m_.prev_halfedge_handle(out)))));
+      if (++since_rebuild_ > std::max<std::size_t>(256, index_.size() / 4)) rebuild_index();
+    }
+    std::vector<VertexHandle> touched = {v1};
+    if (opt_.close_small_holes) close_hole_at(v1, touched);
+    for (VertexHandle v : touched)
+      update_around(v);
+  }
+
+  // After v changed: the edges incident to v change position and error, and every edge of v's 2-ring (incident to
+  // a neighbour of v) may change validity, because its fan or its boundary neighbours contain v. Interior edges of
+  // the 2-ring that are not incident to v keep their position (midpoint, or the boundary vertex) and their error, so
+  // a live heap entry of theirs stays correct and is only re-planned when popped; they are evaluated here only when
+  // they had no entry (they may have become valid). Boundary edges are re-evaluated, since the intersection
+  // position depends on the neighbours. This skips ~3/4 of the evaluations.
+  void update_around(VertexHandle v) {
+    if (m_.status(v).deleted()) return;
+    ++stamp_;
+    for (auto e : m_.ve_range(v)) {
+      estamp_[e.idx()] = stamp_;
+      evaluate_edge(e);
+    }
+    for (auto u : m_.vv_range(v)) {
+      for (auto e : m_.ve_range(u)) {
+        if (estamp_[e.idx()] == stamp_) continue;
+        estamp_[e.idx()] = stamp_;
+        if (!live_[e.idx()] || m_.is_boundary(e)) evaluate_edge(e);
+      }
+    }
+    if (opt_.virtual_contractions) {
+      if (m_.is_boundary(v)) evaluate_virtual(v);
+      for (auto u : m_.vv_range(v))
+        if (m_.is_boundary(u)) evaluate_virtual(u);
+    }
+  }
+
+  // A hole whose boundary has three edges is filled with one CCW triangle. The outer loop of a component runs
+  // clockwise in boundary-halfedge order and is never closed.
+  bool close_hole_at(VertexHandle v, std::vector<VertexHandle>& touched) {
+    if (!m_.is_boundary(v)) return false;
+    const HalfedgeHandle h0 = boundary_out(m_, v);
+    const HalfedgeHandle h1 = m_.next_halfedge_handle(h0);
+    const HalfedgeHandle h2 = m_.next_halfedge_handle(h1);
+    if (m_.to_vertex_handle(h2) != v) return false;
+    const VertexHandle a = v, b = m_.to_vertex_handle(h0), c = m_.to_vertex_handle(h1);
+    if (!(orient2d(hm_.point(a), hm_.point(b), hm_.point(c)) > 0.0)) return false;
+    const auto f = m_.add_face(a, b, c);
+    if (!f.is_valid()) return false;
+    for (auto e : m_.fe_range(f))
+      m_.property(hm_.kind, e) = BoundaryKind::Interior;
+    ++faces_;
+    ++stats_.islands_removed;
+    for (VertexHandle u : {a, b, c}) {
+      m_.adjust_outgoing_halfedge(u);
+      touched.push_back(u);
+    }
+    grow_edge_arrays();
+    return true;
+  }
+
+  void close_initial_holes() {
+    std::vector<VertexHandle> touched;
+    std::vector<VertexHandle> boundary;
+    for (auto v : m_.vertices())
+      if (!m_.status(v).deleted() && m_.is_boundary(v)) boundary.push_back(v);
+    for (VertexHandle v : boundary)
+      close_hole_at(v, touched);
+  }
+
+  void grow_edge_arrays() {
+    if (eversion_.size() < m_.n_edges()) {
+      eversion_.resize(m_.n_edges(), 0);
+      estamp_.resize(m_.n_edges(), 0);
+      live_.resize(m_.n_edges(), 0);
+      cache_.resize(m_.n_edges(), {});
+    }
+  }
+
+  void rebuild_index() {
+    index_.rebuild(hm_);
+    since_rebuild_ = 0;
+    ++stats_.index_rebuilds;
+  }
+
+  void evaluate_virtual(VertexHandle v) {
+    const std::uint32_t version = ++vversion_[v.idx()];
+    vpartner_[v.idx()] = -1;
+    if (!m_.is_boundary(v) || stats_.virtual_contractions >= max_bridges_) return;
+    if (index_.stale()) rebuild_index();
+    const Vec2 pv = hm_.point(v);
+    // A virtual contraction is taken only when it is cheaper than v's best edge collapse (§3.1, after [30]); the
+    // cached errors of v's live edge entries give that bound, and it prunes most overlap tests.
+    double best = std::numeric_limits<double>::infinity();
+    for (auto e : m_.ve_range(v))
+      if (live_[e.idx()]) best = std::min(best, cache_[e.idx()].cost);
+    int partner = -1;
+    for (VertexHandle w : index_.nearest(pv, opt_.virtual_candidates + 1)) {
+      if (w == v || m_.status(w).deleted() || !m_.is_boundary(w) || m_.find_halfedge(v, w).is_valid()) continue;
+      const Vec2 pw = hm_.point(w);
+      const double hbar = size_.mean_along(pv, pw, opt_.size_samples);
+      if (!(hbar > 0.0) || distance(pv, pw) > opt_.virtual_max_relative_distance * hbar) continue;
+      // The paper's virtual edge merges v and w at the midpoint; that is the error this bridge stands for.
+      const double cost = cost_at(v, w, midpoint(pv, pw));
+      if (!(cost < best)) continue;
+      if (!plan_bridge(hm_, v, w, index_, opt_.min_mean_ratio).valid) continue;
+      best = cost;
+      partner = w.idx();
+    }
+    if (partner < 0) return;
+    vpartner_[v.idx()] = partner;
+    heap_.push({best, static_cast<std::uint32_t>(v.idx()), version, true});
+  }
+
+  void pop_virtual(const Entry& top) {
+    const VertexHandle v(static_cast<int>(top.id));
+    if (m_.status(v).deleted() || vversion_[top.id] != top.version || vpartner_[top.id] < 0) return;
+    const VertexHandle w(vpartner_[top.id]);
+    if (stats_.virtual_contractions >= max_bridges_ || m_.status(w).deleted()) return;
+    if (index_.stale()) rebuild_index();
+    const double cost = cost_at(v, w, midpoint(hm_.point(v), hm_.point(w)));
+    const BridgePlan plan = plan_bridge(hm_, v, w, index_, opt_.min_mean_ratio);
+    if (!plan.valid || cost > top.cost * (1.0 + 1e-12)) {
+      evaluate_virtual(v);
+      return;
+    }
+    if (!apply_bridge(hm_, plan)) {
+      vpartner_[top.id] = -1;
+      return;
+    }
+    faces_ += 2;
+    ++stats_.virtual_contractions;
+    grow_edge_arrays();
+    rebuild_index(); // new boundary edges, joined or split loops
+    std::vector<VertexHandle> touched(plan.quad.begin(), plan.quad.end());
+    if (opt_.close_small_holes)
+      for (VertexHandle u : plan.quad)
+        close_hole_at(u, touched);
+    for (VertexHandle u : touched)
+      update_around(u);
+  }
+
+  HalfedgeMesh& hm_;
+  TriHalfedge& m_;
+  const ScalarGrid& size_;
+  const SimplifyOptions& opt_;
+  CollapseRules rules_;
+  SimplifyStats stats_;
+  std::size_t faces_ = 0;
+  std::vector<std::vector<Vec2>> vc_; // V_c per vertex: the original points collapsed into it (Eq. 7)
+  struct CostCache {
+    double cost = 0.0;
+    Vec2 x;
+    int halfedge = -1;
+    std::uint32_t vc_a = 0, vc_b = 0;
+  };
+  std::vector<CostCache> cache_;
+  std::vector<std::uint32_t> vversion_, vcversion_, eversion_, estamp_;
+  std::vector<int> vpartner_;
+  std::vector<char> live_; // the edge has a heap entry with its current version
+  std::uint32_t stamp_ = 0;
+  std::priority_queue<Entry, std::vector<Entry>, EntryAfter> heap_;
+  BoundaryIndex index_;
+  std::size_t since_rebuild_ = 0;
+  std::size_t max_bridges_ = 0;
+};
+
+} // namespace
+
+SimplifyStats simplify_mesh(HalfedgeMesh& hm, const ScalarGrid& size, const SimplifyOptions& options) {
+  if (options.target_faces == 0) throw OptionError("simplification needs a target face count ≥ 1");
+  if (options.size_samples < 1) throw OptionError("simplification needs at least one size-field sample");
+  if (!(options.min_mean_ratio >= 0.0 && options.min_mean_ratio < 1.0))
+    throw OptionError("simplification min mean ratio must lie in [0, 1)");
+  if (size.empty()) throw OptionError("simplification needs a size field");
+  Simplifier s(hm, size, options);
+  return s.run();
+}
+
+SimplifyResult simplify_to_faces(const OceanMesh& metric_mesh, const ScalarGrid& size, const SimplifyOptions& options) {
+  if (metric_mesh.crs.kind == CoordinateKind::Geographic)
+    throw OptionError("simplification needs metric coordinates (project the mesh first)");
+  SimplifyResult r;
+  r.mesh = to_halfedge(metric_mesh);
+  r.stats = simplify_mesh(r.mesh, size, options);
+  return r;
+}
+
+MeshCheck check_mesh(const HalfedgeMesh& hm, double min_mean_ratio) {
+  const auto& m = hm.mesh;
+  MeshCheck c;
+  c.min_quality = std::numeric_limits<double>::infinity();
+  for (auto f : m.faces()) {
+    if (m.status(f).deleted()) continue;
+    ++c.faces;
+    Vec2 p[3];
+    int k = 0;
+    for (auto v : m.fv_range(f))
+      p[k++] = hm.point(v);
+    const double q = mean_ratio(p[0], p[1], p[2]);
+    c.min_quality = std::fmin(c.min_quality, q);
+    if (q <= 0.0) ++c.inverted;
+    if (q < min_mean_ratio) ++c.below_quality;
+  }
+  for (auto v : m.vertices()) {
+    if (m.status(v).deleted()) continue;
+    int gaps = 0;
+    for (auto h : m.voh_range(v))
+      if (m.is_boundary(h)) ++gaps;
+    if (gaps > 1 || m.is_isolated(v)) ++c.nonmanifold_vertices;
+  }
+  std::vector<char> seen(m.n_halfedges(), 0);
+  for (auto h : m.halfedges()) {
+    if (m.status(h).deleted() || !m.is_boundary(h) || seen[h.idx()]) continue;
+    double area2 = 0.0;
+    HalfedgeHandle g = h;
+    std::size_t guard = 0;
+    do {
+      seen[g.idx()] = 1;
+      area2 += cross(hm.point(m.from_vertex_handle(g)), hm.point(m.to_vertex_handle(g)));
+      g = m.next_halfedge_handle(g);
+    } while (g != h && ++guard <= m.n_halfedges());
+    ++c.boundary_loops;
+    if (area2 > 0.0) ++c.holes; // boundary halfedges run CCW around holes, CW around outer loops
+  }
+  if (c.faces == 0) c.min_quality = 0.0;
+  return c;
+}
+
+} // namespace bsgen
