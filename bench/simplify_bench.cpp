@@ -78,6 +78,8 @@ void run(benchmark::State& state, const Loaded* l, std::size_t faces, int sample
   state.counters["closed"] = static_cast<double>(stats.islands_removed);
   state.counters["holes"] = static_cast<double>(check.holes);
   state.counters["minq"] = check.min_quality;
+  state.counters["below_q"] = static_cast<double>(check.below_quality);
+  state.counters["poor_closures"] = static_cast<double>(stats.poor_closures);
   state.counters["nonmanifold"] = static_cast<double>(check.nonmanifold_vertices);
 }
 

@@ -192,7 +192,8 @@ TEST(Simplify, GulfOfMexico) {
   expect_sound(o, 300);
   EXPECT_GT(open_sea_edges(o.coarse), 0u);
   EXPECT_LT(holes(o.coarse), holes(input)); // small islands disappear
-  EXPECT_GT(o.stats.islands_removed + o.stats.virtual_contractions, 0u);
+  EXPECT_GT(o.stats.islands_removed, 0u);
+  EXPECT_GT(o.stats.virtual_contractions, 0u); // the bridges ran, and the mesh stayed manifold (expect_sound)
   for (const Vec2& f : features(input)) {
     const auto out = features(o.coarse);
     EXPECT_NE(std::find(out.begin(), out.end(), f), out.end());

@@ -93,7 +93,9 @@ public:
     stats_.faces = m_.n_faces();
     stats_.vertices = m_.n_vertices();
     stats_.reached_target = faces_ <= opt_.target_faces;
-    stats_.min_quality = check_mesh(hm_, opt_.min_mean_ratio).min_quality;
+    const MeshCheck check = check_mesh(hm_, opt_.min_mean_ratio);
+    stats_.min_quality = check.min_quality;
+    stats_.below_quality = check.below_quality;
     stats_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return stats_;
   }
@@ -226,6 +228,33 @@ private:
       touched.push_back(u);
     }
     grow_edge_arrays();
+    if (mean_ratio(hm_.point(a), hm_.point(b), hm_.point(c)) < opt_.min_mean_ratio && !repair_by_flip(f, touched))
+      ++stats_.poor_closures;
+    return true;
+  }
+
+  // A closing triangle can be a sliver (a thin island). Collapses only check the triangles they create, so it would
+  // survive; flipping one of its edges (the best one whose two new triangles pass the threshold) removes it without
+  // changing the face count. Returns false when no flip qualifies.
+  bool repair_by_flip(OpenMesh::FaceHandle f, std::vector<VertexHandle>& touched) {
+    HalfedgeHandle best;
+    double best_q = opt_.min_mean_ratio;
+    for (auto h : m_.fh_range(f)) {
+      const EdgeHandle e = m_.edge_handle(h);
+      if (m_.is_boundary(e) || !m_.is_flip_ok(e)) continue;
+      const Vec2 p = hm_.point(m_.from_vertex_handle(h)), q = hm_.point(m_.to_vertex_handle(h));
+      const Vec2 l = hm_.point(m_.to_vertex_handle(m_.next_halfedge_handle(h)));
+      const Vec2 r = hm_.point(m_.to_vertex_handle(m_.next_halfedge_handle(m_.opposite_halfedge_handle(h))));
+      const double qual = std::min(mean_ratio(p, r, l), mean_ratio(r, q, l)); // the quad p, r, q, l split by l–r
+      if (qual > best_q) best_q = qual, best = h;
+    }
+    if (!best.is_valid()) return false;
+    const EdgeHandle e = m_.edge_handle(best);
+    for (auto v :
+         {m_.from_vertex_handle(best), m_.to_vertex_handle(best), m_.to_vertex_handle(m_.next_halfedge_handle(best)),
+          m_.to_vertex_handle(m_.next_halfedge_handle(m_.opposite_halfedge_handle(best)))})
+      touched.push_back(v);
+    m_.flip(e);
     return true;
   }
 
@@ -301,7 +330,11 @@ private:
     faces_ += 2;
     ++stats_.virtual_contractions;
     grow_edge_arrays();
-    rebuild_index(); // new boundary edges, joined or split loops
+    // No rebuild: a bridge moves no vertex and adds none to the boundary; its two new boundary edges only widen the
+    // index slack.
+    const auto& q = plan.quad;
+    index_.note_edge_length(distance(hm_.point(q[1]), hm_.point(q[2])));
+    index_.note_edge_length(distance(hm_.point(q[3]), hm_.point(q[0])));
     std::vector<VertexHandle> touched(plan.quad.begin(), plan.quad.end());
     if (opt_.close_small_holes)
       for (VertexHandle u : plan.quad)

@@ -50,6 +50,8 @@ struct SimplifyStats {
   std::size_t virtual_contractions = 0; ///< bridges executed
   std::size_t islands_removed = 0;      ///< 3-edge holes closed with a triangle
   std::size_t index_rebuilds = 0;       ///< kd-tree rebuilds
+  std::size_t poor_closures = 0;        ///< closing triangles below min_mean_ratio that no edge flip could repair
+  std::size_t below_quality = 0;        ///< triangles of the result below min_mean_ratio
   bool reached_target = false;          ///< faces ≤ target_faces (false: no valid collapse was left)
   double min_quality = 0.0;             ///< min mean ratio of the result
   double seconds = 0.0;                 ///< wall time of the simplification (without conversions)
