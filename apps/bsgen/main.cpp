@@ -1,6 +1,171 @@
+// bsgen command line: parses options, reports progress and errors, calls library functions. No algorithm lives here.
+//
+// Exit codes: 0 success; 2 bad input or impossible options (message "bsgen: error: file:line: problem"); 1 internal
+// failure.
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <string>
+
 #include <CLI/CLI.hpp>
+#include <omp.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include "bsgen/core/error.hpp"
+#include "bsgen/examples/example_domains.hpp"
+#include "bsgen/io/fort14.hpp"
+#include "bsgen/io/gmsh.hpp"
+#include "bsgen/io/load_mesh.hpp"
+#include "bsgen/io/vtu.hpp"
+#include "bsgen/report/mesh_info.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Common {
+  bool quiet = false;
+  bool verbose = false;
+  int threads = 0;
+};
+
+void print_warnings(const bsgen::Diagnostics& diag, const Common& c) {
+  if (c.quiet) return;
+  const std::size_t shown = c.verbose ? diag.warnings.size() : std::min<std::size_t>(diag.warnings.size(), 20);
+  std::cout.flush();
+  for (std::size_t i = 0; i < shown; ++i)
+    spdlog::warn("{}", diag.warnings[i]);
+  if (shown < diag.warnings.size()) spdlog::warn("... {} more warnings (use --verbose)", diag.warnings.size() - shown);
+}
+
+std::string lower_ext(const fs::path& p) {
+  std::string e = p.extension().string();
+  for (char& c : e)
+    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return e;
+}
+
+/// Writes a mesh by the output file's extension: .14/.grd (ADCIRC), .msh (Gmsh 4.1), .vtu (ParaView).
+void write_mesh(const bsgen::OceanMesh& mesh, const fs::path& out) {
+  const std::string e = lower_ext(out);
+  if (out.has_parent_path()) fs::create_directories(out.parent_path());
+  if (e == ".14" || e == ".grd")
+    bsgen::io::write_fort14(mesh, out.string());
+  else if (e == ".msh")
+    bsgen::io::write_gmsh41(out.string(), mesh);
+  else if (e == ".vtu")
+    bsgen::io::write_vtu(out.string(), bsgen::io::vtu_from_mesh(mesh));
+  else
+    throw bsgen::OptionError("output " + out.string() + ": unknown extension (use .14, .msh or .vtu)");
+}
+
+void add_load_options(CLI::App* cmd, std::string& forcing, bsgen::io::LoadOptions& opt, bool& geo, bool& cart,
+                      double& depth) {
+  cmd->add_option("--forcing", forcing, "fort.15 to use (default: the .15 beside the mesh with the same stem)");
+  auto* g = cmd->add_flag("--geographic", geo, "coordinates are lon/lat degrees (default: fort.15 ICS, else detected)");
+  cmd->add_flag("--cartesian", cart, "coordinates are metres")->excludes(g);
+  cmd->add_option("--depth", depth, "depth (m) for .msh input without depth")->check(CLI::PositiveNumber);
+  (void)opt;
+}
+
+void apply_load_options(const std::string& forcing, bool geo, bool cart, double depth, bsgen::io::LoadOptions& opt) {
+  opt.forcing = forcing;
+  if (geo) opt.geographic = true;
+  if (cart) opt.geographic = false;
+  if (depth > 0) opt.gmsh.default_depth = depth;
+}
+
+} // namespace
+
 int main(int argc, char** argv) {
-  CLI::App app{"bsgen"};
-  CLI11_PARSE(app, argc, argv);
+  auto logger = spdlog::stderr_color_st("bsgen");
+  spdlog::set_default_logger(logger);
+  spdlog::set_pattern("%^%l%$: %v");
+
+  CLI::App app{"bsgen: load-balancing-aware block-structured grids for ocean domains (Zint et al., IMR 2022)"};
+  app.require_subcommand(1);
+  Common common;
+  app.add_flag("-q,--quiet", common.quiet, "print errors only");
+  app.add_flag("-v,--verbose", common.verbose, "print every warning and more detail");
+  app.add_option("--threads", common.threads, "worker threads (default: all cores)")->check(CLI::PositiveNumber);
+
+  // bsgen example
+  auto* ex = app.add_subcommand("example", "write a built-in example domain (a real quality mesh made by code)");
+  bsgen::ExampleOptions ex_opt;
+  std::string ex_out;
+  ex->add_option("name", ex_opt.name, "example name")->required()->check(CLI::IsMember(bsgen::example_names()));
+  ex->add_option("-o,--output", ex_out, "output mesh (.14, .msh or .vtu)")->required();
+  ex->add_option("--size", ex_opt.size_m, "target element size in metres (default: the example's own)")
+      ->check(CLI::PositiveNumber);
+  ex->add_option("--seed", ex_opt.seed, "random seed of the synthetic shapes");
+
+  // bsgen info
+  auto* info = app.add_subcommand("info", "describe a mesh: sizes, coordinates, boundaries, islands, quality, CFL");
+  std::string info_mesh, info_forcing;
+  bool info_json = false, info_geo = false, info_cart = false;
+  double info_depth = 0.0;
+  bsgen::io::LoadOptions info_opt;
+  info->add_option("mesh", info_mesh, "fort.14 or Gmsh .msh")->required();
+  info->add_flag("--json", info_json, "print one JSON object instead of text");
+  add_load_options(info, info_forcing, info_opt, info_geo, info_cart, info_depth);
+
+  // bsgen convert
+  auto* conv = app.add_subcommand("convert", "read a mesh and write it as .14, .msh or .vtu");
+  std::string conv_in, conv_out, conv_forcing;
+  bool conv_geo = false, conv_cart = false;
+  double conv_depth = 0.0;
+  bsgen::io::LoadOptions conv_opt;
+  conv->add_option("mesh", conv_in, "input mesh")->required();
+  conv->add_option("-o,--output", conv_out, "output mesh (.14, .msh or .vtu; .vtu is written in metres)")->required();
+  add_load_options(conv, conv_forcing, conv_opt, conv_geo, conv_cart, conv_depth);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+  if (common.quiet) spdlog::set_level(spdlog::level::err);
+  if (common.threads > 0) omp_set_num_threads(common.threads);
+
+  bsgen::Diagnostics diag;
+  try {
+    if (ex->parsed()) {
+      bsgen::OceanMesh mesh = bsgen::make_example(ex_opt);
+      write_mesh(mesh, ex_out);
+      if (!common.quiet)
+        std::cout << "wrote " << ex_out << ": example '" << ex_opt.name << "', " << mesh.num_nodes() << " nodes, "
+                  << mesh.num_triangles() << " triangles\n";
+    } else if (info->parsed()) {
+      apply_load_options(info_forcing, info_geo, info_cart, info_depth, info_opt);
+      auto lm = bsgen::io::load_mesh(info_mesh, info_opt, diag);
+      auto mi = bsgen::compute_mesh_info(lm, diag);
+      if (info_json) {
+        std::cout << bsgen::to_json(mi).dump(2) << "\n";
+      } else {
+        print_warnings(diag, common);
+        std::cout << bsgen::to_text(mi);
+      }
+    } else if (conv->parsed()) {
+      apply_load_options(conv_forcing, conv_geo, conv_cart, conv_depth, conv_opt);
+      auto lm = bsgen::io::load_mesh(conv_in, conv_opt, diag);
+      print_warnings(diag, common);
+      const bool vtu = lower_ext(conv_out) == ".vtu";
+      write_mesh(vtu ? lm.metric : lm.input, conv_out);
+      if (!common.quiet) std::cout << "wrote " << conv_out << "\n";
+    }
+  } catch (const bsgen::InputError& e) {
+    print_warnings(diag, common);
+    spdlog::error("{}", e.what());
+    return 2;
+  } catch (const bsgen::OptionError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    spdlog::error("internal error: {}", e.what());
+    return 1;
+  }
   return 0;
 }

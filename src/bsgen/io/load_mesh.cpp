@@ -1,0 +1,134 @@
+#include "bsgen/io/load_mesh.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <unordered_map>
+
+#include <fmt/format.h>
+
+#include "bsgen/geometry/projection.hpp"
+#include "bsgen/io/fort14.hpp"
+#include "bsgen/mesh/topology.hpp"
+
+namespace bsgen::io {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+MeshFormat detect_format(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  for (char& c : ext)
+    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".msh") return MeshFormat::Gmsh;
+  if (ext == ".14" || ext == ".grd") return MeshFormat::Fort14;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "cannot open file");
+  std::string first;
+  std::getline(in, first);
+  return first.rfind("$MeshFormat", 0) == 0 ? MeshFormat::Gmsh : MeshFormat::Fort14;
+}
+
+/// fort.15 beside fort.14, bahamas.15 beside bahamas.14.
+fs::path sibling(const std::string& path, const std::string& ext) {
+  fs::path p(path);
+  fs::path candidate = p;
+  candidate.replace_extension(ext);
+  return candidate != p ? candidate : fs::path{};
+}
+
+std::size_t open_boundary_nodes(const OceanMesh& mesh) {
+  std::size_t n = 0;
+  for (const auto& s : mesh.segments)
+    if (s.source == SegmentSource::OpenList) n += s.nodes.size();
+  return n;
+}
+
+void apply_fort17(OceanMesh& mesh, const Fort17& f17, const std::string& f17_path, Diagnostics& diag) {
+  const auto counts = edge_triangle_counts(mesh.triangles);
+  if (counts.size() != f17.edges.size()) {
+    diag.warn(f17_path + ": ignored: " + std::to_string(f17.edges.size()) + " edges, but the mesh has " +
+              std::to_string(counts.size()));
+    return;
+  }
+  std::unordered_map<std::uint64_t, BoundaryKind> current;
+  for (const auto& e : boundary_edges(mesh))
+    current[edge_key(e.a, e.b)] = e.kind;
+  std::size_t changed = 0;
+  for (const auto& [nodes, kind] : fort17_boundary_edges(f17)) {
+    auto it = current.find(edge_key(nodes[0], nodes[1]));
+    if (it == current.end() || it->second == kind) continue;
+    // fort.17 lists island edges in its land section: an island stays an island.
+    if (kind == BoundaryKind::Land && it->second == BoundaryKind::Island) continue;
+    BoundarySegment seg;
+    seg.source = SegmentSource::Derived;
+    seg.kind = kind;
+    seg.nodes = {nodes[0], nodes[1]};
+    mesh.segments.push_back(std::move(seg));
+    ++changed;
+  }
+  if (changed > 0)
+    diag.warn(f17_path + ": overrides the fort.14 boundary kind of " + std::to_string(changed) + " edges");
+}
+
+} // namespace
+
+LoadedMesh load_mesh(const std::string& path, const LoadOptions& options, Diagnostics& diag) {
+  LoadedMesh out;
+  out.path = path;
+  out.format = detect_format(path);
+  if (out.format == MeshFormat::Gmsh) {
+    GmshFileInfo info;
+    out.input = read_gmsh(path, options.gmsh, diag, &info);
+    out.depth_from_file = info.depth_from_file;
+    if (!info.depth_from_file)
+      diag.warn(
+          fmt::format("{}: no depth in the file; using {} m everywhere (--depth)", path, options.gmsh.default_depth));
+  } else {
+    out.input = read_fort14(path, diag);
+  }
+
+  fs::path f15 = options.forcing;
+  if (f15.empty() && options.auto_forcing) {
+    fs::path s = sibling(path, ".15");
+    std::error_code ec;
+    if (!s.empty() && fs::is_regular_file(s, ec)) f15 = s;
+  } else if (!f15.empty() && !fs::is_regular_file(f15)) {
+    throw OptionError("forcing file " + f15.string() + " does not exist");
+  }
+  if (!f15.empty()) {
+    out.fort15 = read_fort15(f15.string(), diag, static_cast<int>(open_boundary_nodes(out.input)));
+    out.fort15_path = f15.string();
+  }
+  if (out.format == MeshFormat::Fort14 && options.auto_forcing) {
+    fs::path f17 = sibling(path, ".17");
+    std::error_code ec;
+    if (!f17.empty() && fs::is_regular_file(f17, ec)) {
+      out.fort17 = read_fort17(f17.string(), diag);
+      out.fort17_path = f17.string();
+      apply_fort17(out.input, *out.fort17, out.fort17_path, diag);
+    }
+  }
+
+  std::optional<int> ics;
+  if (out.fort15) ics = out.fort15->ics;
+  const bool geographic = options.geographic ? *options.geographic : looks_geographic(out.input, ics);
+  if (geographic) {
+    out.input.crs.kind = CoordinateKind::Geographic;
+    std::optional<CppProjection> centre;
+    if (out.fort15) {
+      CppProjection c;
+      c.lon0_deg = out.fort15->slam0;
+      c.lat0_deg = out.fort15->sfea0;
+      centre = c;
+    }
+    out.metric = project_to_metres(out.input, centre);
+    out.input.crs = out.metric.crs;
+    out.input.crs.kind = CoordinateKind::Geographic;
+  } else {
+    out.metric = out.input;
+  }
+  return out;
+}
+
+} // namespace bsgen::io
