@@ -1,60 +1,58 @@
 // Metrics and background fields on the largest shared mesh (mediterranean.14: 83k nodes, 134k triangles, metres).
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <stdexcept>
 #include <string>
 
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
+#include "bench_support.hpp"
 #include "bsgen/fields/size_field.hpp"
+#include "bsgen/io/fort14.hpp"
+#include "bsgen/mesh/validate.hpp"
 #include "bsgen/metrics/cfl.hpp"
 #include "bsgen/metrics/quality.hpp"
+#include "bsgen/report/mesh_info.hpp"
 
 namespace {
 
-// Nodes and elements of a fort.14 (boundaries ignored), triangles made CCW: enough for the metrics.
-bsgen::OceanMesh read_nodes_and_elements(const std::string& path) {
-  std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);
-  std::size_t ne = 0, np = 0;
-  in >> ne >> np;
-  bsgen::OceanMesh m;
-  m.xy.resize(np);
-  m.depth.resize(np);
-  for (std::size_t i = 0; i < np; ++i) {
-    long id;
-    in >> id >> m.xy[i].x >> m.xy[i].y >> m.depth[i];
-  }
-  m.triangles.resize(ne);
-  for (auto& t : m.triangles) {
-    long id, three;
-    in >> id >> three >> t[0] >> t[1] >> t[2];
-    for (int& v : t)
-      --v;
-    if (bsgen::orient2d(m.xy[t[0]], m.xy[t[1]], m.xy[t[2]]) < 0) std::swap(t[1], t[2]);
-  }
-  if (!in) throw std::runtime_error("cannot parse " + path);
-  return m;
-}
-
-const bsgen::OceanMesh* mediterranean() {
-  static const bsgen::OceanMesh* mesh = [] {
-    const char* env = std::getenv("BSGEN_MESH_DIR");
-    const std::filesystem::path file = std::filesystem::path(env ? env : BSGEN_DEFAULT_MESH_DIR) / "mediterranean.14";
-    return std::filesystem::exists(file) ? new bsgen::OceanMesh(read_nodes_and_elements(file.string())) : nullptr;
-  }();
-  return mesh;
-}
-
 #define REQUIRE_MESH(state)                                                                                            \
-  const bsgen::OceanMesh* mesh = mediterranean();                                                                      \
-  if (!mesh) {                                                                                                         \
-    (state).SkipWithError("mediterranean.14 not found (set BSGEN_MESH_DIR)");                                          \
-    return;                                                                                                            \
+  BSGEN_BENCH_MESH(state, "mediterranean.14");                                                                         \
+  const bsgen::OceanMesh* mesh = &lm->metric
+
+// Reading the largest shared mesh: parse + validation (the fort.15/.17 lookup is not part of it).
+void BM_ReadFort14(benchmark::State& state) {
+  const auto path = bsgen::bench::mesh_path("mediterranean.14");
+  if (!std::filesystem::exists(path)) {
+    state.SkipWithError("mediterranean.14 not found (set BSGEN_MESH_DIR)");
+    return;
   }
+  for (auto _ : state) {
+    bsgen::Diagnostics diag;
+    benchmark::DoNotOptimize(bsgen::io::read_fort14(path.string(), diag));
+  }
+}
+BENCHMARK(BM_ReadFort14)->Unit(benchmark::kMillisecond);
+
+void BM_ValidateMesh(benchmark::State& state) {
+  REQUIRE_MESH(state);
+  for (auto _ : state) {
+    bsgen::OceanMesh copy = *mesh;
+    bsgen::SourceLines lines;
+    bsgen::Diagnostics diag;
+    bsgen::validate_mesh(copy, "mediterranean.14", lines, diag);
+    benchmark::DoNotOptimize(copy);
+  }
+}
+BENCHMARK(BM_ValidateMesh)->Unit(benchmark::kMillisecond);
+
+// Everything `bsgen info` computes: topology, boundary kinds, quality, CFL, size range.
+void BM_MeshInfo(benchmark::State& state) {
+  BSGEN_BENCH_MESH(state, "mediterranean.14");
+  bsgen::Diagnostics diag;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(bsgen::compute_mesh_info(*lm, diag));
+}
+BENCHMARK(BM_MeshInfo)->Unit(benchmark::kMillisecond);
 
 void BM_TriangleQuality(benchmark::State& state) {
   REQUIRE_MESH(state);

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <random>
 
+#include "bench_support.hpp"
 #include "bsgen/io/fort14.hpp"
 #include "bsgen/quad/blossom_quad.hpp"
 #include "bsgen/quad/parity_split.hpp"
@@ -42,11 +43,6 @@ OceanMesh jittered_grid(int n, unsigned seed) {
   return m;
 }
 
-std::filesystem::path mesh_path(const char* name) {
-  const char* env = std::getenv("BSGEN_MESH_DIR");
-  return std::filesystem::path(env ? env : BSGEN_DEFAULT_MESH_DIR) / name;
-}
-
 void BM_MatchGrid(benchmark::State& state) {
   const OceanMesh m = jittered_grid(static_cast<int>(state.range(0)), 7);
   for (auto _ : state)
@@ -67,7 +63,7 @@ void BM_BlossomQuadGrid(benchmark::State& state) {
 BENCHMARK(BM_BlossomQuadGrid)->Arg(71)->Unit(benchmark::kMillisecond);
 
 void real_mesh(benchmark::State& state, const char* name) {
-  const auto path = mesh_path(name);
+  const auto path = bench::mesh_path(name);
   if (!std::filesystem::exists(path)) {
     state.SkipWithError("shared mesh not found (set BSGEN_MESH_DIR)");
     return;

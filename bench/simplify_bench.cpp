@@ -11,6 +11,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "bench_support.hpp"
 #include "bsgen/core/error.hpp"
 #include "bsgen/fields/size_field.hpp"
 #include "bsgen/geometry/projection.hpp"
@@ -26,19 +27,13 @@ struct Loaded {
   MeshFields fields;
 };
 
-const Loaded* load(const std::string& name, std::optional<CppProjection> centre) {
+const Loaded* load(const std::string& name) {
   static std::map<std::string, std::unique_ptr<Loaded>> cache;
   if (auto it = cache.find(name); it != cache.end()) return it->second.get();
-  const char* env = std::getenv("BSGEN_MESH_DIR");
-  const std::filesystem::path path = std::filesystem::path(env ? env : BSGEN_DEFAULT_MESH_DIR) / name;
-  if (!std::filesystem::exists(path)) return nullptr;
+  const io::LoadedMesh* lm = bench::loaded_mesh(name); // projected with the fort.15 centre when lon/lat
+  if (!lm) return nullptr;
   auto l = std::make_unique<Loaded>();
-  Diagnostics diag;
-  l->mesh = io::read_fort14(path.string(), diag);
-  if (looks_geographic(l->mesh)) {
-    l->mesh.crs.kind = CoordinateKind::Geographic;
-    l->mesh = project_to_metres(l->mesh, centre);
-  }
+  l->mesh = lm->metric;
   l->fields = build_fields(l->mesh);
   return (cache[name] = std::move(l)).get();
 }
@@ -84,13 +79,12 @@ void run(benchmark::State& state, const Loaded* l, std::size_t faces, int sample
 }
 
 void BM_SimplifyGulf(benchmark::State& state) {
-  run(state, load("gulf_of_mexico.14", CppProjection{-94.5, 29.0}), 600, static_cast<int>(state.range(0)),
-      state.range(1) != 0);
+  run(state, load("gulf_of_mexico.14"), 600, static_cast<int>(state.range(0)), state.range(1) != 0);
 }
 // Args: size-field samples, virtual contractions on/off.
 BENCHMARK(BM_SimplifyGulf)->Args({2, 1})->Args({4, 1})->Args({10, 1})->Args({4, 0})->Unit(benchmark::kMillisecond);
 
-void BM_SimplifyMediterranean(benchmark::State& state) { run(state, load("mediterranean.14", std::nullopt), 16000, 4); }
+void BM_SimplifyMediterranean(benchmark::State& state) { run(state, load("mediterranean.14"), 16000, 4); }
 BENCHMARK(BM_SimplifyMediterranean)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 } // namespace

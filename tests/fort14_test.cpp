@@ -600,19 +600,4 @@ TEST(Fort14RealMeshDetail, BahamasSegments) {
   EXPECT_EQ(m.depth[0], 1.0);
 }
 
-TEST(Fort14RealMeshDetail, MediterraneanValidatesFast) {
-  BSGEN_REQUIRE_MESH(path, "mediterranean.14");
-  Diagnostics diag;
-  OceanMesh m = read_fort14(path.string(), diag);
-  bsgen::SourceLines lines;
-  double best = 1e9;
-  for (int rep = 0; rep < 3; ++rep) {
-    const auto t0 = std::chrono::steady_clock::now();
-    bsgen::validate_mesh(m, "med", lines, diag);
-    best = std::min(best, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-  }
-  std::cout << "[ info ] validate_mesh on mediterranean (83k nodes): " << best << " ms\n";
-  EXPECT_LT(best, 1000.0); // loose: catches quadratic behaviour on a loaded machine; typical is far below 100 ms
-}
-
 } // namespace

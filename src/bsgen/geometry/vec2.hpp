@@ -36,7 +36,8 @@ constexpr double dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
 /// z-component of the 3D cross product a × b.
 constexpr double cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
 constexpr double norm2(Vec2 a) { return dot(a, a); }
-inline double norm(Vec2 a) { return std::hypot(a.x, a.y); }
+// sqrt rather than hypot: coordinates are metres or degrees, far from overflow, and hypot is several times slower.
+inline double norm(Vec2 a) { return std::sqrt(dot(a, a)); }
 inline double distance(Vec2 a, Vec2 b) { return norm(b - a); }
 /// Twice the signed area of triangle (a, b, c); positive when counter-clockwise.
 constexpr double orient2d(Vec2 a, Vec2 b, Vec2 c) { return cross(b - a, c - a); }

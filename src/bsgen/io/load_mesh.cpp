@@ -45,10 +45,10 @@ std::size_t open_boundary_nodes(const OceanMesh& mesh) {
 }
 
 void apply_fort17(OceanMesh& mesh, const Fort17& f17, const std::string& f17_path, Diagnostics& diag) {
-  const auto counts = edge_triangle_counts(mesh.triangles);
-  if (counts.size() != f17.edges.size()) {
+  const std::size_t mesh_edges = group_edges(mesh.triangles, mesh.num_nodes()).groups();
+  if (mesh_edges != f17.edges.size()) {
     diag.warn(f17_path + ": ignored: " + std::to_string(f17.edges.size()) + " edges, but the mesh has " +
-              std::to_string(counts.size()));
+              std::to_string(mesh_edges));
     return;
   }
   std::unordered_map<std::uint64_t, BoundaryKind> current;

@@ -7,8 +7,9 @@
 
 namespace bsgen {
 
-std::vector<BoundaryEdge> boundary_edges(const OceanMesh& mesh) {
-  const auto loops = boundary_loops(mesh);
+std::vector<BoundaryEdge> boundary_edges(const OceanMesh& mesh) { return boundary_edges(mesh, boundary_loops(mesh)); }
+
+std::vector<BoundaryEdge> boundary_edges(const OceanMesh& mesh, const std::vector<BoundaryLoop>& loops) {
   // Kind of each undirected edge named by a segment; later segments override earlier ones.
   std::unordered_map<std::uint64_t, std::pair<BoundaryKind, int>> named;
   for (int s = 0; s < static_cast<int>(mesh.segments.size()); ++s) {

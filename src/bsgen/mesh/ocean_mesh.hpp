@@ -86,6 +86,10 @@ struct BoundaryEdge {
 /// Precondition: the invariants of OceanMesh hold.
 std::vector<BoundaryEdge> boundary_edges(const OceanMesh& mesh);
 
+struct BoundaryLoop;
+/// Same, with the loops already computed by boundary_loops(mesh).
+std::vector<BoundaryEdge> boundary_edges(const OceanMesh& mesh, const std::vector<BoundaryLoop>& loops);
+
 /// Builds segments from per-edge kinds, one per maximal run of equal kind along each loop, in ADCIRC order (open sea
 /// and river first, then land, then islands); used by writers for generated meshes. `edges` as returned by
 /// boundary_edges.

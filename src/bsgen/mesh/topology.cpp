@@ -5,31 +5,91 @@
 
 namespace bsgen {
 
-std::unordered_map<std::uint64_t, int> edge_triangle_counts(const std::vector<std::array<int, 3>>& triangles) {
-  std::unordered_map<std::uint64_t, int> count;
-  count.reserve(triangles.size() * 2);
-  for (const auto& t : triangles)
-    for (int k = 0; k < 3; ++k)
-      ++count[edge_key(t[k], t[(k + 1) % 3])];
-  return count;
+EdgeGroups group_edges(const std::vector<std::array<int, 3>>& tris, std::size_t num_nodes) {
+  const std::size_t nt = tris.size();
+  std::vector<int> offset(num_nodes + 1, 0);
+  for (const auto& t : tris)
+    for (int i = 0; i < 3; ++i)
+      ++offset[std::min(t[i], t[(i + 1) % 3]) + 1];
+  for (std::size_t v = 0; v < num_nodes; ++v)
+    offset[v + 1] += offset[v];
+  EdgeGroups g;
+  g.half.resize(3 * nt);
+  {
+    std::vector<int> fill(offset.begin(), offset.end() - 1);
+    for (std::size_t t = 0; t < nt; ++t)
+      for (int i = 0; i < 3; ++i) {
+        const int a = tris[t][i], b = tris[t][(i + 1) % 3];
+        g.half[fill[std::min(a, b)]++] = {std::max(a, b), static_cast<int>(3 * t) + i};
+      }
+  }
+  g.start.reserve(3 * nt / 2 + 2);
+  for (std::size_t v = 0; v < num_nodes; ++v) {
+    const auto b = g.half.begin() + offset[v], e = g.half.begin() + offset[v + 1];
+    if (e - b <= 16) { // insertion sort: buckets hold about six half-edges
+      for (auto it = b; it != e; ++it)
+        for (auto j = it; j != b && *j < *(j - 1); --j)
+          std::iter_swap(j, j - 1);
+    } else {
+      std::sort(b, e);
+    }
+    for (auto it = b; it != e; ++it)
+      if (it == b || it->hi != (it - 1)->hi) g.start.push_back(static_cast<int>(it - g.half.begin()));
+  }
+  g.start.push_back(static_cast<int>(3 * nt));
+  return g;
 }
+
+std::vector<int> halfedge_twins(const OceanMesh& mesh) {
+  const EdgeGroups g = group_edges(mesh.triangles, mesh.num_nodes());
+  std::vector<int> twin(3 * mesh.num_triangles(), -1);
+  for (std::size_t k = 0; k < g.groups(); ++k)
+    if (g.start[k + 1] - g.start[k] == 2) {
+      const int a = g.half[g.start[k]].h, b = g.half[g.start[k] + 1].h;
+      twin[a] = b;
+      twin[b] = a;
+    }
+  return twin;
+}
+
+namespace {
+Components components_from_twins(std::size_t nt, const std::vector<int>& twin) {
+  Components c;
+  c.of_triangle.assign(nt, -1);
+  std::vector<int> stack;
+  for (std::size_t s = 0; s < nt; ++s) {
+    if (c.of_triangle[s] >= 0) continue;
+    c.of_triangle[s] = c.count;
+    stack.push_back(static_cast<int>(s));
+    while (!stack.empty()) {
+      const int t = stack.back();
+      stack.pop_back();
+      for (int k = 0; k < 3; ++k)
+        if (const int o = twin[3 * t + k]; o >= 0 && c.of_triangle[o / 3] < 0) {
+          c.of_triangle[o / 3] = c.count;
+          stack.push_back(o / 3);
+        }
+    }
+    ++c.count;
+  }
+  return c;
+}
+} // namespace
 
 std::vector<BoundaryLoop> boundary_loops(const OceanMesh& mesh) {
   const auto& tris = mesh.triangles;
-  const auto counts = edge_triangle_counts(tris);
+  const auto twin = halfedge_twins(mesh);
   // Directed boundary edges a→b (domain on the left). In a vertex-manifold mesh each boundary vertex starts exactly
   // one boundary edge, so `next` is a function.
   const int n = static_cast<int>(mesh.num_nodes());
   std::vector<int> next(n, -1), next_tri(n, -1);
-  for (int t = 0; t < static_cast<int>(tris.size()); ++t)
-    for (int k = 0; k < 3; ++k) {
-      int a = tris[t][k], b = tris[t][(k + 1) % 3];
-      if (counts.at(edge_key(a, b)) == 1) {
-        next[a] = b;
-        next_tri[a] = t;
-      }
+  for (int h = 0; h < static_cast<int>(twin.size()); ++h)
+    if (twin[h] < 0) {
+      const int t = h / 3, k = h % 3;
+      next[tris[t][k]] = tris[t][(k + 1) % 3];
+      next_tri[tris[t][k]] = t;
     }
-  const Components comp = connected_components(mesh);
+  const Components comp = components_from_twins(tris.size(), twin);
   std::vector<char> seen(n, 0);
   std::vector<BoundaryLoop> loops;
   for (int s = 0; s < n; ++s) {
@@ -57,35 +117,7 @@ std::vector<BoundaryLoop> boundary_loops(const OceanMesh& mesh) {
 }
 
 Components connected_components(const OceanMesh& mesh) {
-  // Union-find over triangles sharing an edge.
-  const auto& tris = mesh.triangles;
-  const int nt = static_cast<int>(tris.size());
-  std::vector<int> parent(nt);
-  std::iota(parent.begin(), parent.end(), 0);
-  auto find = [&](int x) {
-    while (parent[x] != x)
-      x = parent[x] = parent[parent[x]];
-    return x;
-  };
-  std::unordered_map<std::uint64_t, int> first;
-  first.reserve(tris.size() * 2);
-  for (int t = 0; t < nt; ++t)
-    for (int k = 0; k < 3; ++k) {
-      auto [it, fresh] = first.try_emplace(edge_key(tris[t][k], tris[t][(k + 1) % 3]), t);
-      if (!fresh) {
-        int a = find(it->second), b = find(t);
-        if (a != b) parent[std::max(a, b)] = std::min(a, b);
-      }
-    }
-  Components c;
-  c.of_triangle.assign(nt, -1);
-  std::vector<int> id(nt, -1);
-  for (int t = 0; t < nt; ++t) {
-    int r = find(t);
-    if (id[r] < 0) id[r] = c.count++;
-    c.of_triangle[t] = id[r];
-  }
-  return c;
+  return components_from_twins(mesh.num_triangles(), halfedge_twins(mesh));
 }
 
 } // namespace bsgen

@@ -15,8 +15,24 @@ inline std::uint64_t edge_key(int a, int b) {
   return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
 }
 
-/// Number of triangles incident to every undirected edge.
-std::unordered_map<std::uint64_t, int> edge_triangle_counts(const std::vector<std::array<int, 3>>& triangles);
+/// Half-edges h = 3·t + k (triangle t's nodes k → k+1) grouped by undirected edge: bucketing by the smaller end node
+/// (counting sort) and sorting each small bucket by the larger end keeps this O(n) for bounded vertex degree and
+/// O(n log n) at worst, with no hash map. Precondition: node indices in [0, num_nodes).
+struct EdgeGroups {
+  struct HalfEdge {
+    int hi; ///< larger end node
+    int h;  ///< 3·t + k
+    bool operator<(const HalfEdge& o) const { return hi != o.hi ? hi < o.hi : h < o.h; }
+  };
+  std::vector<HalfEdge> half; ///< half-edges of equal undirected edges are adjacent
+  std::vector<int> start;     ///< group g is half[start[g] .. start[g+1]); groups() = start.size() − 1
+  std::size_t groups() const { return start.empty() ? 0 : start.size() - 1; }
+};
+EdgeGroups group_edges(const std::vector<std::array<int, 3>>& triangles, std::size_t num_nodes);
+
+/// For every half-edge h = 3·t + k, the half-edge of the neighbouring triangle across it, or −1 on the boundary.
+/// Precondition: the mesh is edge-manifold (each edge in at most two triangles).
+std::vector<int> halfedge_twins(const OceanMesh& mesh);
 
 /// One closed loop of boundary edges, following the boundary with the domain on the left.
 struct BoundaryLoop {

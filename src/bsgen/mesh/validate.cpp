@@ -1,5 +1,7 @@
 #include "bsgen/mesh/validate.hpp"
 
+#include "bsgen/mesh/topology.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -38,54 +40,6 @@ struct UnionFind {
     if (a != b) parent[std::max(a, b)] = std::min(a, b);
   }
 };
-
-/// Half-edges (3·t + i spans triangle t's nodes i → i+1) grouped by undirected edge. Bucketing by the smaller end node
-/// (counting sort) and sorting each small bucket by the larger end keeps this O(n) for bounded vertex degree, O(n log
-/// n) in the worst case, without a hash map.
-struct HalfEdge {
-  int hi; ///< larger end node
-  int h;  ///< 3·t + i
-  bool operator<(const HalfEdge& o) const { return hi != o.hi ? hi < o.hi : h < o.h; }
-};
-struct EdgeGroups {
-  std::vector<HalfEdge> half; ///< equal undirected edges adjacent
-  std::vector<int> start;     ///< group g is half[start[g] .. start[g+1])
-};
-
-EdgeGroups group_edges(const std::vector<std::array<int, 3>>& tris, std::size_t num_nodes) {
-  const std::size_t nt = tris.size();
-  std::vector<int> offset(num_nodes + 1, 0);
-  for (const auto& t : tris)
-    for (int i = 0; i < 3; ++i)
-      ++offset[std::min(t[i], t[(i + 1) % 3]) + 1];
-  for (std::size_t v = 0; v < num_nodes; ++v)
-    offset[v + 1] += offset[v];
-  EdgeGroups g;
-  g.half.resize(3 * nt);
-  {
-    std::vector<int> fill(offset.begin(), offset.end() - 1);
-    for (std::size_t t = 0; t < nt; ++t)
-      for (int i = 0; i < 3; ++i) {
-        const int a = tris[t][i], b = tris[t][(i + 1) % 3];
-        g.half[fill[std::min(a, b)]++] = {std::max(a, b), static_cast<int>(3 * t) + i};
-      }
-  }
-  g.start.reserve(3 * nt / 2 + 2);
-  for (std::size_t v = 0; v < num_nodes; ++v) {
-    const auto b = g.half.begin() + offset[v], e = g.half.begin() + offset[v + 1];
-    if (e - b <= 16) { // insertion sort: buckets hold about six half-edges
-      for (auto it = b; it != e; ++it)
-        for (auto j = it; j != b && *j < *(j - 1); --j)
-          std::iter_swap(j, j - 1);
-    } else {
-      std::sort(b, e);
-    }
-    for (auto it = b; it != e; ++it)
-      if (it == b || it->hi != (it - 1)->hi) g.start.push_back(static_cast<int>(it - g.half.begin()));
-  }
-  g.start.push_back(static_cast<int>(3 * nt));
-  return g;
-}
 
 std::uint64_t undirected_key(int a, int b) {
   if (a > b) std::swap(a, b);

@@ -46,7 +46,6 @@ MeshInfo compute_mesh_info(const io::LoadedMesh& lm, const Diagnostics& diag) {
   info.title = in.title;
   info.nodes = in.num_nodes();
   info.triangles = in.num_triangles();
-  info.edges = edge_triangle_counts(in.triangles).size();
   info.crs = in.crs;
   info.bbox_input = bbox_of(in.xy);
   info.bbox_metric = bbox_of(m.xy);
@@ -63,7 +62,9 @@ MeshInfo compute_mesh_info(const io::LoadedMesh& lm, const Diagnostics& diag) {
       info.open_nodes += s.nodes.size();
     }
   }
-  const auto edges = boundary_edges(m);
+  const auto loops = boundary_loops(m);
+  const auto edges = boundary_edges(m, loops);
+  info.edges = (3 * m.num_triangles() + edges.size()) / 2; // every interior edge has two half-edges
   info.boundary_edges = edges.size();
   for (const auto& e : edges) {
     auto& b = info.boundary[std::string(to_string(e.kind))];
@@ -71,11 +72,15 @@ MeshInfo compute_mesh_info(const io::LoadedMesh& lm, const Diagnostics& diag) {
     b.length_m += distance(m.xy[e.a], m.xy[e.b]);
     info.unlisted_boundary_edges += e.segment < 0;
   }
-  const auto loops = boundary_loops(m);
   info.boundary_loops = loops.size();
   info.islands =
       static_cast<std::size_t>(std::count_if(loops.begin(), loops.end(), [](auto& l) { return l.is_island(); }));
-  info.components = static_cast<std::size_t>(connected_components(m).count);
+  // Every component of a finite mesh has a boundary loop, so the loops name all components.
+  std::vector<int> comps;
+  for (const auto& l : loops)
+    comps.push_back(l.component);
+  std::sort(comps.begin(), comps.end());
+  info.components = static_cast<std::size_t>(std::unique(comps.begin(), comps.end()) - comps.begin());
 
   info.quality = quality_stats(triangle_quality(m));
   info.cfl = cfl_stats(cfl_quotients(m));
