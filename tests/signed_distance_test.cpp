@@ -1,0 +1,280 @@
+// Signed distance to the coastline (fields/signed_distance.hpp) and point location in the input triangulation
+// (fields/triangle_locator.hpp): hand values on a square with a square island, brute force and triangle location on
+// the archipelago and real meshes, orientation independence, determinism.
+#include <algorithm>
+#include <random>
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include "bsgen/examples/example_domains.hpp"
+#include "bsgen/fields/signed_distance.hpp"
+#include "bsgen/fields/triangle_locator.hpp"
+#include "bsgen/geometry/projection.hpp"
+#include "bsgen/geometry/segment_distance.hpp"
+#include "bsgen/io/fort14.hpp"
+#include "test_support.hpp"
+
+namespace bsgen {
+namespace {
+
+std::vector<Vec2> square(double x0, double y0, double x1, double y1) {
+  return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+}
+
+std::vector<Vec2> random_points(const BBox& box, int n, unsigned seed, double grow = 0.1) {
+  std::mt19937_64 rng(seed);
+  const Vec2 e = box.size();
+  std::uniform_real_distribution<double> ux(box.lo.x - grow * e.x, box.hi.x + grow * e.x);
+  std::uniform_real_distribution<double> uy(box.lo.y - grow * e.y, box.hi.y + grow * e.y);
+  std::vector<Vec2> pts(n);
+  for (auto& p : pts)
+    p = {ux(rng), uy(rng)};
+  return pts;
+}
+
+double brute_distance(const Coastline& c, Vec2 p) {
+  double best = INFINITY;
+  for (const auto& s : c.segments())
+    best = std::min(best, segment_distance2(p, s.a, s.b));
+  return std::sqrt(best);
+}
+
+// Hand values on the water square [0, 9]² with the island [3, 6]² (the same domain two ways).
+void check_square_with_island(const Coastline& c) {
+  const double r2 = std::sqrt(2.0);
+  EXPECT_DOUBLE_EQ(signed_distance(c, {1, 1}), -1.0);      // water
+  EXPECT_DOUBLE_EQ(signed_distance(c, {1.5, 4.5}), -1.5);  // water, nearest: x = 0 and x = 3 tie
+  EXPECT_DOUBLE_EQ(signed_distance(c, {4.5, 4.5}), 1.5);   // inside the island
+  EXPECT_DOUBLE_EQ(signed_distance(c, {4.5, 3.25}), 0.25); // inside the island near its south side
+  EXPECT_DOUBLE_EQ(signed_distance(c, {-2, 4}), 2.0);      // outside
+  EXPECT_DOUBLE_EQ(signed_distance(c, {-3, -4}), 5.0);     // outside, nearest is the corner
+  EXPECT_DOUBLE_EQ(signed_distance(c, {12, 13}), 5.0);
+  // On the contour: edges, vertices, island edges and corners.
+  for (Vec2 p : {Vec2{4.5, 0}, Vec2{0, 0}, Vec2{9, 9}, Vec2{9, 2.25}, Vec2{3, 4}, Vec2{3, 3}, Vec2{6, 6}, Vec2{5, 6}}) {
+    EXPECT_EQ(signed_distance(c, p), 0.0) << p.x << "," << p.y;
+    EXPECT_EQ(domain_side(c, p), DomainSide::OnContour);
+    EXPECT_TRUE(inside_domain(c, p));
+  }
+  // Reflex corners of the water (the island's corners): water outside the island corner, land inside.
+  EXPECT_NEAR(signed_distance(c, {2.9, 2.9}), -0.1 * r2, 1e-15);
+  EXPECT_NEAR(signed_distance(c, {6.1, 2.8}), -std::hypot(0.1, 0.2), 1e-15);
+  EXPECT_NEAR(signed_distance(c, {2.95, 3.5}), -0.05, 1e-15);
+  EXPECT_NEAR(signed_distance(c, {3.1, 3.1}), 0.1, 1e-15);
+  EXPECT_NEAR(signed_distance(c, {5.99, 5.9}), 0.01, 1e-15);
+  // Convex corners of the water (the outer square's corners).
+  EXPECT_NEAR(signed_distance(c, {0.1, 0.1}), -0.1, 1e-15);
+  EXPECT_NEAR(signed_distance(c, {-0.1, -0.1}), 0.1 * r2, 1e-15);
+  EXPECT_NEAR(signed_distance(c, {-0.1, 0.05}), 0.1, 1e-15);
+  EXPECT_NEAR(signed_distance(c, {8.9, 9.2}), 0.2, 1e-15);
+  // 9 ± 1e-9 is not representable: compare with the represented offset.
+  const double up = (9.0 + 1e-9) - 9.0, down = 9.0 - (9.0 - 1e-9);
+  EXPECT_DOUBLE_EQ(signed_distance(c, {9.0 + 1e-9, 9.0 + 1e-9}), up * r2);
+  EXPECT_DOUBLE_EQ(signed_distance(c, {9.0 - 1e-9, 9.0 - 1e-9}), -down);
+  // Tiny offsets from an edge keep their sign.
+  EXPECT_LT(signed_distance(c, {4.5, 1e-12}), 0.0);
+  EXPECT_GT(signed_distance(c, {4.5, -1e-12}), 0.0);
+  EXPECT_GT(signed_distance(c, {4.5, 3.0 + 1e-12}), 0.0);
+  EXPECT_LT(signed_distance(c, {4.5, 3.0 - 1e-12}), 0.0);
+  // Far away, also far outside the grid.
+  EXPECT_DOUBLE_EQ(signed_distance(c, {1e7, 4.5}), 1e7 - 9.0);
+  EXPECT_DOUBLE_EQ(signed_distance(c, {-3e12, -4e12}), 5e12);
+  EXPECT_FALSE(inside_domain(c, {1e7, 4.5}));
+  EXPECT_EQ(domain_side(c, {1, 1}), DomainSide::Inside);
+  EXPECT_EQ(domain_side(c, {4, 4}), DomainSide::Outside);
+}
+
+TEST(SignedDistance, SquareWithIslandFromLoops) {
+  check_square_with_island(Coastline::from_loops({{square(0, 0, 9, 9), {}}, {square(3, 3, 6, 6), {}}}));
+}
+
+TEST(SignedDistance, SquareWithIslandFromMesh) {
+  check_square_with_island(build_coastline(test::grid_mesh(9, 9, 1.0, true)));
+}
+
+TEST(SignedDistance, ClockwiseInputDoesNotFlipTheSign) {
+  // Loops in the "wrong" orientation, and a mesh with clockwise triangles.
+  auto outer = square(0, 0, 9, 9);
+  std::reverse(outer.begin(), outer.end());
+  auto island = square(3, 3, 6, 6);
+  std::reverse(island.begin(), island.end());
+  check_square_with_island(Coastline::from_loops({{island, {}}, {outer, {}}}));
+  OceanMesh mesh = test::grid_mesh(9, 9, 1.0, true);
+  for (auto& t : mesh.triangles)
+    std::swap(t[1], t[2]);
+  check_square_with_island(build_coastline(mesh));
+}
+
+TEST(SignedDistance, SharpVerticesAndNarrowGaps) {
+  // A land needle (a notch of the outer loop, 1e-3 wide at the top, a sharp tip at y = 1) and two islands separated
+  // by a 1e-6 wide water gap: where pseudo-normal signs fail. The sign must follow the polygons exactly.
+  const Coastline c =
+      Coastline::from_loops({{{{0, 0}, {10, 0}, {10, 10}, {5.001, 10}, {5.0005, 1}, {5.0, 10}, {0, 10}}, {}},
+                             {square(1, 2, 2, 3), {}},
+                             {square(2 + 1e-6, 2, 3, 3), {}}});
+  EXPECT_LT(signed_distance(c, {5.0005, 0.999}), 0.0); // below the tip: water
+  EXPECT_GT(signed_distance(c, {5.0005, 5.0}), 0.0);   // in the needle: land
+  EXPECT_GT(signed_distance(c, {5.0005, 1.0 + 1e-6}), 0.0);
+  EXPECT_LT(signed_distance(c, {5.0005 + 1e-3, 5.0}), 0.0);
+  EXPECT_LT(signed_distance(c, {5.0005 - 1e-3, 5.0}), 0.0);
+  EXPECT_EQ(signed_distance(c, {5.0005, 1.0}), 0.0);
+  // Same y as vertices (tip, island corners): the crossing rule must count them right.
+  EXPECT_LT(signed_distance(c, {0.5, 1.0}), 0.0);
+  EXPECT_LT(signed_distance(c, {8.0, 1.0}), 0.0);
+  EXPECT_LT(signed_distance(c, {0.5, 2.0}), 0.0);
+  EXPECT_LT(signed_distance(c, {4.0, 3.0}), 0.0);
+  EXPECT_LT(signed_distance(c, {2.0, 10.0 - 1e-9}), 0.0);
+  EXPECT_GT(signed_distance(c, {2.0, 10.0 + 1e-9}), 0.0);
+  // The gap between the islands.
+  EXPECT_NEAR(signed_distance(c, {2 + 5e-7, 2.5}), -5e-7, 1e-15);
+  EXPECT_GT(signed_distance(c, {2 - 1e-7, 2.5}), 0.0);
+  EXPECT_GT(signed_distance(c, {2 + 1.1e-6, 2.5}), 0.0);
+  EXPECT_EQ(signed_distance(c, {2, 2.5}), 0.0);
+  EXPECT_EQ(signed_distance(c, {2 + 1e-6, 2}), 0.0);
+}
+
+// Every random point: |sdf| equals brute force, and sdf < 0 exactly when the point is in a triangle of the mesh.
+void check_against_mesh(const OceanMesh& mesh, int n, unsigned seed) {
+  const Coastline c = build_coastline(mesh);
+  const TriangleLocator loc(mesh);
+  auto pts = random_points(c.bbox(), n, seed);
+  // Boundary vertices (sdf 0) and points very close to the contour on both sides.
+  std::mt19937 rng(seed);
+  for (std::size_t s = 0; s < c.size(); s += 3) {
+    const auto& sg = c.segments()[s];
+    pts.push_back(sg.a);
+    const Vec2 d = sg.b - sg.a;
+    const Vec2 nrm = Vec2{-d.y, d.x} / norm(d);
+    const double f = std::uniform_real_distribution<double>(0.05, 0.95)(rng);
+    pts.push_back(sg.a + d * f + nrm * (1e-6 * norm(d)));
+    pts.push_back(sg.a + d * f - nrm * (1e-6 * norm(d)));
+  }
+  const auto batch = signed_distance(c, std::span<const Vec2>(pts));
+  int inside = 0, outside = 0, on = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const double sdf = signed_distance(c, pts[i]);
+    ASSERT_EQ(batch[i], sdf) << i;
+    const double d = brute_distance(c, pts[i]);
+    if (sdf == 0.0) {
+      ++on;
+      ASSERT_LT(d, 1e-9 * norm(c.bbox().size())) << i;
+      ASSERT_GE(loc.locate(pts[i]), 0) << i; // a contour point is in a closed triangle
+      continue;
+    }
+    ASSERT_EQ(std::fabs(sdf), d) << i;
+    const bool in_mesh = loc.locate(pts[i]) >= 0;
+    ASSERT_EQ(sdf < 0.0, in_mesh) << i << " at " << pts[i].x << "," << pts[i].y << " sdf " << sdf;
+    (sdf < 0 ? inside : outside)++;
+  }
+  EXPECT_GT(inside, n / 20);
+  EXPECT_GT(outside, n / 20);
+  EXPECT_GT(on, 0);
+}
+
+TEST(SignedDistance, ArchipelagoMatchesBruteForceAndTriangleLocation) {
+  check_against_mesh(make_example({"archipelago", 0.0, 1}), 20000, 3);
+  check_against_mesh(make_example({"archipelago", 0.0, 5}), 5000, 4);
+}
+
+TEST(SignedDistance, BahamasMatchesBruteForceAndTriangleLocation) {
+  BSGEN_REQUIRE_MESH(path, "bahamas.14");
+  Diagnostics diag;
+  check_against_mesh(io::read_fort14(path.string(), diag), 20000, 5);
+}
+
+TEST(SignedDistance, GulfOfMexicoProjectedMatchesTriangleLocation) {
+  BSGEN_REQUIRE_MESH(path, "gulf_of_mexico.14");
+  Diagnostics diag;
+  OceanMesh geo = io::read_fort14(path.string(), diag);
+  geo.crs.kind = CoordinateKind::Geographic;
+  check_against_mesh(project_to_metres(geo, CppProjection{-94.5, 29.0}), 5000, 6);
+}
+
+TEST(SignedDistance, MediterraneanSignMatchesTriangleLocation) {
+  BSGEN_REQUIRE_MESH(path, "mediterranean.14");
+  Diagnostics diag;
+  const OceanMesh mesh = io::read_fort14(path.string(), diag);
+  const Coastline c = build_coastline(mesh);
+  EXPECT_EQ(c.loops().size(), 370u); // mainland + 369 islands
+  const TriangleLocator loc(mesh);
+  const auto pts = random_points(c.bbox(), 50000, 8);
+  const auto sdf = signed_distance(c, std::span<const Vec2>(pts));
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    if (sdf[i] != 0.0) {
+      ASSERT_EQ(sdf[i] < 0.0, loc.locate(pts[i]) >= 0) << i;
+    }
+  for (std::size_t i = 0; i < pts.size(); i += 250)
+    ASSERT_EQ(std::fabs(sdf[i]), brute_distance(c, pts[i])) << i;
+}
+
+TEST(SignedDistance, BatchIsDeterministicAcrossThreadCounts) {
+  const Coastline c = build_coastline(make_example({"archipelago", 0.0, 1}));
+  const auto pts = random_points(c.bbox(), 20000, 9);
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const auto one = signed_distance(c, std::span<const Vec2>(pts));
+  omp_set_num_threads(std::max(2, saved));
+  const auto two = signed_distance(c, std::span<const Vec2>(pts));
+  omp_set_num_threads(saved);
+  EXPECT_EQ(one, two);
+}
+
+TEST(SignedDistance, SignedNearestGivesTheProjection) {
+  const Coastline c = Coastline::from_loops({{square(0, 0, 9, 9), {}}, {square(3, 3, 6, 6), {}}});
+  const auto r = signed_nearest(c, {4.5, 2.5});
+  EXPECT_DOUBLE_EQ(r.sdf, -0.5);
+  EXPECT_EQ(r.hit.point, (Vec2{4.5, 3.0}));
+  EXPECT_EQ(r.hit.kind, BoundaryKind::Island);
+  const Coastline empty;
+  EXPECT_TRUE(std::isinf(signed_distance(empty, {0, 0})));
+  EXPECT_FALSE(inside_domain(empty, {0, 0}));
+}
+
+TEST(TriangleLocator, LocatesCentroidsVerticesAndOutsidePoints) {
+  const OceanMesh mesh = make_example({"archipelago", 0.0, 1});
+  const TriangleLocator loc(mesh);
+  EXPECT_EQ(loc.num_triangles(), mesh.num_triangles());
+  std::vector<int> smallest(mesh.num_nodes(), INT32_MAX);
+  for (int t = 0; t < static_cast<int>(mesh.num_triangles()); ++t) {
+    const auto& tr = mesh.triangles[t];
+    const Vec2 g = (mesh.xy[tr[0]] + mesh.xy[tr[1]] + mesh.xy[tr[2]]) / 3.0;
+    ASSERT_EQ(loc.locate(g), t);
+    for (int v : tr)
+      smallest[v] = std::min(smallest[v], t);
+  }
+  for (std::size_t v = 0; v < mesh.num_nodes(); ++v)
+    ASSERT_EQ(loc.locate(mesh.xy[v]), smallest[v]) << v; // closed test, smallest index
+  EXPECT_EQ(loc.locate({-1e9, 0}), -1);
+  EXPECT_EQ(loc.locate({NAN, 0}), -1);
+}
+
+TEST(TriangleLocator, FindsEveryNodeIncludingTheBoundingBoxCorners) {
+  // Spacing 0.1: the grid's top and right ends (origin + n·cell) round differently from the largest coordinates.
+  for (int n : {3, 7, 10}) {
+    const OceanMesh mesh = test::grid_mesh(n, n + 4, 0.1, false);
+    const TriangleLocator loc(mesh);
+    for (std::size_t v = 0; v < mesh.num_nodes(); ++v)
+      ASSERT_GE(loc.locate(mesh.xy[v]), 0) << n << " node " << v;
+  }
+}
+
+TEST(TriangleLocator, InterpolatesLinearFieldsExactly) {
+  const OceanMesh mesh = test::grid_mesh(9, 9, 1.0, true);
+  const TriangleLocator loc(mesh);
+  std::vector<double> f(mesh.num_nodes());
+  for (std::size_t v = 0; v < f.size(); ++v)
+    f[v] = 2.0 * mesh.xy[v].x - 3.0 * mesh.xy[v].y + 1.0;
+  for (Vec2 p : {Vec2{0.3, 0.7}, Vec2{8.9, 0.1}, Vec2{2.5, 7.5}, Vec2{0, 0}, Vec2{9, 9}, Vec2{3, 4.5}})
+    EXPECT_NEAR(loc.interpolate(f, p, -99.0), 2.0 * p.x - 3.0 * p.y + 1.0, 1e-12) << p.x << "," << p.y;
+  EXPECT_EQ(loc.interpolate(f, {4.5, 4.5}, -99.0), -99.0); // in the island
+  EXPECT_EQ(loc.locate({4.5, 4.5}), -1);
+  const auto b = loc.locate_barycentric({0.25, 0.5});
+  ASSERT_GE(b.triangle, 0);
+  EXPECT_NEAR(b.bary[0] + b.bary[1] + b.bary[2], 1.0, 1e-15);
+  const std::vector<Vec2> pts{{0.3, 0.7}, {4.5, 4.5}, {20, 20}};
+  const auto many = loc.locate(std::span<const Vec2>(pts));
+  EXPECT_EQ(many, (std::vector<int>{loc.locate(pts[0]), -1, -1}));
+}
+
+} // namespace
+} // namespace bsgen
