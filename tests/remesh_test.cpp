@@ -359,9 +359,9 @@ TEST(RemeshStage, GulfOfMexico) {
   for (int blocks : {300, 999}) {
     SCOPED_TRACE(blocks);
     const StageOutcome o = simplify_and_remesh(input, blocks);
-    // Measured min 0.178 (N_B = 300; simplified 0.149) and 0.397 (N_B = 999): a poor triangle whose vertices are
-    // all on the coast cannot be moved by the interior smoothing.
-    expect_sound(o, blocks, 0.15);
+    // Measured min 0.468 (N_B = 300; simplified 0.149) and 0.397 (N_B = 999). Without the final quality flips
+    // N_B = 300 ends at 0.178: a poor triangle with all vertices on the coast, which smoothing cannot move.
+    expect_sound(o, blocks, 0.35);
   }
 }
 

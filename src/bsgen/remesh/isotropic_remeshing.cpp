@@ -180,6 +180,7 @@ RemeshResult remesh_to_faces(HalfedgeMesh& hm, const ScalarGrid& size, int targe
   // Final pass without count changes: flips (the same quality guard) and a longer smoothing.
   auto t0 = Clock::now();
   res.final_flips = valence_flip_pass(hm, options.flips);
+  if (options.repair_quality_below > 0.0) res.final_flips += quality_flip_pass(hm, options.repair_quality_below);
   res.flip_s += seconds_since(t0);
   t0 = Clock::now();
   smooth_interior(hm, options.final_smoothing_iterations, options.iso_threshold);

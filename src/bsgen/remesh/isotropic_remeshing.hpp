@@ -51,9 +51,11 @@ struct RemeshOptions {
   int smoothing_iterations = 10;
   int final_smoothing_iterations = 100;
   double iso_threshold = 0.5; ///< q_iso switches from mean ratio to mean ratio + Laplace at this value (paper 0.5)
-  FlipOptions flips;          ///< valence flips in the loop and in the final pass
-  int size_samples = 10;      ///< size-field samples per edge for h̄ (Eq. 5; the authors' 10)
-  bool exact_count = true;    ///< force exactly target_faces triangles at the end
+  /// Final pass only: quality_flip_pass for triangles below this mean ratio (0 = off; our addition).
+  double repair_quality_below = 0.3;
+  FlipOptions flips;       ///< valence flips in the loop and in the final pass
+  int size_samples = 10;   ///< size-field samples per edge for h̄ (Eq. 5; the authors' 10)
+  bool exact_count = true; ///< force exactly target_faces triangles at the end
 };
 
 /// Fractions of edges below / inside / above [collapse_factor·r̄, split_factor·r̄], r̄ the mesh's own mean.

@@ -88,4 +88,27 @@ std::size_t valence_flip_pass(HalfedgeMesh& hm, const FlipOptions& options) {
   return flips;
 }
 
+std::size_t quality_flip_pass(HalfedgeMesh& hm, double below, int max_sweeps) {
+  auto& m = hm.mesh;
+  std::size_t flips = 0;
+  for (int sweep = 0; sweep < max_sweeps; ++sweep) {
+    std::size_t now = 0;
+    for (auto e : m.edges()) {
+      if (m.status(e).deleted() || m.is_boundary(e) || !m.is_flip_ok(e)) continue;
+      const Quad q = quad_of(m, e);
+      const Vec2 p1 = hm.point(q.v1), p2 = hm.point(q.v2), p3 = hm.point(q.v3), p4 = hm.point(q.v4);
+      const double q_old = std::min(mean_ratio(p1, p2, p3), mean_ratio(p2, p1, p4));
+      if (!(q_old < below)) continue;
+      const double q_new = std::min(mean_ratio(p1, p4, p3), mean_ratio(p4, p2, p3));
+      // A margin so that rounding cannot make two flips undo each other.
+      if (!(q_new > q_old + 1e-9)) continue;
+      m.flip(e);
+      ++now;
+    }
+    flips += now;
+    if (now == 0) break;
+  }
+  return flips;
+}
+
 } // namespace bsgen

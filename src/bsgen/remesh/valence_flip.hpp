@@ -43,4 +43,10 @@ const char* flip_violation(const HalfedgeMesh& hm, OpenMesh::EdgeHandle e, doubl
 /// Returns the number of flips. Precondition: a manifold CCW triangle mesh.
 std::size_t valence_flip_pass(HalfedgeMesh& hm, const FlipOptions& options = {});
 
+/// Quality repair (our addition for the final pass; not in the paper): flips an interior edge of a triangle with mean
+/// ratio < `below` when the flip raises the minimum mean ratio of the two triangles. Valence flips and interior
+/// smoothing cannot repair a poor triangle whose vertices all lie on the coast; this can. Sweeps in edge-index order
+/// up to `max_sweeps` times; returns the number of flips.
+std::size_t quality_flip_pass(HalfedgeMesh& hm, double below = 0.3, int max_sweeps = 5);
+
 } // namespace bsgen
