@@ -199,6 +199,24 @@ TEST(RemeshFlip, TanglingFlipRefused) {
   EXPECT_STREQ(flip_violation(hm, e, 0.0), "tangling");
 }
 
+TEST(RemeshFlip, QualityFlipRepairsASliver) {
+  // Edge (0,0)–(2,0) with v3 = (1, 0.1) above (a sliver, q ≈ 0.12) and v4 = (1, −1) below: the diagonal v3–v4 is
+  // better for both triangles.
+  OceanMesh om;
+  om.xy = {{0, 0}, {2, 0}, {1, 0.1}, {1, -1}};
+  om.depth = {1, 1, 1, 1};
+  om.triangles = {{0, 1, 2}, {1, 0, 3}};
+  HalfedgeMesh hm = to_halfedge(om);
+  EXPECT_EQ(quality_flip_pass(hm, 0.3), 1u);
+  const auto& m = hm.mesh;
+  EXPECT_TRUE(m.find_halfedge(VertexHandle(2), VertexHandle(3)).is_valid());
+  EXPECT_FALSE(m.find_halfedge(VertexHandle(0), VertexHandle(1)).is_valid());
+  const MeshCheck c = check_mesh(hm, 0.0);
+  EXPECT_EQ(c.inverted, 0u);
+  EXPECT_GT(c.min_quality, 0.3);
+  EXPECT_EQ(quality_flip_pass(hm, 0.3), 0u); // nothing left to repair
+}
+
 // ---- exact count ----
 
 struct GridCase {
