@@ -1,0 +1,292 @@
+// Quad block smoothing (quad/quad_smoothing.hpp): hand-checkable cases, random jittered quad grids and quad meshes
+// from the real pipeline (simplify → remesh → Blossom-Quad) before and after smoothing.
+#include "bsgen/quad/quad_smoothing.hpp"
+
+#include <cmath>
+#include <iostream>
+#include <random>
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include "bsgen/core/error.hpp"
+#include "bsgen/io/load_mesh.hpp"
+#include "bsgen/pipeline/block_structure.hpp"
+#include "test_support.hpp"
+
+namespace {
+
+using namespace bsgen;
+
+QuadMesh finish(QuadMesh m) {
+  m.depth.assign(m.xy.size(), 10.0);
+  m.boundary = unshared_sides(m, quad_adjacency(m));
+  return m;
+}
+
+/// n×n unit cells; interior nodes jittered uniformly by up to `jitter` per axis (re-drawn until every quad is
+/// simple CCW, so the input is valid but may be non-convex).
+QuadMesh jittered_grid(int n, double jitter, unsigned seed) {
+  QuadMesh m;
+  auto id = [n](int i, int j) { return j * (n + 1) + i; };
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i)
+      m.xy.push_back({double(i), double(j)});
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i)
+      m.quads.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> d(-jitter, jitter);
+  for (int j = 1; j < n; ++j)
+    for (int i = 1; i < n; ++i) {
+      const int v = id(i, j);
+      for (int attempt = 0; attempt < 100; ++attempt) {
+        m.xy[v] = {i + d(rng), j + d(rng)};
+        bool ok = true;
+        for (std::size_t q = 0; q < m.quads.size() && ok; ++q)
+          ok = is_simple_ccw_quad(m.corners(q));
+        if (ok) break;
+        m.xy[v] = {double(i), double(j)};
+      }
+    }
+  return finish(std::move(m));
+}
+
+bool same_boundary(const QuadMesh& a, const QuadMesh& b) {
+  if (a.boundary.size() != b.boundary.size()) return false;
+  for (std::size_t i = 0; i < a.boundary.size(); ++i) {
+    const auto &x = a.boundary[i], &y = b.boundary[i];
+    if (x.a != y.a || x.b != y.b || x.kind != y.kind) return false;
+    if (!(a.xy[x.a] == b.xy[y.a]) || !(a.xy[x.b] == b.xy[y.b])) return false;
+  }
+  return true;
+}
+
+/// The contract's postconditions, plus the observed improvement every test case must show.
+void expect_improved(const QuadMesh& before, const QuadMesh& after, const QuadSmoothingReport& rep,
+                     const QuadSmoothingOptions& o = {}, bool expect_fewer_nonconvex = true) {
+  EXPECT_EQ(after.num_quads(), before.num_quads());
+  EXPECT_EQ(check_quad_mesh(after), "");
+  EXPECT_TRUE(same_boundary(before, after));
+  EXPECT_EQ(rep.after.invalid, 0u);
+  for (std::size_t q = 0; q < after.num_quads(); ++q)
+    ASSERT_TRUE(is_simple_ccw_quad(after.corners(q))) << "quad " << q;
+  const QuadQualityStats b = quad_quality_stats(before), a = quad_quality_stats(after);
+  EXPECT_EQ(rep.before.nonconvex, b.nonconvex);
+  EXPECT_EQ(rep.after.nonconvex, a.nonconvex);
+  EXPECT_LE(a.nonconvex, b.nonconvex);
+  if (b.nonconvex > 0 && expect_fewer_nonconvex) {
+    EXPECT_LT(a.nonconvex, b.nonconvex);
+  }
+  // Guaranteed for the chosen metric.
+  EXPECT_GE(rep.metric_min_after, rep.metric_min_before);
+  EXPECT_GE(rep.metric_mean_after, rep.metric_mean_before);
+  double mn = INFINITY;
+  for (std::size_t q = 0; q < after.num_quads(); ++q)
+    mn = std::min(mn, quad_metric_quality(after.corners(q), o.metric));
+  EXPECT_DOUBLE_EQ(mn, rep.metric_min_after);
+  // Observed for η and the condition measure on every case here.
+  EXPECT_GE(a.min_blossom, b.min_blossom);
+  EXPECT_GT(a.mean_blossom, b.mean_blossom);
+  EXPECT_GE(a.min_condition, b.min_condition);
+  EXPECT_GT(a.mean_condition, b.mean_condition);
+}
+
+/// Where the reflex (or flat) corners of the non-convex quads sit: "b<k>" a boundary node in k quads, "i<k>" an
+/// interior node of valence k.
+std::string reflex_corners(const QuadMesh& m) {
+  std::vector<int> valence(m.num_nodes(), 0);
+  std::vector<char> boundary(m.num_nodes(), 0);
+  for (const auto& q : m.quads)
+    for (int v : q)
+      ++valence[v];
+  for (const auto& e : m.boundary)
+    boundary[e.a] = boundary[e.b] = 1;
+  std::string out;
+  for (std::size_t q = 0; q < m.num_quads(); ++q) {
+    const auto c = m.corners(q);
+    for (int k = 0; k < 4; ++k)
+      if (!(orient2d(c[(k + 3) % 4], c[k], c[(k + 1) % 4]) > 0.0)) {
+        const int v = m.quads[q][k];
+        out += (boundary[v] ? " b" : " i") + std::to_string(valence[v]);
+      }
+  }
+  return out;
+}
+
+void print(const std::string& name, const QuadSmoothingReport& r) {
+  std::cout << name << ": nonconvex " << r.before.nonconvex << " -> " << r.after.nonconvex << ", eta min/mean "
+            << r.before.min_blossom << "/" << r.before.mean_blossom << " -> " << r.after.min_blossom << "/"
+            << r.after.mean_blossom << ", condition min/mean " << r.before.min_condition << "/"
+            << r.before.mean_condition << " -> " << r.after.min_condition << "/" << r.after.mean_condition
+            << "; sweeps " << r.sweeps << ", moves " << r.moves << ", resplits " << r.resplits << ", "
+            << r.seconds * 1e3 << " ms\n";
+}
+
+bool identical(const QuadMesh& a, const QuadMesh& b) {
+  if (a.quads != b.quads || a.xy.size() != b.xy.size()) return false;
+  for (std::size_t i = 0; i < a.xy.size(); ++i)
+    if (!(a.xy[i] == b.xy[i])) return false;
+  return true;
+}
+
+} // namespace
+
+TEST(QuadSmoothing, DisplacedCentreOfTwoByTwoGridReturnsToTheCentre) {
+  QuadMesh m = jittered_grid(2, 0.0, 1);
+  m.xy[4] = {1.6, 1.3};
+  const QuadMesh before = m;
+  const auto rep = smooth_quad_mesh(m);
+  expect_improved(before, m, rep);
+  // Within the resolution of the candidate grid (finest spacing 0.5·(1/3)³ of the ring extent).
+  EXPECT_NEAR(m.xy[4].x, 1.0, 2e-2);
+  EXPECT_NEAR(m.xy[4].y, 1.0, 2e-2);
+  EXPECT_GT(rep.after.min_blossom, 0.97);
+  EXPECT_EQ(rep.free_vertices, 1);
+  EXPECT_EQ(rep.moved_vertices, 1);
+}
+
+TEST(QuadSmoothing, ReflexInteriorCornerIsMadeConvex) {
+  // The centre of a 2×2 grid pushed so far that the quad at (1,1)… is non-convex at it.
+  QuadMesh m = jittered_grid(2, 0.0, 1);
+  m.xy[4] = {0.3, 0.35};
+  ASSERT_EQ(check_quad_mesh(m), "");
+  ASSERT_GT(quad_quality_stats(m).nonconvex, 0u);
+  const QuadMesh before = m;
+  const auto rep = smooth_quad_mesh(m);
+  expect_improved(before, m, rep);
+  EXPECT_EQ(rep.after.nonconvex, 0u);
+}
+
+TEST(QuadSmoothing, SquareGridIsAFixedPoint) {
+  QuadMesh m = jittered_grid(5, 0.0, 1);
+  const QuadMesh before = m;
+  const auto rep = smooth_quad_mesh(m);
+  EXPECT_EQ(rep.moves, 0);
+  EXPECT_TRUE(identical(before, m));
+  EXPECT_TRUE(rep.converged);
+}
+
+TEST(QuadSmoothing, ResplitFixesFlatBoundaryCorners) {
+  // A 2×1 rectangle split along its (0,0)–(2,1) diagonal of the hexagon: both quads have a 180° corner at the middle
+  // nodes of the long sides, which are boundary nodes (fixed). The re-split along (1,0)–(1,1) gives two unit squares.
+  QuadMesh m;
+  m.xy = {{0, 0}, {1, 0}, {2, 0}, {2, 1}, {1, 1}, {0, 1}};
+  m.quads = {{0, 1, 2, 3}, {3, 4, 5, 0}};
+  m = finish(std::move(m));
+  ASSERT_EQ(check_quad_mesh(m), "");
+  ASSERT_EQ(quad_quality_stats(m).nonconvex, 2u);
+  const QuadMesh before = m;
+  QuadSmoothingOptions no_resplit;
+  no_resplit.resplit = false;
+  QuadMesh fixed = m;
+  EXPECT_EQ(smooth_quad_mesh(fixed, no_resplit).after.nonconvex, 2u); // no free vertex: nothing moves
+  const auto rep = smooth_quad_mesh(m);
+  EXPECT_EQ(rep.resplits, 1);
+  EXPECT_EQ(rep.after.nonconvex, 0u);
+  EXPECT_NEAR(rep.after.min_blossom, 1.0, 1e-12);
+  EXPECT_EQ(check_quad_mesh(m), "");
+  EXPECT_TRUE(same_boundary(before, m));
+  EXPECT_EQ(m.num_quads(), 2u);
+}
+
+TEST(QuadSmoothing, JitteredGrids) {
+  for (unsigned seed : {1u, 2u, 3u, 4u}) {
+    for (double jitter : {0.3, 0.45}) {
+      QuadMesh m = jittered_grid(20, jitter, seed);
+      const QuadMesh before = m;
+      const auto rep = smooth_quad_mesh(m);
+      SCOPED_TRACE(testing::Message() << "seed " << seed << " jitter " << jitter);
+      expect_improved(before, m, rep);
+      EXPECT_EQ(rep.after.nonconvex, 0u);
+      EXPECT_GT(rep.after.mean_blossom, 0.9);
+      if (seed == 1) print("grid 20x20 jitter " + std::to_string(jitter), rep);
+    }
+  }
+}
+
+TEST(QuadSmoothing, MetricsAllImproveOnAJitteredGrid) {
+  for (QuadCornerMetric metric : {QuadCornerMetric::Condition, QuadCornerMetric::Angle, QuadCornerMetric::Combined}) {
+    QuadMesh m = jittered_grid(12, 0.4, 9);
+    const QuadMesh before = m;
+    QuadSmoothingOptions o;
+    o.metric = metric;
+    const auto rep = smooth_quad_mesh(m, o);
+    expect_improved(before, m, rep, o);
+  }
+}
+
+TEST(QuadSmoothing, QuadMetricQualityMatchesConditionQuality) {
+  const std::array<Vec2, 4> q{Vec2{0, 0}, Vec2{2, 0.2}, Vec2{1.7, 1.1}, Vec2{-0.2, 0.9}};
+  EXPECT_DOUBLE_EQ(quad_metric_quality(q, QuadCornerMetric::Condition), condition_quality(q));
+  // Angle metric of a convex quad is the Blossom quality η.
+  EXPECT_NEAR(quad_metric_quality(q, QuadCornerMetric::Angle), blossom_quality(q), 1e-12);
+  const std::array<Vec2, 4> sq{Vec2{0, 0}, Vec2{1, 0}, Vec2{1, 1}, Vec2{0, 1}};
+  EXPECT_DOUBLE_EQ(quad_metric_quality(sq, QuadCornerMetric::Combined), 1.0);
+  // A reflex corner gives a negative value under every metric.
+  const std::array<Vec2, 4> dart{Vec2{0, 0}, Vec2{2, 1}, Vec2{0, 2}, Vec2{0.5, 1}};
+  for (QuadCornerMetric metric : {QuadCornerMetric::Condition, QuadCornerMetric::Angle, QuadCornerMetric::Combined})
+    EXPECT_LT(quad_metric_quality(dart, metric), 0.0);
+}
+
+TEST(QuadSmoothing, InvalidOptionsAndMeshesThrow) {
+  QuadMesh m = jittered_grid(3, 0.0, 1);
+  QuadSmoothingOptions o;
+  o.grid_size = 2;
+  EXPECT_THROW(smooth_quad_mesh(m, o), OptionError);
+  o = {};
+  o.depth = 0;
+  EXPECT_THROW(smooth_quad_mesh(m, o), OptionError);
+  o = {};
+  o.tolerance = NAN;
+  EXPECT_THROW(smooth_quad_mesh(m, o), OptionError);
+  QuadMesh bad = m;
+  std::swap(bad.quads[0][1], bad.quads[0][3]); // clockwise quad
+  EXPECT_THROW(smooth_quad_mesh(bad), std::invalid_argument);
+}
+
+namespace {
+
+QuadMesh pipeline_quads(const std::filesystem::path& path, int blocks) {
+  Diagnostics diag;
+  const io::LoadedMesh lm = io::load_mesh(path.string(), {}, diag);
+  Options o;
+  o.blocks = blocks;
+  o.quad_smoothing.enabled = false; // the raw Blossom-Quad output
+  return build_block_structure(lm.metric, o).quads;
+}
+
+void real_case(const std::string& name, int blocks, bool expect_fewer_nonconvex = true) {
+  BSGEN_REQUIRE_MESH(path, name);
+  const QuadMesh raw = pipeline_quads(path, blocks);
+  ASSERT_EQ(raw.num_quads(), std::size_t(blocks));
+  QuadMesh m = raw;
+  const auto rep = smooth_quad_mesh(m);
+  print(name + " N_B=" + std::to_string(blocks), rep);
+  std::cout << "  reflex corners before:" << reflex_corners(raw) << "\n  after:" << reflex_corners(m) << "\n";
+  expect_improved(raw, m, rep, {}, expect_fewer_nonconvex);
+  EXPECT_LT(rep.seconds, 0.5);
+  // Determinism: a second run and a run on one thread give the same mesh.
+  QuadMesh again = raw;
+  smooth_quad_mesh(again);
+  EXPECT_TRUE(identical(m, again));
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  QuadMesh one = raw;
+  smooth_quad_mesh(one);
+  omp_set_num_threads(2);
+  QuadMesh two = raw;
+  smooth_quad_mesh(two);
+  omp_set_num_threads(threads);
+  EXPECT_TRUE(identical(m, one));
+  EXPECT_TRUE(identical(m, two));
+}
+
+} // namespace
+
+TEST(QuadSmoothing, RealBahamas53) { real_case("bahamas.14", 53); }
+// Gulf's single non-convex quad has its reflex corner on a concave coast node that no move or re-split fixes.
+TEST(QuadSmoothing, RealGulfOfMexico300) { real_case("gulf_of_mexico.14", 300, false); }
+TEST(QuadSmoothing, RealWnatEast300) { real_case("wnat_east.14", 300); }
+TEST(QuadSmoothing, RealWnatEast1000) { real_case("wnat_east.14", 1000); }
+TEST(QuadSmoothing, RealNorthSea250) { real_case("north_sea.msh", 250); }
