@@ -55,7 +55,11 @@ void BM_SmoothJitteredGrid(benchmark::State& state) {
 BENCHMARK(BM_SmoothJitteredGrid)->Unit(benchmark::kMillisecond);
 
 void BM_SmoothPipeline(benchmark::State& state, const char* name) {
-  BSGEN_BENCH_MESH(state, name);
+  const io::LoadedMesh* lm = bench::loaded_mesh(name);
+  if (!lm) {
+    state.SkipWithError("shared mesh not found (set BSGEN_MESH_DIR)");
+    return;
+  }
   static std::map<std::pair<std::string, int>, QuadMesh> cache;
   const int blocks = static_cast<int>(state.range(0));
   auto& raw = cache[{name, blocks}];
