@@ -1,0 +1,550 @@
+#include "bsgen/adapt/masking.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <queue>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include "bsgen/core/error.hpp"
+#include "bsgen/fields/signed_distance.hpp"
+#include "bsgen/metrics/quality.hpp"
+
+namespace bsgen {
+namespace {
+
+using Tri = std::array<int, 3>;
+
+/// Triangle adjacency across edges and vertex → triangle incidence.
+struct Topo {
+  int nv = 0;
+  int nt = 0;
+  const std::vector<Tri>* tri = nullptr;
+  std::vector<Tri> nbr; ///< nbr[t][k]: triangle across edge (tri[t][k], tri[t][(k+1)%3]), −1 on the grid boundary
+  std::vector<int> off; ///< CSR vertex → triangles
+  std::vector<int> list;
+  std::span<const int> tris_of(int v) const {
+    return {list.data() + off[v], static_cast<std::size_t>(off[v + 1] - off[v])};
+  }
+};
+
+Topo build_topo(std::size_t num_nodes, const std::vector<Tri>& tris) {
+  if (num_nodes > static_cast<std::size_t>(std::numeric_limits<int>::max()) ||
+      tris.size() > static_cast<std::size_t>(std::numeric_limits<int>::max() / 3))
+    throw std::invalid_argument("mask_grid: grid too large for int indices");
+  Topo tp;
+  tp.nv = static_cast<int>(num_nodes);
+  tp.nt = static_cast<int>(tris.size());
+  tp.tri = &tris;
+  tp.nbr.assign(tris.size(), Tri{-1, -1, -1});
+  tp.off.assign(num_nodes + 1, 0);
+  struct E {
+    std::int64_t key;
+    int t, k;
+    bool fwd;
+  };
+  std::vector<E> edges;
+  edges.reserve(tris.size() * 3);
+  for (int t = 0; t < tp.nt; ++t) {
+    const Tri& v = tris[t];
+    for (int k = 0; k < 3; ++k)
+      if (v[k] < 0 || v[k] >= tp.nv)
+        throw std::invalid_argument("mask_grid: triangle " + std::to_string(t) + " has node index out of range");
+    if (v[0] == v[1] || v[1] == v[2] || v[0] == v[2])
+      throw std::invalid_argument("mask_grid: triangle " + std::to_string(t) + " repeats a vertex");
+    for (int k = 0; k < 3; ++k) {
+      const int a = v[k], b = v[(k + 1) % 3];
+      edges.push_back({static_cast<std::int64_t>(std::min(a, b)) * tp.nv + std::max(a, b), t, k, a < b});
+      ++tp.off[a + 1];
+    }
+  }
+  std::sort(edges.begin(), edges.end(),
+            [](const E& x, const E& y) { return x.key != y.key ? x.key < y.key : x.t < y.t; });
+  for (std::size_t i = 0; i < edges.size();) {
+    std::size_t j = i;
+    while (j < edges.size() && edges[j].key == edges[i].key)
+      ++j;
+    if (j - i > 2 || (j - i == 2 && edges[i].fwd == edges[i + 1].fwd))
+      throw std::invalid_argument("mask_grid: an edge of triangle " + std::to_string(edges[i].t) +
+                                  " is not manifold (shared by more than two triangles or in the same direction)");
+    if (j - i == 2) {
+      tp.nbr[edges[i].t][edges[i].k] = edges[i + 1].t;
+      tp.nbr[edges[i + 1].t][edges[i + 1].k] = edges[i].t;
+    }
+    i = j;
+  }
+  for (int v = 0; v < tp.nv; ++v)
+    tp.off[v + 1] += tp.off[v];
+  tp.list.resize(tp.off[tp.nv]);
+  std::vector<int> fill(tp.off.begin(), tp.off.end() - 1);
+  for (int t = 0; t < tp.nt; ++t)
+    for (int k = 0; k < 3; ++k)
+      tp.list[fill[tris[t][k]]++] = t;
+  return tp;
+}
+
+int components(const Topo& tp, const std::vector<std::uint8_t>& active, std::vector<int>& comp) {
+  comp.assign(tp.nt, -1);
+  int nc = 0;
+  std::vector<int> stack;
+  for (int s = 0; s < tp.nt; ++s) {
+    if (!active[s] || comp[s] >= 0) continue;
+    comp[s] = nc;
+    stack.push_back(s);
+    while (!stack.empty()) {
+      const int t = stack.back();
+      stack.pop_back();
+      for (int n : tp.nbr[t])
+        if (n >= 0 && active[n] && comp[n] < 0) {
+          comp[n] = nc;
+          stack.push_back(n);
+        }
+    }
+    ++nc;
+  }
+  return nc;
+}
+
+/// The fans (edge-connected groups around v) of the triangles at v with active[t] == want, each sorted, the groups
+/// in order of their smallest triangle.
+std::vector<std::vector<int>> fans_at(const Topo& tp, int v, const std::vector<std::uint8_t>& active, bool want) {
+  const auto inc = tp.tris_of(v);
+  std::vector<int> parent(inc.size());
+  for (std::size_t i = 0; i < inc.size(); ++i)
+    parent[i] = static_cast<int>(i);
+  auto find = [&](int i) {
+    while (parent[i] != i)
+      i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  auto local = [&](int t) { return static_cast<int>(std::find(inc.begin(), inc.end(), t) - inc.begin()); };
+  for (std::size_t i = 0; i < inc.size(); ++i) {
+    const int t = inc[i];
+    if ((active[t] != 0) != want) continue;
+    const Tri& tv = (*tp.tri)[t];
+    for (int k = 0; k < 3; ++k) {
+      if (tv[k] != v && tv[(k + 1) % 3] != v) continue; // the edge opposite v
+      const int n = tp.nbr[t][k];
+      if (n >= 0 && (active[n] != 0) == want) {
+        const int a = find(static_cast<int>(i)), b = find(local(n));
+        parent[std::max(a, b)] = std::min(a, b);
+      }
+    }
+  }
+  std::map<int, std::vector<int>> groups; // keyed by root = smallest local index of the group
+  for (std::size_t i = 0; i < inc.size(); ++i)
+    if ((active[inc[i]] != 0) == want) groups[find(static_cast<int>(i))].push_back(inc[i]);
+  std::vector<std::vector<int>> out;
+  for (auto& [root, g] : groups) {
+    std::sort(g.begin(), g.end());
+    out.push_back(std::move(g));
+  }
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.front() < b.front(); });
+  return out;
+}
+
+/// First (component-before, body) key whose wet active triangles lie in two components now: returns the key and the
+/// first component; {−1, −1} when none.
+struct Split {
+  std::int64_t key = -1;
+  int comp = -1;
+};
+Split find_split(const Topo& tp, const std::vector<std::uint8_t>& active, const std::vector<int>& before,
+                 const std::vector<int>& body, const std::vector<int>& comp, int num_bodies) {
+  std::map<std::int64_t, int> first;
+  for (int t = 0; t < tp.nt; ++t) {
+    if (!active[t] || body[t] < 0 || before[t] < 0) continue;
+    const std::int64_t key = static_cast<std::int64_t>(before[t]) * num_bodies + body[t];
+    auto [it, inserted] = first.emplace(key, comp[t]);
+    if (!inserted && it->second != comp[t]) return {key, it->second};
+  }
+  return {};
+}
+
+struct Masker {
+  const Topo& tp;
+  const std::vector<Vec2>& xy;
+  const Coastline& coast;
+  const MaskOptions& opt;
+  std::vector<std::uint8_t> active, locked, just;
+  std::vector<double> frac;
+  std::vector<int> body;
+  int num_bodies = 1;
+  int restored_total = 0;
+
+  /// Rule 6 after a rule masked the triangles flagged in `just`: reconnect split water bodies by the cheapest chains
+  /// of just-masked triangles of the same former component. Returns the number of triangles unmasked.
+  int restore(const std::vector<int>& before) {
+    int restored = 0;
+    std::vector<int> comp;
+    for (;;) {
+      const int nc = components(tp, active, comp);
+      const Split s = find_split(tp, active, before, body, comp, num_bodies);
+      if (s.key < 0) break;
+      const int K = static_cast<int>(s.key / num_bodies);
+      std::vector<std::uint8_t> target(nc, 0);
+      for (int t = 0; t < tp.nt; ++t)
+        if (active[t] && body[t] >= 0 && before[t] >= 0 &&
+            static_cast<std::int64_t>(before[t]) * num_bodies + body[t] == s.key && comp[t] != s.comp)
+          target[comp[t]] = 1;
+      std::vector<double> dist(tp.nt, std::numeric_limits<double>::infinity());
+      std::vector<int> pred(tp.nt, -1);
+      using Item = std::pair<double, int>;
+      std::priority_queue<Item, std::vector<Item>, std::greater<>> pq;
+      for (int t = 0; t < tp.nt; ++t)
+        if (comp[t] == s.comp) {
+          dist[t] = 0.0;
+          pq.emplace(0.0, t);
+        }
+      int found = -1;
+      while (!pq.empty()) {
+        const auto [d, t] = pq.top();
+        pq.pop();
+        if (d > dist[t]) continue;
+        if (active[t] && target[comp[t]]) {
+          found = t;
+          break;
+        }
+        for (int n : tp.nbr[t]) {
+          if (n < 0) continue;
+          double c;
+          if (active[n])
+            c = 0.0;
+          else if (just[n] && before[n] == K)
+            c = 1.0 + 4.0 * frac[n];
+          else
+            continue;
+          if (d + c < dist[n]) {
+            dist[n] = d + c;
+            pred[n] = t;
+            pq.emplace(d + c, n);
+          }
+        }
+      }
+      if (found < 0) break; // cannot happen: the just-masked triangles of K reconnect K; never loop forever
+      for (int t = found; t >= 0; t = pred[t])
+        if (!active[t]) {
+          active[t] = 1;
+          locked[t] = 1;
+          just[t] = 0;
+          ++restored;
+        }
+    }
+    return restored;
+  }
+
+  /// Masks the listed triangles (skipping locked or masked ones) as one rule step, then applies rule 6. Returns the
+  /// net number masked.
+  int apply(const std::vector<int>& to_mask) {
+    std::vector<int> before;
+    if (opt.keep_straits) components(tp, active, before);
+    int masked = 0;
+    for (int t : to_mask)
+      if (active[t] && !locked[t]) {
+        active[t] = 0;
+        just[t] = 1;
+        ++masked;
+      }
+    int restored = 0;
+    if (opt.keep_straits && masked > 0) restored = restore(before);
+    restored_total += restored;
+    for (int t : to_mask)
+      just[t] = 0;
+    return masked - restored;
+  }
+
+  void boundary_flags(std::vector<std::uint8_t>& bvert, std::vector<std::uint8_t>* bedges_count) const {
+    bvert.assign(tp.nv, 0);
+    if (bedges_count) bedges_count->assign(tp.nt, 0);
+    for (int t = 0; t < tp.nt; ++t) {
+      if (!active[t]) continue;
+      for (int k = 0; k < 3; ++k) {
+        const int n = tp.nbr[t][k];
+        if (n < 0 || !active[n]) {
+          bvert[(*tp.tri)[t][k]] = 1;
+          bvert[(*tp.tri)[t][(k + 1) % 3]] = 1;
+          if (bedges_count) ++(*bedges_count)[t];
+        }
+      }
+    }
+  }
+
+  /// True when the current active set splits a water body relative to the components `before`.
+  bool splits(const std::vector<int>& before) const {
+    std::vector<int> comp;
+    components(tp, active, comp);
+    return find_split(tp, active, before, body, comp, num_bodies).key >= 0;
+  }
+
+  void manifold(MaskCounts& counts) {
+    for (int pass = 0;; ++pass) {
+      const bool may_mask = pass < opt.manifold_passes;
+      bool any = false;
+      for (int v = 0; v < tp.nv; ++v) {
+        const auto fans = fans_at(tp, v, active, true);
+        if (fans.size() <= 1) continue;
+        any = true;
+        if (may_mask) {
+          std::size_t keep = 0;
+          for (std::size_t i = 1; i < fans.size(); ++i)
+            if (fans[i].size() > fans[keep].size()) keep = i;
+          std::vector<int> drop;
+          bool has_locked = false;
+          for (std::size_t i = 0; i < fans.size(); ++i)
+            if (i != keep)
+              for (int t : fans[i]) {
+                drop.push_back(t);
+                has_locked = has_locked || locked[t];
+              }
+          if (!has_locked) {
+            std::vector<int> before;
+            if (opt.keep_straits) components(tp, active, before);
+            for (int t : drop)
+              active[t] = 0;
+            if (!opt.keep_straits || !splits(before)) {
+              counts.manifold_masked += static_cast<int>(drop.size());
+              continue;
+            }
+            for (int t : drop)
+              active[t] = 1;
+          }
+        }
+        // Unmask the smallest masked gap at v: it joins two fans and never disconnects anything.
+        const auto gaps = fans_at(tp, v, active, false);
+        std::size_t best = 0;
+        for (std::size_t i = 1; i < gaps.size(); ++i)
+          if (gaps[i].size() < gaps[best].size()) best = i;
+        for (int t : gaps[best])
+          active[t] = 1;
+        counts.manifold_unmasked += static_cast<int>(gaps[best].size());
+      }
+      if (!any || pass > opt.manifold_passes + tp.nt) break;
+    }
+  }
+};
+
+bool point_in_loop(const Coastline& coast, const CoastLoop& loop, Vec2 p) {
+  bool in = false;
+  for (int s = loop.first; s < loop.first + loop.count; ++s) {
+    const Vec2 a = coast.segments()[s].a, b = coast.segments()[s].b;
+    if ((a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y)) in = !in;
+  }
+  return in;
+}
+
+/// Midpoint-rule outside fraction; *inside_point gets the first sample in the water (unchanged if none).
+double sample_fraction(const Coastline& coast, Vec2 a, Vec2 b, Vec2 c, int level, Vec2* inside_point) {
+  const int m = 1 << level;
+  const Vec2 e1 = (b - a) / m, e2 = (c - a) / m;
+  int outside = 0;
+  bool have = false;
+  auto test = [&](double u, double v) {
+    const Vec2 p = a + u * e1 + v * e2;
+    if (domain_side(coast, p) == DomainSide::Outside)
+      ++outside;
+    else if (!have) {
+      have = true;
+      if (inside_point) *inside_point = p;
+    }
+  };
+  for (int i = 0; i < m; ++i)
+    for (int j = 0; i + j < m; ++j) {
+      test(i + 1.0 / 3.0, j + 1.0 / 3.0);
+      if (i + j < m - 1) test(i + 2.0 / 3.0, j + 2.0 / 3.0);
+    }
+  return static_cast<double>(outside) / (static_cast<double>(m) * m);
+}
+
+} // namespace
+
+double outside_area_fraction(const Coastline& coast, Vec2 a, Vec2 b, Vec2 c, int level) {
+  return sample_fraction(coast, a, b, c, std::clamp(level, 0, 8), nullptr);
+}
+
+std::vector<int> water_body_of_loops(const Coastline& coast) {
+  const auto& loops = coast.loops();
+  std::vector<int> body(loops.size());
+  for (std::size_t l = 0; l < loops.size(); ++l) {
+    body[l] = static_cast<int>(l);
+    if (!loops[l].is_island() || loops[l].count == 0) continue;
+    const Vec2 p = coast.segments()[loops[l].first].a;
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t o = 0; o < loops.size(); ++o)
+      if (!loops[o].is_island() && loops[o].signed_area < best && point_in_loop(coast, loops[o], p)) {
+        best = loops[o].signed_area;
+        body[l] = static_cast<int>(o);
+      }
+  }
+  return body;
+}
+
+int count_non_manifold_vertices(std::size_t num_nodes, const std::vector<std::array<int, 3>>& triangles,
+                                const std::vector<std::uint8_t>& active) {
+  const Topo tp = build_topo(num_nodes, triangles);
+  int bad = 0;
+  for (int v = 0; v < tp.nv; ++v)
+    bad += fans_at(tp, v, active, true).size() > 1;
+  return bad;
+}
+
+int active_components(std::size_t num_nodes, const std::vector<std::array<int, 3>>& triangles,
+                      const std::vector<std::uint8_t>& active, std::vector<int>& component) {
+  const Topo tp = build_topo(num_nodes, triangles);
+  return components(tp, active, component);
+}
+
+MaskResult mask_grid(const std::vector<Vec2>& nodes, const std::vector<std::array<int, 3>>& triangles,
+                     const Coastline& coast, const MaskOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (!(opt.major_outside > 0.0 && opt.major_outside <= 1.0))
+    throw OptionError("masking: major_outside must be in (0, 1]");
+  if (opt.area_sample_level < 0 || opt.area_sample_level > 8)
+    throw OptionError("masking: area_sample_level must be in 0..8");
+  if (!(opt.coast_tolerance >= 0.0) || !std::isfinite(opt.zigzag_quality) || opt.manifold_passes < 0)
+    throw OptionError("masking: coast_tolerance must be >= 0, zigzag_quality finite, manifold_passes >= 0");
+  const Topo tp = build_topo(nodes.size(), triangles);
+  const int nt = tp.nt, nv = tp.nv;
+
+  MaskResult res;
+  res.sdf = signed_distance(coast, std::span<const Vec2>(nodes));
+  // Outside beyond round-off: sdf > tol · shortest incident edge.
+  std::vector<std::uint8_t> outside(nv, 0);
+  {
+    std::vector<double> h(nv, std::numeric_limits<double>::infinity());
+    for (const Tri& t : triangles)
+      for (int k = 0; k < 3; ++k) {
+        const double l = distance(nodes[t[k]], nodes[t[(k + 1) % 3]]);
+        h[t[k]] = std::min(h[t[k]], l);
+        h[t[(k + 1) % 3]] = std::min(h[t[(k + 1) % 3]], l);
+      }
+    for (int v = 0; v < nv; ++v)
+      outside[v] = res.sdf[v] > opt.coast_tolerance * (std::isfinite(h[v]) ? h[v] : 0.0);
+  }
+
+  const std::vector<int> loop_body = water_body_of_loops(coast);
+  auto body_of = [&](Vec2 p) {
+    const int s = coast.nearest(p).segment;
+    return s < 0 ? -1 : loop_body[coast.segments()[s].loop];
+  };
+
+  Masker mk{tp, nodes, coast, opt, {}, {}, {}, {}, {}, std::max<int>(1, static_cast<int>(loop_body.size())), 0};
+  mk.active.assign(nt, 1);
+  mk.locked.assign(nt, 0);
+  mk.just.assign(nt, 0);
+  mk.frac.assign(nt, 0.0);
+  mk.body.assign(nt, -1);
+  std::vector<double> csdf(nt);
+#pragma omp parallel for schedule(dynamic, 64)
+  for (int t = 0; t < nt; ++t) {
+    const Tri& v = triangles[t];
+    const Vec2 a = nodes[v[0]], b = nodes[v[1]], c = nodes[v[2]];
+    const Vec2 g = (a + b + c) / 3.0;
+    const double s = signed_distance(coast, g);
+    csdf[t] = s;
+    const double r = std::max({distance(g, a), distance(g, b), distance(g, c)});
+    Vec2 wet_point = g;
+    bool wet;
+    if (std::fabs(s) >= r) { // the disk around g through the farthest vertex misses the coast: all in or all out
+      mk.frac[t] = s > 0.0 ? 1.0 : 0.0;
+      wet = s <= 0.0;
+    } else {
+      mk.frac[t] = sample_fraction(coast, a, b, c, opt.area_sample_level, &wet_point);
+      wet = mk.frac[t] < 1.0;
+    }
+    // Prefer the deepest vertex (or the centroid) as the point naming the water body.
+    int deepest = 0;
+    for (int k = 1; k < 3; ++k)
+      if (res.sdf[v[k]] < res.sdf[v[deepest]]) deepest = k;
+    if (res.sdf[v[deepest]] < 0.0 && res.sdf[v[deepest]] <= s) {
+      wet = true;
+      wet_point = nodes[v[deepest]];
+    } else if (s < 0.0) {
+      wet = true;
+      wet_point = g;
+    }
+    if (wet) mk.body[t] = body_of(wet_point);
+  }
+  res.counts = {};
+
+  // Rule 1.
+  {
+    std::vector<int> list;
+    for (int t = 0; t < nt; ++t) {
+      const Tri& v = triangles[t];
+      if (outside[v[0]] && outside[v[1]] && outside[v[2]] && csdf[t] > 0.0) list.push_back(t);
+    }
+    res.counts.outside = mk.apply(list);
+  }
+  // Rule 2.
+  {
+    std::vector<int> list;
+    for (int t = 0; t < nt; ++t)
+      if (mk.active[t] && mk.frac[t] > opt.major_outside) list.push_back(t);
+    res.counts.major_outside = mk.apply(list);
+  }
+  // Rule 3, Jacobi passes until stable.
+  if (opt.vertex_rule) {
+    std::vector<std::uint8_t> bvert;
+    for (;;) {
+      mk.boundary_flags(bvert, nullptr);
+      std::vector<int> list;
+      int nverts = 0;
+      for (int v = 0; v < nv; ++v) {
+        if (!bvert[v] || !outside[v]) continue;
+        bool all_closer = true;
+        bool any_active = false;
+        for (int t : tp.tris_of(v)) {
+          if (!mk.active[t]) continue;
+          any_active = true;
+          for (int u : triangles[t])
+            if (u != v && !(std::fabs(res.sdf[u]) < res.sdf[v])) all_closer = false;
+        }
+        if (!any_active || !all_closer) continue;
+        ++nverts;
+        for (int t : tp.tris_of(v))
+          if (mk.active[t] && !mk.locked[t]) list.push_back(t);
+      }
+      std::sort(list.begin(), list.end());
+      list.erase(std::unique(list.begin(), list.end()), list.end());
+      const int net = mk.apply(list);
+      if (net <= 0) break;
+      res.counts.vertex_rule += net;
+      res.counts.vertices_masked += nverts;
+    }
+  }
+  // Rule 4.
+  mk.manifold(res.counts);
+  // Rule 5, then rule 4 again.
+  if (opt.zigzag_rule) {
+    std::vector<std::uint8_t> bvert, bedges;
+    mk.boundary_flags(bvert, &bedges);
+    std::vector<int> list;
+    for (int t = 0; t < nt; ++t) {
+      const Tri& v = triangles[t];
+      if (!mk.active[t] || mk.locked[t] || bedges[t] < 2 || !bvert[v[0]] || !bvert[v[1]] || !bvert[v[2]]) continue;
+      const Vec2 a = coast.nearest(nodes[v[0]]).point, b = coast.nearest(nodes[v[1]]).point,
+                 c = coast.nearest(nodes[v[2]]).point;
+      if (mean_ratio(a, b, c) < opt.zigzag_quality) list.push_back(t);
+    }
+    res.counts.zigzag = mk.apply(list);
+    mk.manifold(res.counts);
+  }
+
+  res.counts.strait_restored = mk.restored_total;
+  res.active = std::move(mk.active);
+  res.outside_fraction = std::move(mk.frac);
+  res.body = std::move(mk.body);
+  res.active_triangles = static_cast<int>(std::count(res.active.begin(), res.active.end(), 1));
+  res.masked_fraction = nt > 0 ? static_cast<double>(nt - res.active_triangles) / nt : 0.0;
+  for (int v = 0; v < nv; ++v)
+    res.non_manifold_vertices += fans_at(tp, v, res.active, true).size() > 1;
+  res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return res;
+}
+
+} // namespace bsgen

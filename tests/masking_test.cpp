@@ -1,0 +1,320 @@
+#include "bsgen/adapt/masking.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <iostream>
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include "bsgen/core/error.hpp"
+#include "bsgen/fields/signed_distance.hpp"
+#include "bsgen/io/load_mesh.hpp"
+#if __has_include("bsgen/pipeline/block_structure.hpp")
+#include "bsgen/pipeline/block_structure.hpp"
+#define BSGEN_MASKING_HAVE_PIPELINE 1
+#endif
+#include "bsgen/refine/structured_refinement.hpp"
+#include "test_support.hpp"
+
+namespace bsgen {
+namespace {
+
+/// Two square basins [0,4]² and [6,10]×[0,4] joined by a strait of width `w` around y = 2, a circular island of
+/// radius 0.8 at (2, 2) in the left basin.
+Coastline strait_domain(double w) {
+  const double lo = 2.0 - w / 2, hi = 2.0 + w / 2;
+  PolylineLoop outer{
+      {{0, 0}, {4, 0}, {4, lo}, {6, lo}, {6, 0}, {10, 0}, {10, 4}, {6, 4}, {6, hi}, {4, hi}, {4, 4}, {0, 4}}, {}};
+  PolylineLoop island;
+  for (int i = 0; i < 64; ++i) {
+    const double a = 2.0 * M_PI * i / 64;
+    island.points.push_back({2.0 + 0.8 * std::cos(a), 2.0 + 0.8 * std::sin(a)});
+  }
+  return Coastline::from_loops({outer, island});
+}
+
+/// A QuadMesh of nx × ny squares of side `h` with lower-left corner `origin`.
+QuadMesh square_quads(Vec2 origin, int nx, int ny, double h = 1.0) {
+  QuadMesh m;
+  for (int j = 0; j <= ny; ++j)
+    for (int i = 0; i <= nx; ++i)
+      m.xy.push_back(origin + h * Vec2{double(i), double(j)});
+  m.depth.assign(m.xy.size(), 10.0);
+  auto id = [&](int i, int j) { return j * (nx + 1) + i; };
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i)
+      m.quads.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
+  for (int q = 0; q < static_cast<int>(m.quads.size()); ++q) {
+    const int i = q % nx, j = q / nx;
+    const auto& v = m.quads[q];
+    if (j == 0) m.boundary.push_back({v[0], v[1], BoundaryKind::Land, q, 0});
+    if (i == nx - 1) m.boundary.push_back({v[1], v[2], BoundaryKind::Land, q, 1});
+    if (j == ny - 1) m.boundary.push_back({v[2], v[3], BoundaryKind::Land, q, 2});
+    if (i == 0) m.boundary.push_back({v[3], v[0], BoundaryKind::Land, q, 3});
+  }
+  return m;
+}
+
+Vec2 centroid(const std::vector<Vec2>& xy, const std::array<int, 3>& t) {
+  return (xy[t[0]] + xy[t[1]] + xy[t[2]]) / 3.0;
+}
+
+double area(const std::vector<Vec2>& xy, const std::array<int, 3>& t) {
+  return 0.5 * orient2d(xy[t[0]], xy[t[1]], xy[t[2]]);
+}
+
+/// Exact area of polygon `p` clipped to x ≤ c (Sutherland–Hodgman against one half-plane).
+double area_left_of(const std::vector<Vec2>& p, double c) {
+  std::vector<Vec2> out;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec2 a = p[i], b = p[(i + 1) % p.size()];
+    const bool ia = a.x <= c, ib = b.x <= c;
+    if (ia) out.push_back(a);
+    if (ia != ib) out.push_back(a + (b - a) * ((c - a.x) / (b.x - a.x)));
+  }
+  double s = 0;
+  for (std::size_t i = 0; i < out.size(); ++i)
+    s += cross(out[i], out[(i + 1) % out.size()]);
+  return 0.5 * s;
+}
+
+struct StraitCase {
+  BlockGrid grid;
+  std::vector<std::array<int, 3>> tris;
+  Coastline coast;
+};
+
+StraitCase strait_case(double w) {
+  StraitCase c;
+  const QuadMesh qm = square_quads({-0.5, -0.5}, 11, 5);
+  EXPECT_EQ(check_quad_mesh(qm), "");
+  c.grid = refine_blocks(qm, {.n = 5}); // cells of 0.25
+  c.tris = c.grid.triangles();
+  c.coast = strait_domain(w);
+  return c;
+}
+
+/// True when one active component holds triangles of both basins.
+bool basins_connected(const StraitCase& c, const std::vector<std::uint8_t>& active) {
+  std::vector<int> comp;
+  active_components(c.grid.xy.size(), c.tris, active, comp);
+  for (std::size_t t = 0; t < c.tris.size(); ++t)
+    for (std::size_t u = 0; u < c.tris.size(); ++u)
+      if (comp[t] >= 0 && comp[t] == comp[u] && centroid(c.grid.xy, c.tris[t]).x < 3.5 &&
+          centroid(c.grid.xy, c.tris[u]).x > 6.5)
+        return true;
+  return false;
+}
+
+TEST(Masking, OutsideAreaFractionMatchesExactClipping) {
+  const Coastline sq = Coastline::from_loops({PolylineLoop{{{-50, -50}, {1, -50}, {1, 50}, {-50, 50}}, {}}});
+  const std::vector<std::array<Vec2, 3>> cases = {{{{0.5, 0.2}, {1.5, 0.3}, {0.8, 0.9}}},
+                                                  {{{0.9, 0.0}, {1.05, 0.1}, {0.95, 0.4}}},
+                                                  {{{0.0, 0.0}, {3.0, 0.0}, {1.2, 2.0}}},
+                                                  {{{0.99, 0.0}, {1.6, 0.2}, {1.3, 0.8}}}};
+  for (const auto& t : cases) {
+    const std::vector<Vec2> poly{t[0], t[1], t[2]};
+    const double exact = 1.0 - area_left_of(poly, 1.0) / (0.5 * orient2d(t[0], t[1], t[2]));
+    EXPECT_NEAR(outside_area_fraction(sq, t[0], t[1], t[2], 4), exact, 0.01);
+    EXPECT_NEAR(outside_area_fraction(sq, t[0], t[1], t[2], 6), exact, 0.003);
+  }
+  // Fully inside / outside.
+  EXPECT_EQ(outside_area_fraction(sq, {0, 0}, {0.5, 0}, {0, 0.5}), 0.0);
+  EXPECT_EQ(outside_area_fraction(sq, {2, 0}, {2.5, 0}, {2, 0.5}), 1.0);
+}
+
+TEST(Masking, IslandAndThinStrait) {
+  const StraitCase c = strait_case(0.06); // thinner than a cell: rule 2 alone would cut it
+  const auto t0 = std::chrono::steady_clock::now();
+  const MaskResult r = mask_grid(c.grid.xy, c.tris, c.coast);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_EQ(r.active.size(), c.tris.size());
+  ASSERT_EQ(r.sdf.size(), c.grid.xy.size());
+  EXPECT_EQ(r.non_manifold_vertices, 0);
+  EXPECT_EQ(count_non_manifold_vertices(c.grid.xy.size(), c.tris, r.active), 0);
+  double out_area = 0, total = 0;
+  int island_inner = 0, inside_tris = 0;
+  for (std::size_t t = 0; t < c.tris.size(); ++t) {
+    const auto& v = c.tris[t];
+    const Vec2 g = centroid(c.grid.xy, v);
+    const double sg = signed_distance(c.coast, g);
+    const bool all_out = r.sdf[v[0]] > 1e-9 && r.sdf[v[1]] > 1e-9 && r.sdf[v[2]] > 1e-9 && sg > 0;
+    EXPECT_TRUE(!all_out || !r.active[t]) << "fully outside triangle " << t << " active";
+    const bool all_in = r.sdf[v[0]] < 0 && r.sdf[v[1]] < 0 && r.sdf[v[2]] < 0 && r.outside_fraction[t] == 0.0;
+    inside_tris += all_in;
+    EXPECT_TRUE(!all_in || r.active[t]) << "water triangle " << t << " masked";
+    if (distance(g, {2, 2}) < 0.5) {
+      ++island_inner;
+      EXPECT_FALSE(r.active[t]) << "island interior triangle " << t;
+    }
+    out_area += r.outside_fraction[t] * area(c.grid.xy, v);
+    total += area(c.grid.xy, v);
+  }
+  EXPECT_GT(island_inner, 10);
+  EXPECT_GT(inside_tris, 400);
+  // Equal-area triangles: μ is the outside area fraction up to the partially covered coast triangles.
+  const double outside_share = out_area / total;
+  EXPECT_NEAR(r.masked_fraction, outside_share, 0.03) << "outside area share " << outside_share;
+  EXPECT_NEAR(r.masked_fraction, double(c.tris.size() - r.active_triangles) / c.tris.size(), 1e-15);
+  // The strait stays open, and it is rule 6 that keeps it open.
+  EXPECT_TRUE(basins_connected(c, r.active));
+  EXPECT_GT(r.counts.strait_restored, 0);
+  MaskOptions no_straits;
+  no_straits.keep_straits = false;
+  const MaskResult cut = mask_grid(c.grid.xy, c.tris, c.coast, no_straits);
+  EXPECT_FALSE(basins_connected(c, cut.active));
+  EXPECT_EQ(cut.non_manifold_vertices, 0);
+  // A wide strait (0.6) needs no protection and stays open.
+  const StraitCase wide = strait_case(0.6);
+  const MaskResult rw = mask_grid(wide.grid.xy, wide.tris, wide.coast);
+  EXPECT_TRUE(basins_connected(wide, rw.active));
+  EXPECT_EQ(rw.non_manifold_vertices, 0);
+  std::cout << "strait grid: |T| " << c.tris.size() << ", mu " << r.masked_fraction << " (outside area share "
+            << outside_share << "), restored " << r.counts.strait_restored << ", rule counts " << r.counts.outside
+            << "/" << r.counts.major_outside << "/" << r.counts.vertex_rule << "/" << r.counts.manifold_masked << "-"
+            << r.counts.manifold_unmasked << "/" << r.counts.zigzag << ", " << secs << " s\n";
+}
+
+TEST(Masking, DeterministicForAnyThreadCount) {
+  const StraitCase c = strait_case(0.06);
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const MaskResult a = mask_grid(c.grid.xy, c.tris, c.coast);
+  omp_set_num_threads(std::max(2, saved));
+  const MaskResult b = mask_grid(c.grid.xy, c.tris, c.coast);
+  omp_set_num_threads(saved);
+  EXPECT_EQ(a.active, b.active);
+  EXPECT_EQ(a.sdf, b.sdf);
+  EXPECT_EQ(a.outside_fraction, b.outside_fraction);
+}
+
+TEST(Masking, RejectsBadOptionsAndInput) {
+  const Coastline sq = Coastline::from_loops({PolylineLoop{{{0, 0}, {1, 0}, {1, 1}, {0, 1}}, {}}});
+  const std::vector<Vec2> xy{{0, 0}, {1, 0}, {0, 1}, {1, 1}};
+  const std::vector<std::array<int, 3>> ok{{0, 1, 2}, {3, 2, 1}};
+  EXPECT_NO_THROW(mask_grid(xy, ok, sq));
+  MaskOptions bad;
+  bad.major_outside = 0.0;
+  EXPECT_THROW(mask_grid(xy, ok, sq, bad), OptionError);
+  bad = {};
+  bad.area_sample_level = 9;
+  EXPECT_THROW(mask_grid(xy, ok, sq, bad), OptionError);
+  EXPECT_THROW(mask_grid(xy, {{0, 1, 7}}, sq), std::invalid_argument);
+  EXPECT_THROW(mask_grid(xy, {{0, 1, 1}}, sq), std::invalid_argument);
+  EXPECT_THROW(mask_grid(xy, {{0, 1, 2}, {0, 1, 3}}, sq), std::invalid_argument);
+  // The unit square itself: nothing is masked.
+  const MaskResult r = mask_grid(xy, ok, sq);
+  EXPECT_EQ(r.active_triangles, 2);
+  EXPECT_EQ(r.masked_fraction, 0.0);
+}
+
+TEST(Masking, CountsBowTies) {
+  // 2×2 squares, each split SW–NE; the two squares on one diagonal active: a bow-tie at the centre node 4.
+  const std::vector<Vec2> xy{{0, 0}, {1, 0}, {2, 0}, {0, 1}, {1, 1}, {2, 1}, {0, 2}, {1, 2}, {2, 2}};
+  const std::vector<std::array<int, 3>> tris{{0, 1, 4}, {0, 4, 3}, {1, 2, 5}, {1, 5, 4},
+                                             {3, 4, 7}, {3, 7, 6}, {4, 5, 8}, {4, 8, 7}};
+  std::vector<std::uint8_t> active{1, 1, 0, 0, 0, 0, 1, 1};
+  EXPECT_EQ(count_non_manifold_vertices(xy.size(), tris, active), 1);
+  std::vector<int> comp;
+  EXPECT_EQ(active_components(xy.size(), tris, active, comp), 2);
+  active[3] = 1; // joins the fans at node 4
+  EXPECT_EQ(count_non_manifold_vertices(xy.size(), tris, active), 0);
+  EXPECT_EQ(active_components(xy.size(), tris, active, comp), 1);
+}
+
+/// Shared checks of a masked real grid: no non-manifold vertex, no active triangle entirely outside, every triangle
+/// wholly inside an island masked. Returns the number of such island triangles.
+int expect_real_mask(const std::vector<Vec2>& xy, const std::vector<std::array<int, 3>>& tris, const Coastline& coast,
+                     const MaskResult& r) {
+  EXPECT_EQ(r.non_manifold_vertices, 0);
+  EXPECT_EQ(count_non_manifold_vertices(xy.size(), tris, r.active), 0);
+  int fully_out_active = 0, island_tris = 0, island_active = 0;
+  for (std::size_t t = 0; t < tris.size(); ++t) {
+    const auto& v = tris[t];
+    const double h =
+        std::min({distance(xy[v[0]], xy[v[1]]), distance(xy[v[1]], xy[v[2]]), distance(xy[v[2]], xy[v[0]])});
+    const double tol = 1e-6 * h;
+    const Vec2 c = (xy[v[0]] + xy[v[1]] + xy[v[2]]) / 3.0;
+    fully_out_active +=
+        r.active[t] && r.sdf[v[0]] > tol && r.sdf[v[1]] > tol && r.sdf[v[2]] > tol && signed_distance(coast, c) > 0;
+    const NearestHit hit = coast.nearest(c);
+    if (hit.segment >= 0 && coast.loops()[coast.segments()[hit.segment].loop].is_island() &&
+        r.outside_fraction[t] == 1.0) {
+      ++island_tris;
+      island_active += r.active[t];
+    }
+  }
+  EXPECT_EQ(fully_out_active, 0);
+  EXPECT_EQ(island_active, 0) << island_tris << " island triangles";
+  return island_tris;
+}
+
+TEST(Masking, BahamasUnderARectangularGrid) {
+  BSGEN_REQUIRE_MESH(path, "bahamas.14");
+  Diagnostics diag;
+  const io::LoadedMesh lm = io::load_mesh(path.string(), {}, diag);
+  const Coastline coast = build_coastline(lm.metric);
+  const BBox box = coast.bbox();
+  const double h = std::max(box.size().x, box.size().y) / 12.0;
+  const int nx = static_cast<int>(std::ceil(box.size().x / h)), ny = static_cast<int>(std::ceil(box.size().y / h));
+  const BlockGrid g = refine_blocks(square_quads(box.lo, nx, ny, h), {.n = 9});
+  const auto tris = g.triangles();
+  const MaskResult r = mask_grid(g.xy, tris, coast);
+  const int island_tris = expect_real_mask(g.xy, tris, coast, r);
+  EXPECT_GT(island_tris, 0);
+  double out_area = 0, total = 0;
+  for (std::size_t t = 0; t < tris.size(); ++t) {
+    const double a = 0.5 * orient2d(g.xy[tris[t][0]], g.xy[tris[t][1]], g.xy[tris[t][2]]);
+    out_area += r.outside_fraction[t] * a;
+    total += a;
+  }
+  EXPECT_NEAR(r.masked_fraction, out_area / total, 0.03);
+  std::cout << "bahamas under " << nx << "x" << ny << " blocks, n=9: |T| " << tris.size() << ", mu "
+            << r.masked_fraction << " (outside area share " << out_area / total << "), island triangles " << island_tris
+            << ", restored " << r.counts.strait_restored << ", rules " << r.counts.outside << "/"
+            << r.counts.major_outside << "/" << r.counts.vertex_rule << "/" << r.counts.manifold_masked << "-"
+            << r.counts.manifold_unmasked << "/" << r.counts.zigzag << ", mask_grid " << r.seconds << " s\n";
+}
+
+#ifdef BSGEN_MASKING_HAVE_PIPELINE
+TEST(Masking, BahamasN53N9) {
+  BSGEN_REQUIRE_MESH(path, "bahamas.14");
+  Diagnostics diag;
+  const io::LoadedMesh lm = io::load_mesh(path.string(), {}, diag);
+  Options opt;
+  opt.blocks = 53;
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  const BlockStructure bs = build_block_structure(lm.metric, opt);
+  const auto t1 = Clock::now();
+  ASSERT_EQ(check_quad_mesh(bs.quads), "");
+  BlockGrid g;
+  try {
+    g = refine_blocks(bs.quads, {.n = 9});
+  } catch (const std::exception& e) {
+    FAIL() << e.what();
+  }
+  const auto tris = g.triangles();
+  const auto t2 = Clock::now();
+  const Coastline coast = build_coastline(lm.metric);
+  const auto t3 = Clock::now();
+  const MaskResult r = mask_grid(g.xy, tris, coast);
+  ASSERT_EQ(tris.size(), 53u * 128u);
+  EXPECT_GT(r.masked_fraction, 0.02);
+  EXPECT_LT(r.masked_fraction, 0.2);
+  const int island_tris = expect_real_mask(g.xy, tris, coast, r);
+  EXPECT_GT(island_tris, 0);
+  auto sec = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
+  std::cout << "bahamas timings: block structure " << sec(t0, t1) << " s, refine " << sec(t1, t2) << " s, coastline "
+            << sec(t2, t3) << " s\n";
+  std::cout << "bahamas N_B=53 n=9: |T| " << tris.size() << ", |F| " << r.active_triangles << ", mu "
+            << r.masked_fraction << ", island triangles masked " << island_tris << ", restored "
+            << r.counts.strait_restored << ", rules " << r.counts.outside << "/" << r.counts.major_outside << "/"
+            << r.counts.vertex_rule << "/" << r.counts.manifold_masked << "-" << r.counts.manifold_unmasked << "/"
+            << r.counts.zigzag << ", mask_grid " << r.seconds << " s\n";
+}
+#endif
+
+} // namespace
+} // namespace bsgen
