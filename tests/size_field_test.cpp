@@ -153,6 +153,74 @@ TEST(SizeFieldTest, ExtensionIsHarmonic) {
   EXPECT_LT(worst, 1e-6 * 70.0); // discrete Laplace residual, relative to the field's scale (max ≈ 70)
 }
 
+// The pair solve (size and depth in one SIMD sweep) must give exactly the fields of two single solves, also when the
+// two fields converge after different numbers of iterations (one is constant, so its lane is frozen at once).
+TEST(SizeFieldTest, PairSolveBitIdenticalToSingleSolves) {
+  const OceanMesh m = l_shape(9, 8.0);
+  std::vector<double> a, b, c(m.xy.size(), 7.0);
+  for (Vec2 p : m.xy) {
+    a.push_back(1.0 + p.x * p.x + 0.5 * p.y);
+    b.push_back(std::sin(p.x) + 3.0 * std::cos(0.3 * p.y));
+  }
+  const ScalarGrid geometry(BBox{{-1.6, -1.6}, {9.6, 9.6}}, 113, 97);
+  for (const auto* second : {&b, &c}) {
+    ScalarGrid ga(geometry.box(), geometry.nx(), geometry.ny()), gb = ga, sa = ga, sb = ga;
+    std::vector<std::uint8_t> fixed, fixed2;
+    rasterise(m, a, ga, fixed);
+    rasterise(m, *second, gb, fixed2);
+    EXPECT_EQ(fixed, fixed2);
+    sa = ga, sb = gb;
+    const HarmonicReport ra = harmonic_extension(sa, fixed);
+    const HarmonicReport rb = harmonic_extension(sb, fixed);
+    const auto r = harmonic_extension_pair(ga, gb, fixed);
+    EXPECT_EQ(ga.values(), sa.values());
+    EXPECT_EQ(gb.values(), sb.values());
+    EXPECT_EQ(r[0].iterations, ra.iterations);
+    EXPECT_EQ(r[1].iterations, rb.iterations);
+    EXPECT_TRUE(r[0].converged && r[1].converged);
+  }
+  ScalarGrid small(BBox{{0, 0}, {1, 1}}, 4, 4);
+  ScalarGrid other(BBox{{0, 0}, {1, 1}}, 5, 4);
+  EXPECT_THROW(harmonic_extension_pair(small, other, std::vector<std::uint8_t>(16, 1)), OptionError);
+}
+
+// Rasterisation steps the barycentric coordinates along grid columns: the values must still match the direct
+// barycentric interpolation of the containing triangle on an irregular mesh.
+TEST(SizeFieldTest, RasteriseMatchesDirectBarycentrics) {
+  OceanMesh m = structured_square(7, 6.0);
+  for (std::size_t v = 0; v < m.xy.size(); ++v) // jitter the interior nodes deterministically
+    if (m.xy[v].x > 0 && m.xy[v].x < 6 && m.xy[v].y > 0 && m.xy[v].y < 6)
+      m.xy[v] += Vec2{0.21 * std::sin(3.0 * v), 0.17 * std::cos(5.0 * v)};
+  std::vector<double> val;
+  for (std::size_t v = 0; v < m.xy.size(); ++v)
+    val.push_back(std::cos(1.3 * v) * 10.0);
+  ScalarGrid g(BBox{{-0.5, -0.5}, {6.5, 6.5}}, 141, 131);
+  std::vector<std::uint8_t> fixed;
+  const std::size_t n = rasterise(m, val, g, fixed);
+  std::size_t count = 0, checked = 0;
+  for (int i = 0; i < g.nx(); ++i)
+    for (int j = 0; j < g.ny(); ++j) {
+      const Vec2 p = g.node(i, j);
+      const bool in_square = p.x >= 0 && p.y >= 0 && p.x <= 6 && p.y <= 6;
+      count += fixed[g.index(i, j)];
+      if (in_square && p.x > 1e-9 && p.y > 1e-9 && p.x < 6 - 1e-9 && p.y < 6 - 1e-9) {
+        EXPECT_TRUE(fixed[g.index(i, j)]) << p.x << " " << p.y;
+      }
+      if (!fixed[g.index(i, j)]) continue;
+      for (const auto& t : m.triangles) { // the value of any triangle containing the node
+        const Vec2 a = m.xy[t[0]], b = m.xy[t[1]], c = m.xy[t[2]];
+        const double A = orient2d(a, b, c);
+        const double wa = orient2d(b, c, p) / A, wb = orient2d(c, a, p) / A, wc = 1.0 - wa - wb;
+        if (wa < 1e-9 || wb < 1e-9 || wc < 1e-9) continue; // strictly inside only: unambiguous
+        EXPECT_NEAR(g.at(i, j), wa * val[t[0]] + wb * val[t[1]] + wc * val[t[2]], 1e-12);
+        ++checked;
+        break;
+      }
+    }
+  EXPECT_EQ(count, n);
+  EXPECT_GT(checked, 12000u); // of the ~14.6k nodes in the square, all but those within 1e-9 of an edge
+}
+
 TEST(SizeFieldTest, HarmonicRejectsNoFixedNode) {
   ScalarGrid g(BBox{{0, 0}, {1, 1}}, 4, 4);
   EXPECT_THROW(harmonic_extension(g, std::vector<std::uint8_t>(16, 0)), OptionError);
@@ -181,6 +249,10 @@ TEST(SizeFieldTest, BuildFieldsAndDeterminism) {
   omp_set_num_threads(threads);
   EXPECT_EQ(one.size.values(), two.size.values());
   EXPECT_EQ(one.depth.values(), two.depth.values());
+  // build_fields (one shared rasterisation) equals build_field per field.
+  const ScalarGrid geometry = field_grid(m, vertex_mean_edge_length(m), o);
+  EXPECT_EQ(build_field(m, m.depth, geometry, o.harmonic).values(), one.depth.values());
+  EXPECT_EQ(build_field(m, vertex_mean_edge_length(m), geometry, o.harmonic).values(), one.size.values());
   EXPECT_NEAR(one.size.value({50, 50}), 100.0 * (2 + std::sqrt(2.0)) / 3.0 * 1.0, 40.0);
   EXPECT_NEAR(one.depth.value({800, 400}), 5.0 + 8.0 + 0.8, 1e-9);
   m.crs.kind = CoordinateKind::Geographic;

@@ -2,6 +2,7 @@
 // Harmonic extension of a grid field: the free nodes are set so that the field satisfies the discrete Laplace equation
 // with the fixed nodes held (notes §2: the authors' Jacobi iteration), solved coarse-to-fine for speed.
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -37,11 +38,20 @@ struct HarmonicReport {
 /// injection), with nested iteration: the coarsest grid starts from the mean fixed value, each finer one from the
 /// bilinear interpolation of the coarser solution. Grids whose node counts minus one have many factors of two solve
 /// fastest (field_grid picks such counts); others still converge, with fewer or no coarse grids (then the
-/// preconditioner is symmetric SOR). Serial and bit-reproducible (build_fields runs its two fields in parallel).
+/// preconditioner is symmetric SOR). The kernels walk precomputed runs of free nodes per row. Serial and
+/// bit-reproducible.
 /// The free values are finally clamped to [min, max] of the fixed values (the maximum principle of the exact
 /// solution), which only trims round-off and unconverged overshoot.
 /// Throws OptionError if fixed.size() differs from the node count, no node is fixed, or an option is not positive.
 HarmonicReport harmonic_extension(ScalarGrid& grid, const std::vector<std::uint8_t>& fixed,
                                   const HarmonicOptions& options = {});
+
+/// harmonic_extension of two fields that share one mask (size and depth of a mesh) in one solve: every sweep updates
+/// both with 2-wide SIMD, each field keeps its own CG coefficients and tolerance, and each stops (is frozen) once it
+/// has converged, so every field comes out bit-identical to harmonic_extension on it alone. Returns the two reports.
+/// Throws OptionError as harmonic_extension, or if the grids differ in node counts.
+std::array<HarmonicReport, 2> harmonic_extension_pair(ScalarGrid& first, ScalarGrid& second,
+                                                      const std::vector<std::uint8_t>& fixed,
+                                                      const HarmonicOptions& options = {});
 
 } // namespace bsgen

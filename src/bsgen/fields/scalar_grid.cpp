@@ -17,21 +17,8 @@ ScalarGrid::ScalarGrid(BBox box, int nx, int ny, double fill) : box_(box), nx_(n
     throw OptionError("a scalar grid needs a box with positive finite extent");
   hx_ = span.x / (nx - 1);
   hy_ = span.y / (ny - 1);
+  max_tx_ = nx - 1, max_ty_ = ny - 1;
   values_.assign(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny), fill);
-}
-
-double ScalarGrid::value(Vec2 p) const {
-  if (!is_finite(p)) return NAN;
-  // Clamp in index space; the cell index is capped so that the top/right bound uses the last cell with weight 1.
-  const double tx = std::clamp((p.x - box_.lo.x) / hx_, 0.0, static_cast<double>(nx_ - 1));
-  const double ty = std::clamp((p.y - box_.lo.y) / hy_, 0.0, static_cast<double>(ny_ - 1));
-  const int i = std::min(static_cast<int>(tx), nx_ - 2);
-  const int j = std::min(static_cast<int>(ty), ny_ - 2);
-  const double fx = tx - i;
-  const double fy = ty - j;
-  const double* v = values_.data() + index(i, j);
-  const double v00 = v[0], v01 = v[1], v10 = v[ny_], v11 = v[ny_ + 1];
-  return (1.0 - fx) * ((1.0 - fy) * v00 + fy * v01) + fx * ((1.0 - fy) * v10 + fy * v11);
 }
 
 double ScalarGrid::mean_along(Vec2 p, Vec2 q, int samples) const {

@@ -1,8 +1,11 @@
 #include "bsgen/fields/size_field.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+
+#include <omp.h>
 
 #include "bsgen/core/error.hpp"
 
@@ -101,12 +104,23 @@ ScalarGrid field_grid(const OceanMesh& mesh, const std::vector<double>& vertex_h
   return ScalarGrid(box, static_cast<int>(nx), static_cast<int>(ny));
 }
 
-std::size_t rasterise(const OceanMesh& mesh, const std::vector<double>& values, ScalarGrid& grid,
-                      std::vector<std::uint8_t>& fixed) {
+namespace {
+
+// rasterise for K value arrays at once (the geometry, node ranges and barycentrics are shared). Per triangle and grid
+// column the barycentric coordinates are affine in the row index, so they are stepped instead of recomputed (no
+// division per node); a node counts as inside when all three are ≥ −1e−12 (nodes on an edge belong to the triangle).
+template <std::size_t K>
+std::size_t rasterise_k(const OceanMesh& mesh, const std::array<const std::vector<double>*, K>& values,
+                        const std::array<ScalarGrid*, K>& grids, std::vector<std::uint8_t>& fixed) {
+  const ScalarGrid& grid = *grids[0];
   fixed.assign(grid.values().size(), 0);
-  constexpr double kEps = 1e-12; // nodes on an edge belong to the triangle (rounding slack)
+  constexpr double kEps = 1e-12;
   const BBox& gb = grid.box();
   const double hx = grid.hx(), hy = grid.hy();
+  const int ny = grid.ny();
+  std::array<double*, K> out;
+  for (std::size_t q = 0; q < K; ++q)
+    out[q] = grids[q]->values().data();
   std::size_t count = 0;
   for (const auto& t : mesh.triangles) {
     const Vec2 a = mesh.xy[t[0]], b = mesh.xy[t[1]], c = mesh.xy[t[2]];
@@ -118,37 +132,62 @@ std::size_t rasterise(const OceanMesh& mesh, const std::vector<double>& values, 
     const int i1 =
         std::min(grid.nx() - 1, static_cast<int>(std::floor((std::max({a.x, b.x, c.x}) - gb.lo.x) / hx)) + 1);
     const int j0 = std::max(0, static_cast<int>(std::ceil((std::min({a.y, b.y, c.y}) - gb.lo.y) / hy)) - 1);
-    const int j1 =
-        std::min(grid.ny() - 1, static_cast<int>(std::floor((std::max({a.y, b.y, c.y}) - gb.lo.y) / hy)) + 1);
-    const double va = values[t[0]], vb = values[t[1]], vc = values[t[2]];
-    for (int i = i0; i <= i1; ++i)
-      for (int j = j0; j <= j1; ++j) {
-        const Vec2 p = grid.node(i, j);
-        const double wa = orient2d(b, c, p) / area2;
-        const double wb = orient2d(c, a, p) / area2;
+    const int j1 = std::min(ny - 1, static_cast<int>(std::floor((std::max({a.y, b.y, c.y}) - gb.lo.y) / hy)) + 1);
+    if (i0 > i1 || j0 > j1) continue;
+    std::array<double, K> va, vb, vc;
+    for (std::size_t q = 0; q < K; ++q)
+      va[q] = (*values[q])[t[0]], vb[q] = (*values[q])[t[1]], vc[q] = (*values[q])[t[2]];
+    // wa = orient2d(b, c, p)/area2 and wb = orient2d(c, a, p)/area2 change by these per grid row (y step).
+    const double inv = 1.0 / area2;
+    const double dwa = (c.x - b.x) * hy * inv;
+    const double dwb = (a.x - c.x) * hy * inv;
+    for (int i = i0; i <= i1; ++i) {
+      const Vec2 p0 = grid.node(i, j0);
+      double wa = orient2d(b, c, p0) * inv;
+      double wb = orient2d(c, a, p0) * inv;
+      const std::size_t col = static_cast<std::size_t>(i) * ny;
+      for (int j = j0; j <= j1; ++j, wa += dwa, wb += dwb) {
         const double wc = 1.0 - wa - wb;
         if (wa < -kEps || wb < -kEps || wc < -kEps) continue;
-        const std::size_t k = grid.index(i, j);
-        grid.values()[k] = wa * va + wb * vb + wc * vc;
-        if (!fixed[k]) fixed[k] = 1, ++count;
+        const std::size_t k = col + j;
+        for (std::size_t q = 0; q < K; ++q)
+          out[q][k] = wa * va[q] + wb * vb[q] + wc * vc[q];
+        count += fixed[k] ^ 1;
+        fixed[k] = 1;
       }
+    }
   }
   return count;
+}
+
+// Where no grid node lies in a triangle (a grid coarser than the mesh), the nearest node of each vertex takes that
+// vertex's value.
+template <std::size_t K>
+void fix_nearest_nodes(const OceanMesh& mesh, const std::array<const std::vector<double>*, K>& values,
+                       const std::array<ScalarGrid*, K>& grids, std::vector<std::uint8_t>& fixed) {
+  const ScalarGrid& grid = *grids[0];
+  for (std::size_t v = 0; v < mesh.xy.size(); ++v) {
+    const Vec2 p = mesh.xy[v];
+    const int i = std::clamp(static_cast<int>(std::lround((p.x - grid.box().lo.x) / grid.hx())), 0, grid.nx() - 1);
+    const int j = std::clamp(static_cast<int>(std::lround((p.y - grid.box().lo.y) / grid.hy())), 0, grid.ny() - 1);
+    for (std::size_t q = 0; q < K; ++q)
+      grids[q]->at(i, j) = (*values[q])[v];
+    fixed[grid.index(i, j)] = 1;
+  }
+}
+
+} // namespace
+
+std::size_t rasterise(const OceanMesh& mesh, const std::vector<double>& values, ScalarGrid& grid,
+                      std::vector<std::uint8_t>& fixed) {
+  return rasterise_k<1>(mesh, {&values}, {&grid}, fixed);
 }
 
 ScalarGrid build_field(const OceanMesh& mesh, const std::vector<double>& values, const ScalarGrid& geometry,
                        const HarmonicOptions& options, HarmonicReport* report) {
   ScalarGrid grid(geometry.box(), geometry.nx(), geometry.ny());
   std::vector<std::uint8_t> fixed;
-  if (rasterise(mesh, values, grid, fixed) == 0) {
-    for (std::size_t v = 0; v < mesh.xy.size(); ++v) {
-      const Vec2 p = mesh.xy[v];
-      const int i = std::clamp(static_cast<int>(std::lround((p.x - grid.box().lo.x) / grid.hx())), 0, grid.nx() - 1);
-      const int j = std::clamp(static_cast<int>(std::lround((p.y - grid.box().lo.y) / grid.hy())), 0, grid.ny() - 1);
-      grid.at(i, j) = values[v];
-      fixed[grid.index(i, j)] = 1;
-    }
-  }
+  if (rasterise(mesh, values, grid, fixed) == 0) fix_nearest_nodes<1>(mesh, {&values}, {&grid}, fixed);
   const HarmonicReport r = harmonic_extension(grid, fixed, options);
   if (report) *report = r;
   return grid;
@@ -159,15 +198,22 @@ MeshFields build_fields(const OceanMesh& mesh, const FieldOptions& options) {
     throw OptionError("background fields need metric coordinates; project the geographic mesh first");
   const std::vector<double> h = vertex_mean_edge_length(mesh);
   const ScalarGrid geometry = field_grid(mesh, h, options);
-  MeshFields f;
-  // The two fields are independent and each solve is serial, so one thread per field: deterministic and free of
-  // fine-grained barriers (which cost a scheduler slice each on a loaded machine).
+  MeshFields f{ScalarGrid(geometry.box(), geometry.nx(), geometry.ny()),
+               ScalarGrid(geometry.box(), geometry.nx(), geometry.ny())};
+  // One rasterisation for both fields (same triangles, same barycentrics), then the two extensions. Each solve is
+  // serial and the pair solve gives bit-identical fields, so the result does not depend on the thread count: with two
+  // threads one field each (no fine-grained barriers, which cost a scheduler slice each on a loaded machine), with
+  // one thread both fields in one SIMD solve.
+  std::vector<std::uint8_t> fixed;
+  const std::array<const std::vector<double>*, 2> values{&h, &mesh.depth};
+  const std::array<ScalarGrid*, 2> grids{&f.size, &f.depth};
+  if (rasterise_k<2>(mesh, values, grids, fixed) == 0) fix_nearest_nodes<2>(mesh, values, grids, fixed);
+  if (omp_get_max_threads() >= 2) {
 #pragma omp parallel for num_threads(2) schedule(static, 1)
-  for (int which = 0; which < 2; ++which) {
-    if (which == 0)
-      f.size = build_field(mesh, h, geometry, options.harmonic);
-    else
-      f.depth = build_field(mesh, mesh.depth, geometry, options.harmonic);
+    for (int which = 0; which < 2; ++which)
+      harmonic_extension(which == 0 ? f.size : f.depth, fixed, options.harmonic);
+  } else {
+    harmonic_extension_pair(f.size, f.depth, fixed, options.harmonic);
   }
   return f;
 }
