@@ -9,17 +9,21 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
 #include <omp.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include "bsgen/core/error.hpp"
 #include "bsgen/examples/example_domains.hpp"
+#include "bsgen/io/blocks_output.hpp"
 #include "bsgen/io/fort14.hpp"
 #include "bsgen/io/gmsh.hpp"
 #include "bsgen/io/load_mesh.hpp"
 #include "bsgen/io/vtu.hpp"
+#include "bsgen/pipeline/block_structure.hpp"
 #include "bsgen/report/mesh_info.hpp"
+#include "progress_bar.hpp"
 
 namespace fs = std::filesystem;
 
@@ -121,6 +125,22 @@ int main(int argc, char** argv) {
   conv->add_option("-o,--output", conv_out, "output mesh (.14, .msh or .vtu; .vtu is written in metres)")->required();
   add_load_options(conv, conv_forcing, conv_opt, conv_geo, conv_cart, conv_depth);
 
+  // bsgen blocks
+  auto* blk = app.add_subcommand("blocks", "build the coarse block structure: exactly N_B quad blocks (paper §3)");
+  std::string blk_mesh, blk_out = "out", blk_forcing;
+  bool blk_geo = false, blk_cart = false;
+  double blk_depth = 0.0;
+  bsgen::io::LoadOptions blk_opt;
+  bsgen::Options options;
+  blk->add_option("mesh", blk_mesh, "fort.14 or Gmsh .msh")->required();
+  blk->add_option("-b,--blocks", options.blocks, "N_B, the exact number of quad blocks")
+      ->required()
+      ->check(CLI::PositiveNumber);
+  blk->add_option("-o,--output", blk_out,
+                  "output folder (simplified.vtu, remeshed.vtu, quads.vtu, quads.msh, "
+                  "blocks.json)");
+  add_load_options(blk, blk_forcing, blk_opt, blk_geo, blk_cart, blk_depth);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -147,6 +167,22 @@ int main(int argc, char** argv) {
       } else {
         print_warnings(diag, common);
         std::cout << bsgen::to_text(mi);
+      }
+    } else if (blk->parsed()) {
+      apply_load_options(blk_forcing, blk_geo, blk_cart, blk_depth, blk_opt);
+      options.validate();
+      auto lm = bsgen::io::load_mesh(blk_mesh, blk_opt, diag);
+      print_warnings(diag, common);
+      bsgen::cli::ProgressBar bar(common.quiet);
+      const bsgen::BlockStructure bs = bsgen::build_block_structure(lm.metric, options, &bar);
+      nlohmann::json summary = bsgen::io::block_structure_json(bs);
+      summary["input"] = {{"file", blk_mesh}, {"triangles", lm.input.num_triangles()}, {"nodes", lm.input.num_nodes()}};
+      summary["blocks"] = options.blocks;
+      bsgen::io::write_block_structure(blk_out, bs, lm.metric.crs, summary);
+      if (!common.quiet) {
+        const auto& q = bs.quad_smoothing.after;
+        std::cout << fmt::format("wrote {}/: {} quad blocks, quality eta min {:.3f} mean {:.3f}, {} non-convex\n",
+                                 blk_out, bs.quads.quads.size(), q.min_blossom, q.mean_blossom, q.nonconvex);
       }
     } else if (conv->parsed()) {
       apply_load_options(conv_forcing, conv_geo, conv_cart, conv_depth, conv_opt);

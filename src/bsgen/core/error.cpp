@@ -1,13 +1,13 @@
 #include "bsgen/core/error.hpp"
 
+#include <fmt/format.h>
+
 namespace bsgen {
 
 namespace {
 std::string located(const std::string& file, std::size_t line, const std::string& message) {
-  std::string s = file;
-  if (line > 0) s += ":" + std::to_string(line);
-  if (!s.empty()) s += ": ";
-  return s + message;
+  if (file.empty()) return line > 0 ? fmt::format("{}: {}", line, message) : message;
+  return line > 0 ? fmt::format("{}:{}: {}", file, line, message) : fmt::format("{}: {}", file, message);
 }
 } // namespace
 

@@ -32,6 +32,17 @@ public:
   using std::runtime_error::runtime_error;
 };
 
+/// An option that the data cannot satisfy, with the nearest value that works (in the unit of the stage that threw,
+/// e.g. a triangle count), so that callers can restate it in the user's terms.
+class FeasibilityError : public OptionError {
+public:
+  FeasibilityError(const std::string& message, long long nearest) : OptionError(message), nearest_(nearest) {}
+  long long nearest() const noexcept { return nearest_; }
+
+private:
+  long long nearest_;
+};
+
 /// Collects warnings emitted while reading or processing; the caller decides how to print them.
 struct Diagnostics {
   std::vector<std::string> warnings;

@@ -203,8 +203,9 @@ ExactCountStats force_face_count(HalfedgeMesh& hm, const ScalarGrid& size, std::
           continue;
         }
       }
-      throw OptionError("remeshing: cannot add triangles beyond " + std::to_string(g) + " (target " +
-                        std::to_string(target_faces) + "; nearest feasible: " + std::to_string(g) + ")");
+      throw FeasibilityError("remeshing: cannot add triangles beyond " + std::to_string(g) + " (target " +
+                                 std::to_string(target_faces) + "; nearest feasible: " + std::to_string(g) + ")",
+                             g);
     }
     st.collapses += collapse_short_edges(hm, size, inf, rules, f - target_faces, samples);
     const std::size_t g = live_faces(hm);
@@ -217,14 +218,16 @@ ExactCountStats force_face_count(HalfedgeMesh& hm, const ScalarGrid& size, std::
         continue;
       }
     }
-    throw OptionError("remeshing: cannot reduce to " + std::to_string(target_faces) +
-                      " triangles: no legal collapse is left at " + std::to_string(g) +
-                      " (nearest feasible: " + std::to_string(g) + ")");
+    throw FeasibilityError("remeshing: cannot reduce to " + std::to_string(target_faces) +
+                               " triangles: no legal collapse is left at " + std::to_string(g) +
+                               " (nearest feasible: " + std::to_string(g) + ")",
+                           static_cast<long long>(g));
   }
   const std::size_t f = live_faces(hm);
   if (f != target_faces)
-    throw OptionError("remeshing: the face count alternates around " + std::to_string(target_faces) +
-                      " (nearest feasible: " + std::to_string(f) + ")");
+    throw FeasibilityError("remeshing: the face count alternates around " + std::to_string(target_faces) +
+                               " (nearest feasible: " + std::to_string(f) + ")",
+                           static_cast<long long>(f));
   return st;
 }
 

@@ -1,0 +1,27 @@
+#pragma once
+// Files of `bsgen blocks`: the coarse stages for ParaView and Gmsh, and a JSON summary.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "bsgen/pipeline/block_structure.hpp"
+
+namespace bsgen::io {
+
+/// The block-structure summary written as blocks.json: `blocks`, `quads`, `quad_quality` {min, mean} (Blossom-Quad
+/// η), `quad_condition` {min, mean}, `nonconvex_quads`, `invalid_quads` (all of the final, smoothed quads),
+/// `before_smoothing` (the same of the raw Blossom-Quad result), `simplified` / `remeshed` triangle counts and
+/// mean-ratio quality {min, mean}, remeshing iterations, matching figures, `timings_s` per stage.
+nlohmann::json block_structure_json(const BlockStructure& bs);
+
+/// Writes into `dir` (created if needed): simplified.vtu, remeshed.vtu (metres; cell data mean_ratio and
+/// boundary_kind), quads.vtu (metres; cell data blossom_quality, condition_quality, convex), quads.msh (Gmsh 4.1
+/// quadrangles in the input's coordinates: lon/lat when `metric_crs` is ProjectedCpp) and blocks.json (`summary` plus
+/// `files` and `coordinates`). Every file is written whole or not at all. Returns the paths written.
+std::vector<std::string> write_block_structure(const std::filesystem::path& dir, const BlockStructure& bs,
+                                               const CoordinateSystem& metric_crs, nlohmann::json summary);
+
+} // namespace bsgen::io

@@ -1,0 +1,111 @@
+#include "bsgen/pipeline/block_structure.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "bsgen/core/error.hpp"
+#include "bsgen/metrics/quad_quality.hpp"
+#include "bsgen/metrics/relative_length.hpp"
+#include "bsgen/quad/parity_split.hpp"
+
+namespace bsgen {
+
+void Options::validate() const {
+  if (blocks < 1) throw OptionError(fmt::format("--blocks must be at least 1 (got {})", blocks));
+  if (blocks > 50'000'000) throw OptionError(fmt::format("--blocks {} is beyond what this tool supports", blocks));
+}
+
+namespace {
+
+class StageClock {
+public:
+  StageClock(Progress* p, std::vector<StageTiming>& timings, std::string name)
+      : progress_(p), timings_(timings), name_(std::move(name)), t0_(std::chrono::steady_clock::now()) {
+    if (progress_) progress_->begin(name_);
+  }
+  void done(std::string_view detail) {
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+    timings_.push_back({name_, s});
+    if (progress_) progress_->end(s, detail);
+  }
+
+private:
+  Progress* progress_;
+  std::vector<StageTiming>& timings_;
+  std::string name_;
+  std::chrono::steady_clock::time_point t0_;
+};
+
+} // namespace
+
+BlockStructure build_block_structure(const OceanMesh& metric_mesh, const Options& options, Progress* progress,
+                                     const MeshFields* given_fields) {
+  options.validate();
+  if (metric_mesh.crs.kind == CoordinateKind::Geographic)
+    throw OptionError("build_block_structure needs metric coordinates: project lon/lat input first");
+  const int target = 2 * options.blocks;
+  BlockStructure out;
+
+  if (given_fields) {
+    out.fields = *given_fields;
+  } else {
+    StageClock clock(progress, out.timings, "fields");
+    out.fields = build_fields(metric_mesh, options.fields);
+    clock.done(fmt::format("{} x {} grid nodes", out.fields.size.nx(), out.fields.size.ny()));
+  }
+  const MeshFields& fields = out.fields;
+
+  StageClock simplify_clock(progress, out.timings, "simplify");
+  SimplifyOptions so = options.simplify;
+  so.target_faces = static_cast<std::size_t>(target);
+  SimplifyResult simplified = simplify_to_faces(metric_mesh, fields.size, so);
+  out.simplify = simplified.stats;
+  out.simplified = to_ocean_mesh(simplified.mesh);
+  simplify_clock.done(fmt::format("{} → {} triangles", metric_mesh.num_triangles(), out.simplified.num_triangles()));
+
+  StageClock remesh_clock(progress, out.timings, "remesh");
+  HalfedgeMesh& hm = simplified.mesh;
+  try {
+    out.remesh = remesh_to_faces(hm, fields.size, target, options.remesh);
+  } catch (const FeasibilityError& e) {
+    // Restate in blocks: the remesher works in triangles, the user asked for quads.
+    const long long nearest = std::max(1LL, (e.nearest() + 1) / 2);
+    throw FeasibilityError(fmt::format("--blocks {} is not reachable for this domain: {}. The coarsest block structure "
+                                       "its islands, straits and boundary features allow has about {} blocks; nearest "
+                                       "feasible: --blocks {}",
+                                       options.blocks, e.what(), nearest, nearest),
+                           nearest);
+  }
+  out.remeshed = to_ocean_mesh(hm);
+  remesh_clock.done(fmt::format("{} triangles, q min {:.3f} mean {:.3f}", out.remeshed.num_triangles(),
+                                out.remesh.min_quality_after, out.remesh.mean_quality_after));
+
+  StageClock quad_clock(progress, out.timings, "quads");
+  const ScalarGrid& h = fields.size;
+  out.parity_splits = split_for_even_parity(out.remeshed, [&h](Vec2 a, Vec2 b) { return relative_length(h, a, b); });
+  if (static_cast<int>(out.remeshed.num_triangles()) != target)
+    throw OptionError(fmt::format("the domain has {} connected components with an odd number of triangles; "
+                                  "{} blocks cannot be split evenly among them (try --blocks {})",
+                                  out.parity_splits, options.blocks, (out.remeshed.num_triangles() + 1) / 2));
+  out.quads = blossom_quad(out.remeshed, &out.blossom, options.blossom);
+  if (static_cast<int>(out.quads.quads.size()) != options.blocks)
+    throw std::runtime_error(
+        fmt::format("quad conversion produced {} quads instead of {}", out.quads.quads.size(), options.blocks));
+  if (options.quad_smoothing.enabled) {
+    out.quad_smoothing = smooth_quad_mesh(out.quads, options.quad_smoothing);
+  } else {
+    out.quad_smoothing.before = out.quad_smoothing.after = out.blossom.quality;
+  }
+  const auto& q0 = out.blossom.quality;
+  const auto& q = out.quad_smoothing.after;
+  quad_clock.done(fmt::format("{} quads, η min {:.3f} mean {:.3f}, {} non-convex; smoothed: η min {:.3f} mean {:.3f}, "
+                              "{} non-convex",
+                              out.quads.quads.size(), q0.min_blossom, q0.mean_blossom, q0.nonconvex, q.min_blossom,
+                              q.mean_blossom, q.nonconvex));
+  return out;
+}
+
+} // namespace bsgen

@@ -1,0 +1,40 @@
+#pragma once
+// Stage 1 of the pipeline (paper §3): from the user's unstructured mesh to exactly N_B well-shaped quad blocks.
+// simplify (§3.1) → remesh with the exact count 2·N_B (§3.2) → parity split if needed → Blossom-Quad + triangle
+// merging (§3.3) → quad smoothing.
+
+#include "bsgen/core/progress.hpp"
+#include "bsgen/fields/size_field.hpp"
+#include "bsgen/mesh/ocean_mesh.hpp"
+#include "bsgen/mesh/quad_mesh.hpp"
+#include "bsgen/pipeline/options.hpp"
+
+namespace bsgen {
+
+struct StageTiming {
+  std::string stage;
+  double seconds = 0.0;
+};
+
+struct BlockStructure {
+  MeshFields fields;    ///< size and depth fields of the input mesh (built here unless given)
+  OceanMesh simplified; ///< after §3.1 (about 2·N_B triangles)
+  OceanMesh remeshed;   ///< after §3.2: exactly 2·N_B triangles (plus one per odd component after the parity split)
+  QuadMesh quads;       ///< exactly N_B quads
+  SimplifyStats simplify;
+  RemeshResult remesh;
+  BlossomQuadReport blossom;          ///< blossom.quality: before smoothing
+  QuadSmoothingReport quad_smoothing; ///< .after: the final quads (= .before when disabled)
+  int parity_splits = 0;
+  std::vector<StageTiming> timings; ///< per stage, in order
+};
+
+/// Runs §3 on `metric_mesh` (metric coordinates, OceanMesh invariants). The background fields are built from the mesh
+/// (stage "fields") unless `fields` is given.
+/// Postcondition: quads.quads.size() == options.blocks, every quad CCW and simple.
+/// Throws OptionError when options are impossible (blocks < 1, or a block count the domain's topology cannot reach,
+/// with the reason and the nearest feasible value) and std::runtime_error if a stage fails its own postcondition.
+BlockStructure build_block_structure(const OceanMesh& metric_mesh, const Options& options, Progress* progress = nullptr,
+                                     const MeshFields* fields = nullptr);
+
+} // namespace bsgen

@@ -1,0 +1,33 @@
+#pragma once
+// Every parameter of the pipeline in one place, with the paper's defaults. Each stage's own options struct is
+// documented where it is declared (field by field); this struct gathers them and adds the pipeline-level choices.
+
+#include "bsgen/fields/size_field.hpp"
+#include "bsgen/quad/blossom_quad.hpp"
+#include "bsgen/quad/quad_smoothing.hpp"
+#include "bsgen/remesh/isotropic_remeshing.hpp"
+#include "bsgen/simplify/edge_collapse_simplification.hpp"
+
+namespace bsgen {
+
+struct Options {
+  /// N_B: the exact number of quad blocks (fragments). The simplification and the remeshing target 2·N_B triangles,
+  /// which Blossom-Quad pairs into N_B quads. Must be ≥ 1.
+  int blocks = 0;
+
+  /// Size field h(x) and depth field H(x) on a regular background grid (§3.1, [17]; notes §2).
+  FieldOptions fields;
+  /// Simplification to 2·N_B triangles (§3.1). `simplify.target_faces` is set from `blocks`.
+  SimplifyOptions simplify;
+  /// Remeshing with the exact final count 2·N_B (§3.2).
+  RemeshOptions remesh;
+  /// Blossom-Quad dual-graph costs (§3.3, Remacle et al. 2012).
+  BlossomCosts blossom;
+  /// Vertex smoothing (and hexagon re-splits) of the quad blocks after Blossom-Quad.
+  QuadSmoothingOptions quad_smoothing;
+
+  /// Throws OptionError naming the first impossible value.
+  void validate() const;
+};
+
+} // namespace bsgen
