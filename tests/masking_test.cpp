@@ -270,6 +270,24 @@ TEST(Masking, BahamasUnderARectangularGrid) {
     total += a;
   }
   EXPECT_NEAR(r.masked_fraction, out_area / total, 0.03);
+  // The local crossing parity of the sampler agrees with the exact domain_side at the same samples.
+  int compared = 0, sample_diff = 0;
+  for (std::size_t t = 0; t < tris.size(); ++t) {
+    if (!(r.outside_fraction[t] > 0.0 && r.outside_fraction[t] < 1.0)) continue;
+    const Vec2 a = g.xy[tris[t][0]], b = g.xy[tris[t][1]], c = g.xy[tris[t][2]];
+    const Vec2 e1 = (b - a) / 16.0, e2 = (c - a) / 16.0;
+    int out = 0;
+    for (int i = 0; i < 16; ++i)
+      for (int j = 0; i + j < 16; ++j) {
+        out += domain_side(coast, a + (i + 1.0 / 3.0) * e1 + (j + 1.0 / 3.0) * e2) == DomainSide::Outside;
+        if (i + j < 15)
+          out += domain_side(coast, a + (i + 2.0 / 3.0) * e1 + (j + 2.0 / 3.0) * e2) == DomainSide::Outside;
+      }
+    sample_diff += std::abs(out - static_cast<int>(std::lround(r.outside_fraction[t] * 256)));
+    ++compared;
+  }
+  EXPECT_GT(compared, 100);
+  EXPECT_EQ(sample_diff, 0);
   std::cout << "bahamas under " << nx << "x" << ny << " blocks, n=9: |T| " << tris.size() << ", mu "
             << r.masked_fraction << " (outside area share " << out_area / total << "), island triangles " << island_tris
             << ", restored " << r.counts.strait_restored << ", rules " << r.counts.outside << "/"

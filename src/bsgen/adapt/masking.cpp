@@ -177,56 +177,49 @@ struct Masker {
   int num_bodies = 1;
   int restored_total = 0;
 
-  /// Rule 6 after a rule masked the triangles flagged in `just`: reconnect split water bodies by the cheapest chains
-  /// of just-masked triangles of the same former component. Returns the number of triangles unmasked.
-  int restore(const std::vector<int>& before) {
-    int restored = 0;
-    std::vector<int> comp;
-    for (;;) {
-      const int nc = components(tp, active, comp);
-      const Split s = find_split(tp, active, before, body, comp, num_bodies);
-      if (s.key < 0) break;
-      const int K = static_cast<int>(s.key / num_bodies);
-      std::vector<std::uint8_t> target(nc, 0);
-      for (int t = 0; t < tp.nt; ++t)
-        if (active[t] && body[t] >= 0 && before[t] >= 0 &&
-            static_cast<std::int64_t>(before[t]) * num_bodies + body[t] == s.key && comp[t] != s.comp)
-          target[comp[t]] = 1;
-      std::vector<double> dist(tp.nt, std::numeric_limits<double>::infinity());
-      std::vector<int> pred(tp.nt, -1);
-      using Item = std::pair<double, int>;
-      std::priority_queue<Item, std::vector<Item>, std::greater<>> pq;
-      for (int t = 0; t < tp.nt; ++t)
-        if (comp[t] == s.comp) {
-          dist[t] = 0.0;
-          pq.emplace(0.0, t);
-        }
-      int found = -1;
-      while (!pq.empty()) {
-        const auto [d, t] = pq.top();
-        pq.pop();
-        if (d > dist[t]) continue;
-        if (active[t] && target[comp[t]]) {
-          found = t;
-          break;
-        }
-        for (int n : tp.nbr[t]) {
-          if (n < 0) continue;
-          double c;
-          if (active[n])
-            c = 0.0;
-          else if (just[n] && before[n] == K)
-            c = 1.0 + 4.0 * frac[n];
-          else
-            continue;
-          if (d + c < dist[n]) {
-            dist[n] = d + c;
-            pred[n] = t;
-            pq.emplace(d + c, n);
-          }
+  std::vector<double> dist; ///< Dijkstra scratch (reset through `touched`)
+  std::vector<int> pred, touched;
+
+  /// Cheapest chain (Dijkstra; active triangles cost 0, just-masked ones of former component K cost 1 + 4·fraction)
+  /// from the triangles `sources` to an active triangle whose component is flagged in `target`; unmasks and locks
+  /// it. Returns the number of triangles unmasked (0 if none is reachable).
+  int reconnect(const std::vector<int>& sources, const std::vector<int>& comp, const std::vector<std::uint8_t>& target,
+                const std::vector<int>& before, int K) {
+    using Item = std::pair<double, int>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<>> pq;
+    for (int t : sources) {
+      dist[t] = 0.0;
+      touched.push_back(t);
+      pq.emplace(0.0, t);
+    }
+    int found = -1;
+    while (!pq.empty()) {
+      const auto [d, t] = pq.top();
+      pq.pop();
+      if (d > dist[t]) continue;
+      if (active[t] && comp[t] >= 0 && target[comp[t]]) {
+        found = t;
+        break;
+      }
+      for (int n : tp.nbr[t]) {
+        if (n < 0) continue;
+        double c;
+        if (active[n])
+          c = 0.0;
+        else if (just[n] && before[n] == K)
+          c = 1.0 + 4.0 * frac[n];
+        else
+          continue;
+        if (d + c < dist[n]) {
+          if (dist[n] == std::numeric_limits<double>::infinity()) touched.push_back(n);
+          dist[n] = d + c;
+          pred[n] = t;
+          pq.emplace(d + c, n);
         }
       }
-      if (found < 0) break; // cannot happen: the just-masked triangles of K reconnect K; never loop forever
+    }
+    int restored = 0;
+    if (found >= 0)
       for (int t = found; t >= 0; t = pred[t])
         if (!active[t]) {
           active[t] = 1;
@@ -234,6 +227,85 @@ struct Masker {
           just[t] = 0;
           ++restored;
         }
+    for (int t : touched) {
+      dist[t] = std::numeric_limits<double>::infinity();
+      pred[t] = -1;
+    }
+    touched.clear();
+    return restored;
+  }
+
+  /// Rule 6 after a rule masked the triangles flagged in `just`: while the wet active triangles of one (former
+  /// component, body) key lie in several components, every piece but the largest is joined to the nearest other
+  /// piece of its key by reconnect(). Rounds repeat until no key is split (or nothing can be joined).
+  /// Returns the number of triangles unmasked.
+  int restore(const std::vector<int>& before) {
+    if (dist.empty()) {
+      dist.assign(tp.nt, std::numeric_limits<double>::infinity());
+      pred.assign(tp.nt, -1);
+    }
+    int restored = 0;
+    std::vector<int> comp;
+    for (;;) {
+      const int nc = components(tp, active, comp);
+      std::vector<std::pair<std::int64_t, int>> pairs; // (key, component) of wet active triangles
+      for (int t = 0; t < tp.nt; ++t)
+        if (active[t] && body[t] >= 0 && before[t] >= 0)
+          pairs.emplace_back(static_cast<std::int64_t>(before[t]) * num_bodies + body[t], comp[t]);
+      std::sort(pairs.begin(), pairs.end());
+      pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+      bool any_split = false;
+      for (std::size_t i = 0; i < pairs.size();) {
+        std::size_t j = i;
+        while (j < pairs.size() && pairs[j].first == pairs[i].first)
+          ++j;
+        if (j - i > 1) {
+          any_split = true;
+          break;
+        }
+        i = j;
+      }
+      if (!any_split) break;
+      // Triangles per component (CSR) for the sources.
+      std::vector<int> coff(nc + 1, 0), clist;
+      for (int t = 0; t < tp.nt; ++t)
+        if (comp[t] >= 0) ++coff[comp[t] + 1];
+      for (int c = 0; c < nc; ++c)
+        coff[c + 1] += coff[c];
+      clist.resize(coff[nc]);
+      {
+        std::vector<int> fill(coff.begin(), coff.end() - 1);
+        for (int t = 0; t < tp.nt; ++t)
+          if (comp[t] >= 0) clist[fill[comp[t]]++] = t;
+      }
+      int round = 0;
+      std::vector<std::uint8_t> target(nc, 0);
+      for (std::size_t i = 0; i < pairs.size();) {
+        std::size_t j = i;
+        while (j < pairs.size() && pairs[j].first == pairs[i].first)
+          ++j;
+        if (j - i > 1) {
+          const int K = static_cast<int>(pairs[i].first / num_bodies);
+          std::size_t largest = i;
+          for (std::size_t k = i + 1; k < j; ++k)
+            if (coff[pairs[k].second + 1] - coff[pairs[k].second] >
+                coff[pairs[largest].second + 1] - coff[pairs[largest].second])
+              largest = k;
+          for (std::size_t k = i; k < j; ++k) {
+            if (k == largest) continue;
+            const int src = pairs[k].second;
+            for (std::size_t q = i; q < j; ++q)
+              target[pairs[q].second] = q != k;
+            const std::vector<int> sources(clist.begin() + coff[src], clist.begin() + coff[src + 1]);
+            round += reconnect(sources, comp, target, before, K);
+            for (std::size_t q = i; q < j; ++q)
+              target[pairs[q].second] = 0;
+          }
+        }
+        i = j;
+      }
+      restored += round;
+      if (round == 0) break; // nothing joinable (cannot happen: the just-masked triangles of K reconnect K)
     }
     return restored;
   }
@@ -337,15 +409,47 @@ bool point_in_loop(const Coastline& coast, const CoastLoop& loop, Vec2 p) {
   return in;
 }
 
+/// Crossing of the closed segment g → p by the contour segment (a, b): the endpoints of (a, b) strictly on opposite
+/// sides of the line g p (a vertex ON the line counts as left, consistently for both segments sharing it, so the
+/// parity is right when the line passes through a contour vertex) and g, p strictly on opposite sides of (a, b).
+bool crosses(Vec2 g, Vec2 p, Vec2 a, Vec2 b) {
+  const bool la = orient2d(g, p, a) >= 0.0, lb = orient2d(g, p, b) >= 0.0;
+  if (la == lb) return false;
+  const double og = orient2d(a, b, g), op = orient2d(a, b, p);
+  return (og > 0.0 && op < 0.0) || (og < 0.0 && op > 0.0);
+}
+
 /// Midpoint-rule outside fraction; *inside_point gets the first sample in the water (unchanged if none).
+/// Each sample's status is the centroid's status flipped by the parity of the crossings of centroid → sample with the
+/// contour segments within the triangle's circumdisk around the centroid (the only ones that can cross): a few
+/// segments per sample instead of a bucket cell's. Falls back to domain_side when the centroid is on the contour.
 double sample_fraction(const Coastline& coast, Vec2 a, Vec2 b, Vec2 c, int level, Vec2* inside_point) {
   const int m = 1 << level;
   const Vec2 e1 = (b - a) / m, e2 = (c - a) / m;
+  const Vec2 g = (a + b + c) / 3.0;
+  const DomainSide gs = domain_side(coast, g);
+  std::vector<std::array<Vec2, 2>> local;
+  if (gs != DomainSide::OnContour) {
+    const double r = std::max({distance(g, a), distance(g, b), distance(g, c)});
+    for (const NearestHit& h : coast.within(g, r * (1.0 + 1e-9) + 1e-300)) {
+      const CoastSegment& seg = coast.segments()[h.segment];
+      local.push_back({seg.a, seg.b});
+    }
+  }
   int outside = 0;
   bool have = false;
   auto test = [&](double u, double v) {
     const Vec2 p = a + u * e1 + v * e2;
-    if (domain_side(coast, p) == DomainSide::Outside)
+    bool out;
+    if (gs == DomainSide::OnContour) {
+      out = domain_side(coast, p) == DomainSide::Outside;
+    } else {
+      bool parity = false;
+      for (const auto& s : local)
+        parity ^= crosses(g, p, s[0], s[1]);
+      out = (gs == DomainSide::Outside) != parity;
+    }
+    if (out)
       ++outside;
     else if (!have) {
       have = true;
@@ -432,7 +536,8 @@ MaskResult mask_grid(const std::vector<Vec2>& nodes, const std::vector<std::arra
     return s < 0 ? -1 : loop_body[coast.segments()[s].loop];
   };
 
-  Masker mk{tp, nodes, coast, opt, {}, {}, {}, {}, {}, std::max<int>(1, static_cast<int>(loop_body.size())), 0};
+  Masker mk{tp, nodes, coast, opt, {}, {}, {}, {}, {}, std::max<int>(1, static_cast<int>(loop_body.size())),
+            0,  {},    {},    {}};
   mk.active.assign(nt, 1);
   mk.locked.assign(nt, 0);
   mk.just.assign(nt, 0);

@@ -8,8 +8,10 @@
 //  2. Major part outside: mask a triangle whose OUTSIDE AREA FRACTION exceeds `major_outside` (85 %, the paper's rule;
 //     the authors' code uses an edge-fraction test instead, notes §10). The fraction is exact 0 or 1 when the disk
 //     around the centroid through the farthest vertex does not meet the coast (|sdf(centroid)| ≥ radius), else the
-//     midpoint rule on the 4^k congruent sub-triangles of k uniform subdivisions, each centroid tested exactly
-//     (domain_side; on the contour counts as water). Accuracy: the error is at most the area share of the
+//     midpoint rule on the 4^k congruent sub-triangles of k uniform subdivisions: each sample's side is the
+//     centroid's (exact domain_side) flipped by the parity of crossings of centroid → sample with the contour
+//     segments inside that disk (double-precision orientation tests; a sample on the contour may go either way).
+//     Accuracy: the error is at most the area share of the
 //     sub-triangles the coast crosses; for a coast that is straight across the triangle that is ≤ 3·2^−k, in
 //     practice (k = 4, 256 samples) below 1 % (tested against exact half-plane clipping).
 //  3. Vertex rule: a vertex on the active boundary with sdf > tol·h whose active neighbours (ends of its active edges)
@@ -28,7 +30,8 @@
 //     one body that were in one edge-connected component of the active region before the rule are still in one
 //     component. When a rule splits them, the cheapest chain (Dijkstra, cost 1 + 4·outside fraction, so wet
 //     triangles are preferred) of triangles that the rule just masked is unmasked to reconnect the pieces, and
-//     those triangles are locked (no later rule masks them). Hence a strait (Bosporus, Fig. 7a) that an edge-
+//     those triangles are locked (no later rule masks them; they may be dry, even wholly outside, when the water is
+//     narrower than the grid). Hence a strait (Bosporus, Fig. 7a) that an edge-
 //     connected element chain of the grid can keep open stays open, unless its water is in no triangle's samples.
 //
 // Determinism: sequential rules in index order; the parallel parts compute per-element values only.
@@ -53,7 +56,8 @@ struct MaskOptions {
   int manifold_passes = 20;      ///< rule 4 passes that may mask before only unmasking is allowed (≥ 0)
 };
 
-/// Triangles masked (or unmasked) by each rule; a triangle counts for the rule that changed it last.
+/// Net triangles masked by each rule (after the rule-6 restorations of that step); rule 4 reports masked and
+/// unmasked separately.
 struct MaskCounts {
   int outside = 0;           ///< rule 1
   int major_outside = 0;     ///< rule 2
