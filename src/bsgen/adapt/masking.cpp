@@ -423,11 +423,12 @@ bool crosses(Vec2 g, Vec2 p, Vec2 a, Vec2 b) {
 /// Each sample's status is the centroid's status flipped by the parity of the crossings of centroid → sample with the
 /// contour segments within the triangle's circumdisk around the centroid (the only ones that can cross): a few
 /// segments per sample instead of a bucket cell's. Falls back to domain_side when the centroid is on the contour.
-double sample_fraction(const Coastline& coast, Vec2 a, Vec2 b, Vec2 c, int level, Vec2* inside_point) {
+double sample_fraction(const Coastline& coast, Vec2 a, Vec2 b, Vec2 c, int level, Vec2* inside_point,
+                       const DomainSide* centroid_side = nullptr) {
   const int m = 1 << level;
   const Vec2 e1 = (b - a) / m, e2 = (c - a) / m;
   const Vec2 g = (a + b + c) / 3.0;
-  const DomainSide gs = domain_side(coast, g);
+  const DomainSide gs = centroid_side ? *centroid_side : domain_side(coast, g);
   std::vector<std::array<Vec2, 2>> local;
   if (gs != DomainSide::OnContour) {
     const double r = std::max({distance(g, a), distance(g, b), distance(g, c)});
@@ -549,16 +550,28 @@ MaskResult mask_grid(const std::vector<Vec2>& nodes, const std::vector<std::arra
     const Tri& v = triangles[t];
     const Vec2 a = nodes[v[0]], b = nodes[v[1]], c = nodes[v[2]];
     const Vec2 g = (a + b + c) / 3.0;
-    const double s = signed_distance(coast, g);
-    csdf[t] = s;
     const double r = std::max({distance(g, a), distance(g, b), distance(g, c)});
+    // sdf is 1-Lipschitz: a vertex with |sdf_v| ≥ |g − v| + r puts g on its side with |sdf(g)| ≥ r, so the triangle
+    // is wholly on that side and the centroid needs no query (most interior triangles).
+    double s = 0.0;
+    bool bounded = false;
+    for (int k = 0; k < 3 && !bounded; ++k) {
+      const double sv = res.sdf[v[k]], m = std::fabs(sv) - distance(g, nodes[v[k]]);
+      if (sv != 0.0 && m >= r) {
+        s = sv > 0.0 ? m : -m;
+        bounded = true;
+      }
+    }
+    if (!bounded) s = signed_distance(coast, g);
+    csdf[t] = s;
     Vec2 wet_point = g;
     bool wet;
     if (std::fabs(s) >= r) { // the disk around g through the farthest vertex misses the coast: all in or all out
       mk.frac[t] = s > 0.0 ? 1.0 : 0.0;
       wet = s <= 0.0;
     } else {
-      mk.frac[t] = sample_fraction(coast, a, b, c, opt.area_sample_level, &wet_point);
+      const DomainSide gs = s < 0.0 ? DomainSide::Inside : s > 0.0 ? DomainSide::Outside : DomainSide::OnContour;
+      mk.frac[t] = sample_fraction(coast, a, b, c, opt.area_sample_level, &wet_point, &gs);
       wet = mk.frac[t] < 1.0;
     }
     // Prefer the deepest vertex (or the centroid) as the point naming the water body.
