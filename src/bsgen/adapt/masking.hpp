@@ -28,11 +28,13 @@
 //     sdf < 0, or a sample point of rule 2 inside) and belongs to the water body (connected water component of the
 //     input, from the coastline's loop nesting) of that point. GUARANTEE: after each rule, wet active triangles of
 //     one body that were in one edge-connected component of the active region before the rule are still in one
-//     component. When a rule splits them, the cheapest chain (Dijkstra, cost 1 + 4·outside fraction, so wet
-//     triangles are preferred) of triangles that the rule just masked is unmasked to reconnect the pieces, and
-//     those triangles are locked (no later rule masks them; they may be dry, even wholly outside, when the water is
-//     narrower than the grid). Hence a strait (Bosporus, Fig. 7a) that an edge-
-//     connected element chain of the grid can keep open stays open, unless its water is in no triangle's samples.
+//     component. When a rule splits them, every piece but the largest is joined to the nearest other piece of its
+//     body by the cheapest chain (Dijkstra, cost 1 + 4·outside fraction, so wet triangles are preferred) of
+//     triangles that the rule just masked; these are unmasked and locked (no later rule masks them; they may be
+//     dry, even wholly outside, where the water is narrower than the sample spacing). Rule 4 never masks a fan whose
+//     loss would split a body (it unmasks a gap instead). Hence a strait (Bosporus, Fig. 7a) that an edge-connected
+//     element chain of the grid can keep open stays open, unless its water falls in no triangle's samples. Not
+//     guaranteed: water bodies that were already disconnected in the grid (the block structure) are not joined.
 //
 // Determinism: sequential rules in index order; the parallel parts compute per-element values only.
 
