@@ -15,36 +15,9 @@ namespace {
 
 using namespace bsgen;
 
-/// n×n unit cells, interior nodes jittered by up to 0.3, random diagonals: 2n² triangles.
-OceanMesh jittered_grid(int n, unsigned seed) {
-  OceanMesh m;
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> d(-0.3, 0.3);
-  std::bernoulli_distribution flip(0.5);
-  auto id = [&](int i, int j) { return j * (n + 1) + i; };
-  for (int j = 0; j <= n; ++j)
-    for (int i = 0; i <= n; ++i) {
-      const bool interior = i > 0 && j > 0 && i < n && j < n;
-      m.xy.push_back({i + (interior ? d(rng) : 0.0), j + (interior ? d(rng) : 0.0)});
-      m.depth.push_back(10.0);
-    }
-  auto pos = [&](int a, int b, int c) { return orient2d(m.xy[a], m.xy[b], m.xy[c]) > 0.0; };
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      const int a = id(i, j), b = id(i + 1, j), c = id(i + 1, j + 1), e = id(i, j + 1);
-      if ((flip(rng) && pos(a, b, e) && pos(b, c, e)) || !(pos(a, b, c) && pos(a, c, e))) {
-        m.triangles.push_back({a, b, e});
-        m.triangles.push_back({b, c, e});
-      } else {
-        m.triangles.push_back({a, b, c});
-        m.triangles.push_back({a, c, e});
-      }
-    }
-  return m;
-}
-
 void BM_MatchGrid(benchmark::State& state) {
-  const OceanMesh m = jittered_grid(static_cast<int>(state.range(0)), 7);
+  const int n = static_cast<int>(state.range(0));
+  const OceanMesh m = bench::jittered_grid(n, n, 7);
   for (auto _ : state)
     benchmark::DoNotOptimize(match_triangles(m));
   state.counters["triangles"] = static_cast<double>(m.triangles.size());
@@ -52,7 +25,8 @@ void BM_MatchGrid(benchmark::State& state) {
 BENCHMARK(BM_MatchGrid)->Arg(50)->Arg(71)->Arg(100)->Unit(benchmark::kMillisecond);
 
 void BM_BlossomQuadGrid(benchmark::State& state) {
-  const OceanMesh m = jittered_grid(static_cast<int>(state.range(0)), 7);
+  const int n = static_cast<int>(state.range(0));
+  const OceanMesh m = bench::jittered_grid(n, n, 7);
   BlossomQuadReport rep;
   for (auto _ : state)
     benchmark::DoNotOptimize(blossom_quad(m, &rep));

@@ -3,6 +3,8 @@
 // Target: n = 9 on 4000 blocks well under 0.1 s.
 #include <benchmark/benchmark.h>
 
+#include "bench_support.hpp"
+
 #include <cstdlib>
 #include <filesystem>
 #include <random>
@@ -16,37 +18,9 @@ namespace {
 
 using namespace bsgen;
 
-/// nx×ny unit cells, interior nodes jittered by up to 0.3, random valid diagonals: 2·nx·ny triangles.
-OceanMesh jittered_grid(int nx, int ny, unsigned seed) {
-  OceanMesh m;
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> d(-0.3, 0.3);
-  std::bernoulli_distribution flip(0.5);
-  auto id = [&](int i, int j) { return j * (nx + 1) + i; };
-  for (int j = 0; j <= ny; ++j)
-    for (int i = 0; i <= nx; ++i) {
-      const bool interior = i > 0 && j > 0 && i < nx && j < ny;
-      m.xy.push_back({i + (interior ? d(rng) : 0.0), j + (interior ? d(rng) : 0.0)});
-      m.depth.push_back(10.0 + i);
-    }
-  auto pos = [&](int a, int b, int c) { return orient2d(m.xy[a], m.xy[b], m.xy[c]) > 0.0; };
-  for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) {
-      const int a = id(i, j), b = id(i + 1, j), c = id(i + 1, j + 1), e = id(i, j + 1);
-      if ((flip(rng) && pos(a, b, e) && pos(b, c, e)) || !(pos(a, b, c) && pos(a, c, e))) {
-        m.triangles.push_back({a, b, e});
-        m.triangles.push_back({b, c, e});
-      } else {
-        m.triangles.push_back({a, b, c});
-        m.triangles.push_back({a, c, e});
-      }
-    }
-  return m;
-}
-
 const QuadMesh& blocks4000() {
   static const QuadMesh q = [] {
-    OceanMesh m = jittered_grid(80, 50, 42);
+    OceanMesh m = bench::jittered_grid(80, 50, 42);
     split_for_even_parity(m);
     return blossom_quad(m);
   }();

@@ -3,19 +3,14 @@
 #include <cmath>
 #include <stdexcept>
 
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include "bsgen/geometry/predicates.hpp"
 
 namespace bsgen {
 
 namespace {
 
-using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
-
-// Exact sign of orient2d(a, b, c) (filtered: plain doubles unless the case is nearly degenerate).
-inline int orient(Vec2 a, Vec2 b, Vec2 c) {
-  return static_cast<int>(
-      CGAL::orientation(Kernel::Point_2(a.x, a.y), Kernel::Point_2(b.x, b.y), Kernel::Point_2(c.x, c.y)));
-}
+// Exact sign of orient2d (geometry/predicates.hpp).
+inline int orient(Vec2 a, Vec2 b, Vec2 c) { return orient2d_sign(a, b, c); }
 
 inline bool in_box(Vec2 p, Vec2 a, Vec2 b) {
   return p.x >= std::fmin(a.x, b.x) && p.x <= std::fmax(a.x, b.x) && p.y >= std::fmin(a.y, b.y) &&

@@ -3,16 +3,13 @@
 #include <algorithm>
 #include <cmath>
 
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include "bsgen/geometry/predicates.hpp"
 
 namespace bsgen {
 
 namespace {
-using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
-inline int orient(Vec2 a, Vec2 b, Vec2 c) {
-  return static_cast<int>(
-      CGAL::orientation(Kernel::Point_2(a.x, a.y), Kernel::Point_2(b.x, b.y), Kernel::Point_2(c.x, c.y)));
-}
+// Exact sign of orient2d (geometry/predicates.hpp).
+inline int orient(Vec2 a, Vec2 b, Vec2 c) { return orient2d_sign(a, b, c); }
 } // namespace
 
 int TriangleLocator::cell_index(double v, double o, double c, int n) const {
