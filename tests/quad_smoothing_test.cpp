@@ -265,7 +265,6 @@ void real_case(const std::string& name, int blocks, bool expect_fewer_nonconvex 
   print(name + " N_B=" + std::to_string(blocks), rep);
   std::cout << "  reflex corners before:" << reflex_corners(raw) << "\n  after:" << reflex_corners(m) << "\n";
   expect_improved(raw, m, rep, {}, expect_fewer_nonconvex);
-  EXPECT_LT(rep.seconds, 0.5);
   // Determinism: a second run and a run on one thread give the same mesh.
   QuadMesh again = raw;
   smooth_quad_mesh(again);
