@@ -65,13 +65,6 @@ std::vector<std::string> square_lines() {
 /// 3×3 cells with the centre cell removed: a hole bounded by nodes 6 7 11 10. Nodes lines 3–18, elements 19–34.
 std::vector<std::string> holed_lines() { return grid_lines(3, 3, {4}); }
 
-std::string join(const std::vector<std::string>& lines) {
-  std::string s;
-  for (const auto& l : lines)
-    s += l + "\n";
-  return s;
-}
-
 std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
   return s;
@@ -93,11 +86,11 @@ void expect_error(const std::string& text, std::size_t line, const std::string& 
 }
 
 std::string truncated(const std::vector<std::string>& lines, std::size_t keep) {
-  return join(std::vector<std::string>(lines.begin(), lines.begin() + static_cast<long>(keep)));
+  return bsgen::test::join_lines(std::vector<std::string>(lines.begin(), lines.begin() + static_cast<long>(keep)));
 }
 
 OceanMesh read_text(const std::vector<std::string>& lines, Diagnostics& diag) {
-  return read_fort14("t.14", join(lines), diag);
+  return read_fort14("t.14", bsgen::test::join_lines(lines), diag);
 }
 
 void expect_same_mesh(const OceanMesh& a, const OceanMesh& b) {
@@ -307,131 +300,131 @@ TEST(Fort14Errors, TruncatedFile) {
 TEST(Fort14Errors, NodeCountLargerThanNodeLines) {
   auto l = square_lines();
   l[1] = "8 10";
-  expect_error(join(l), 12, "NP");
+  expect_error(bsgen::test::join_lines(l), 12, "NP");
 }
 
 TEST(Fort14Errors, NodeCountSmallerThanNodeLines) {
   auto l = square_lines();
   l[1] = "8 8";
-  expect_error(join(l), 11, "NE/NP");
+  expect_error(bsgen::test::join_lines(l), 11, "NE/NP");
 }
 
 TEST(Fort14Errors, ElementCountLargerThanElementLines) {
   auto l = square_lines();
   l[1] = "9 9";
-  expect_error(join(l), 20, "NE/NP");
+  expect_error(bsgen::test::join_lines(l), 20, "NE/NP");
 }
 
 TEST(Fort14Errors, ElementCountSmallerThanElementLines) {
   auto l = square_lines();
   l[1] = "7 9";
-  expect_error(join(l), 19, "NE");
+  expect_error(bsgen::test::join_lines(l), 19, "NE");
 }
 
 TEST(Fort14Errors, NegativeAndNonNumericCounts) {
   auto l = square_lines();
   l[1] = "8 -9";
-  expect_error(join(l), 2, "negative");
+  expect_error(bsgen::test::join_lines(l), 2, "negative");
   l[1] = "8 nine";
-  expect_error(join(l), 2, "integer");
+  expect_error(bsgen::test::join_lines(l), 2, "integer");
   l[1] = "8";
-  expect_error(join(l), 2, "fields");
+  expect_error(bsgen::test::join_lines(l), 2, "fields");
 }
 
 TEST(Fort14Errors, NonNumericField) {
   auto l = square_lines();
   l[4] = "3 2.0 abc 12.5";
-  expect_error(join(l), 5, "expected a number");
+  expect_error(bsgen::test::join_lines(l), 5, "expected a number");
   l = square_lines();
   l[13] = "3 3 2 x 6";
-  expect_error(join(l), 14, "integer");
+  expect_error(bsgen::test::join_lines(l), 14, "integer");
   l = square_lines();
   l[22] = "one";
-  expect_error(join(l), 23, "integer");
+  expect_error(bsgen::test::join_lines(l), 23, "integer");
 }
 
 TEST(Fort14Errors, NaNAndInfinity) {
   for (const char* bad : {"nan", "NaN", "inf", "-inf", "1e999"}) {
     auto l = square_lines();
     l[6] = std::string("5 1.0 ") + bad + " 14.5";
-    expect_error(join(l), 7, std::string(bad) == "1e999" ? "out of range" : "finite");
+    expect_error(bsgen::test::join_lines(l), 7, std::string(bad) == "1e999" ? "out of range" : "finite");
     l = square_lines();
     l[7] = std::string("6 2.0 1.0 ") + bad;
-    expect_error(join(l), 8, std::string(bad) == "1e999" ? "out of range" : "finite");
+    expect_error(bsgen::test::join_lines(l), 8, std::string(bad) == "1e999" ? "out of range" : "finite");
   }
 }
 
 TEST(Fort14Errors, ElementIndexOutOfRange) {
   auto l = square_lines();
   l[16] = "5 3 4 5 12";
-  expect_error(join(l), 17, "out of range");
+  expect_error(bsgen::test::join_lines(l), 17, "out of range");
   l[16] = "5 3 4 0 8";
-  expect_error(join(l), 17, "does not exist");
+  expect_error(bsgen::test::join_lines(l), 17, "does not exist");
 }
 
 TEST(Fort14Errors, ElementNotATriangle) {
   auto l = square_lines();
   l[12] = "2 4 1 5 4 2";
-  expect_error(join(l), 13, "triangles");
+  expect_error(bsgen::test::join_lines(l), 13, "triangles");
 }
 
 TEST(Fort14Errors, DuplicateNodeId) {
   auto l = square_lines();
   l[6] = "2 1.0 1.0 14.5"; // node on line 7 reuses id 2 (line 4)
-  expect_error(join(l), 7, "duplicate node id 2");
+  expect_error(bsgen::test::join_lines(l), 7, "duplicate node id 2");
 }
 
 TEST(Fort14Errors, DuplicateCoordinates) {
   auto l = square_lines();
   l[10] = "9 0.0 2.0 18.5"; // node 9 at the position of node 7
-  expect_error(join(l), 11, "duplicate node coordinates");
+  expect_error(bsgen::test::join_lines(l), 11, "duplicate node coordinates");
 }
 
 TEST(Fort14Errors, DegenerateTriangle) {
   auto l = square_lines();
   l[6] = "5 0.5 0.0 14.5"; // node 5 moved onto the bottom edge: triangle 1 2 5 (line 12) is collinear
-  expect_error(join(l), 12, "degenerate");
+  expect_error(bsgen::test::join_lines(l), 12, "degenerate");
 }
 
 TEST(Fort14Errors, BoundaryNamesMissingNode) {
   auto l = square_lines();
   l[23] = "10";
-  expect_error(join(l), 24, "does not exist");
+  expect_error(bsgen::test::join_lines(l), 24, "does not exist");
   l = square_lines();
   l[30] = "0";
-  expect_error(join(l), 31, "does not exist");
+  expect_error(bsgen::test::join_lines(l), 31, "does not exist");
 }
 
 TEST(Fort14Errors, BoundaryNamesNonBoundaryEdge) {
   auto l = square_lines();
   l[23] = "5"; // 1 → 5 is an interior diagonal
-  expect_error(join(l), 24, "boundary edge");
+  expect_error(bsgen::test::join_lines(l), 24, "boundary edge");
   l = square_lines();
   l[31] = "5"; // 9 → 5 interior, named on line 32
-  expect_error(join(l), 32, "boundary edge");
+  expect_error(bsgen::test::join_lines(l), 32, "boundary edge");
 }
 
 TEST(Fort14Errors, TotalMismatch) {
   auto l = square_lines();
   l[20] = "4 ! NETA";
-  expect_error(join(l), 21, "NETA");
+  expect_error(bsgen::test::join_lines(l), 21, "NETA");
   l = square_lines();
   l[26] = "6 ! NVEL";
-  expect_error(join(l), 27, "NVEL");
+  expect_error(bsgen::test::join_lines(l), 27, "NVEL");
   l = square_lines();
   for (const char* s : {"1", "3", "2 0", "1", "2"})
     l.push_back(s);
-  expect_error(join(l), 37, "NNGEN");
+  expect_error(bsgen::test::join_lines(l), 37, "NNGEN");
 }
 
 TEST(Fort14Errors, LandHeaderWithoutIbtypeAndShortBarrierLine) {
   auto l = square_lines();
   l[27] = "7";
-  expect_error(join(l), 28, "IBTYPE");
+  expect_error(bsgen::test::join_lines(l), 28, "IBTYPE");
   l = holed_lines();
   for (const char* s : {"0", "0", "1", "4", "2 24", "6 10 1.5 0.8"})
     l.push_back(s);
-  expect_error(join(l), 40, "fields");
+  expect_error(bsgen::test::join_lines(l), 40, "fields");
 }
 
 TEST(Fort14Errors, GarbageBytesNeverCrash) {
@@ -453,7 +446,7 @@ TEST(Fort14Errors, GarbageBytesNeverCrash) {
     case 2: lines[rnd() % lines.size()] = std::to_string(static_cast<int>(rnd() % 40) - 5); break;
     default: break;
     }
-    std::string t = join(lines);
+    std::string t = bsgen::test::join_lines(lines);
     for (int k = 0, n = static_cast<int>(rnd() % 4); k < n; ++k)
       t[rnd() % t.size()] = static_cast<char>(rnd() % 256);
     Diagnostics diag;

@@ -15,28 +15,6 @@ using bsgen::io::read_fort15_text;
 
 namespace {
 
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-std::vector<std::string> split(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  for (std::string l; std::getline(in, l);)
-    out.push_back(l);
-  return out;
-}
-
-std::string join(const std::vector<std::string>& lines) {
-  std::string s;
-  for (const auto& l : lines)
-    s += l + "\n";
-  return s;
-}
-
 /// 1-based number of the first line containing `needle`.
 std::size_t line_of(const std::vector<std::string>& lines, const std::string& needle) {
   for (std::size_t i = 0; i < lines.size(); ++i)
@@ -47,7 +25,7 @@ std::size_t line_of(const std::vector<std::string>& lines, const std::string& ne
 
 std::string strip_comments(const std::string& text) {
   std::string out;
-  for (const auto& l : split(text))
+  for (const auto& l : test::split_lines(text))
     out += l.substr(0, l.find('!')) + "\n";
   return out;
 }
@@ -200,7 +178,7 @@ TEST(Fort15Plain, HandWrittenFileParses) {
   EXPECT_TRUE(f.meteorological_station_lines.empty());
 
   // Section ranges (0-based, half-open) point at the right lines.
-  const auto lines = split(kPlain);
+  const auto lines = test::split_lines(kPlain);
   ASSERT_EQ(f.lines.size(), lines.size());
   EXPECT_EQ(f.tidal_potential_lines.begin, line_of(lines, "! NTIF") - 1);
   EXPECT_EQ(f.tidal_potential_lines.end, line_of(lines, "! NBFR") - 1);
@@ -226,7 +204,7 @@ TEST(Fort15Plain, StructureDetectsVariantWithoutComments) {
 }
 
 TEST(Fort15Plain, HybridFrictionIdenWtimincAndFluxSection) {
-  auto lines = split(kPlain);
+  auto lines = test::split_lines(kPlain);
   auto set = [&](const std::string& key, const std::string& value) { lines[line_of(lines, key) - 1] = value; };
   set("! IM", "21   ! IM");
   lines.insert(lines.begin() + static_cast<long>(line_of(lines, "! IM")), "1  ! IDEN");
@@ -243,7 +221,7 @@ TEST(Fort15Plain, HybridFrictionIdenWtimincAndFluxSection) {
   lines.insert(lines.begin() + static_cast<long>(line_of(lines, "! NOUTGV")), "0 0.0 3.5 300 ! NOUTGW");
 
   Diagnostics d;
-  const Fort15 f = read_fort15_text("hybrid.15", join(lines), d, 3);
+  const Fort15 f = read_fort15_text("hybrid.15", test::join_lines(lines), d, 3);
   EXPECT_TRUE(f.has_iden);
   EXPECT_EQ(f.iden, 1);
   EXPECT_TRUE(f.has_hybrid_friction);
@@ -261,7 +239,7 @@ TEST(Fort15Plain, HybridFrictionIdenWtimincAndFluxSection) {
 }
 
 TEST(Fort15Plain, TableLengthMustMatchNeta) {
-  const auto lines = split(kPlain);
+  const auto lines = test::split_lines(kPlain);
   Diagnostics d;
   // NETA = 4: the M2 table ends at the K1 name line.
   expect_error([&] { read_fort15_text("plain.15", kPlain, d, 4); }, line_of(lines, "0.1 200.0") - 1,
@@ -271,20 +249,21 @@ TEST(Fort15Plain, TableLengthMustMatchNeta) {
 }
 
 TEST(Fort15Plain, InferredTablesMustAgree) {
-  auto lines = split(kPlain);
+  auto lines = test::split_lines(kPlain);
   const std::size_t k1_last = line_of(lines, "0.3 202.0");
   lines.erase(lines.begin() + static_cast<long>(k1_last) - 1); // K1 table now has 2 rows
   Diagnostics d;
-  expect_error([&] { read_fort15_text("plain.15", join(lines), d); }, k1_last, "ends after 2 lines, expected 3");
+  expect_error([&] { read_fort15_text("plain.15", test::join_lines(lines), d); }, k1_last,
+               "ends after 2 lines, expected 3");
 }
 
 TEST(Fort15Errors, NonNumericNanTruncatedAndCounts) {
-  auto lines = split(kPlain);
+  auto lines = test::split_lines(kPlain);
   Diagnostics d;
   auto with = [&](const std::string& key, const std::string& value) {
     auto l = lines;
     l[line_of(l, key) - 1] = value;
-    return join(l);
+    return test::join_lines(l);
   };
   expect_error([&] { read_fort15_text("p.15", with("! DTDP", "two ! DTDP"), d); }, line_of(lines, "! DTDP"),
                "expected a number");
@@ -306,7 +285,7 @@ TEST(Fort15Errors, NonNumericNanTruncatedAndCounts) {
   // Truncated in the middle of the station list.
   const std::size_t cut = line_of(lines, "Pier A");
   std::vector<std::string> head(lines.begin(), lines.begin() + static_cast<long>(cut));
-  expect_error([&] { read_fort15_text("p.15", join(head), d); }, cut, "unexpected end of file");
+  expect_error([&] { read_fort15_text("p.15", test::join_lines(head), d); }, cut, "unexpected end of file");
   EXPECT_THROW(read_fort15("/nonexistent/fort.15", d), InputError);
 }
 
@@ -362,7 +341,7 @@ TEST(Fort15Shared, Bahamas) {
 
   // The same file without any comment is still recognised by its structure.
   Diagnostics d2;
-  const Fort15 g = read_fort15_text("bahamas-nocomment.15", strip_comments(slurp(path)), d2);
+  const Fort15 g = read_fort15_text("bahamas-nocomment.15", strip_comments(test::read_text_file(path)), d2);
   EXPECT_EQ(g.variant, Fort15Variant::Dg);
   EXPECT_DOUBLE_EQ(g.slam0, 282.5);
   EXPECT_EQ(g.boundary_forcing.size(), 5u);
@@ -370,10 +349,10 @@ TEST(Fort15Shared, Bahamas) {
 
   // G written as an integer and no comments: the structure suggests plain ADCIRC, which fails, so the DG layout is
   // tried and a warning says so.
-  auto lines = split(strip_comments(slurp(path)));
+  auto lines = test::split_lines(strip_comments(test::read_text_file(path)));
   lines.at(10) = "10";
   Diagnostics d3;
-  const Fort15 h = read_fort15_text("bahamas-g10.15", join(lines), d3);
+  const Fort15 h = read_fort15_text("bahamas-g10.15", test::join_lines(lines), d3);
   EXPECT_EQ(h.variant, Fort15Variant::Dg);
   EXPECT_DOUBLE_EQ(h.g, 10.0);
   EXPECT_EQ(h.boundary_forcing.size(), 5u);
@@ -384,7 +363,7 @@ TEST(Fort15Shared, Bahamas) {
 TEST(Fort15Shared, BahamasWithTablesAppended) {
   // The DG dialect may also carry EMO/EFA tables after the constituent list.
   BSGEN_REQUIRE_MESH(path, "bahamas.15");
-  auto lines = split(slurp(path));
+  auto lines = test::split_lines(test::read_text_file(path));
   const std::size_t at = line_of(lines, "NOUTE") - 1;
   std::vector<std::string> tables;
   for (const char* name : {"O1", "K1", "N2", "M2", "S2"}) {
@@ -394,7 +373,7 @@ TEST(Fort15Shared, BahamasWithTablesAppended) {
   }
   lines.insert(lines.begin() + static_cast<long>(at), tables.begin(), tables.end());
   Diagnostics d;
-  const Fort15 f = read_fort15_text("bahamas+tables.15", join(lines), d, 39);
+  const Fort15 f = read_fort15_text("bahamas+tables.15", test::join_lines(lines), d, 39);
   EXPECT_TRUE(f.has_forcing_tables);
   EXPECT_EQ(f.forcing_nodes, 39u);
   ASSERT_EQ(f.boundary_forcing[4].amplitude.size(), 39u);
@@ -404,7 +383,7 @@ TEST(Fort15Shared, BahamasWithTablesAppended) {
   EXPECT_EQ(f.forcing_table_lines.end, at + tables.size());
   EXPECT_EQ(f.elevation_stations.size(), 4u);
   // With the wrong NETA the table length is reported at the first line that does not fit.
-  expect_error([&] { read_fort15_text("bahamas+tables.15", join(lines), d, 40); }, at + 41,
+  expect_error([&] { read_fort15_text("bahamas+tables.15", test::join_lines(lines), d, 40); }, at + 41,
                "ends after 39 lines, expected 40");
 }
 
@@ -487,12 +466,12 @@ TEST(Fort15Shared, Galveston) {
 
 TEST(Fort15Errors, SharedFileDamaged) {
   BSGEN_REQUIRE_MESH(path, "bahamas.15");
-  const auto lines = split(slurp(path));
+  const auto lines = test::split_lines(test::read_text_file(path));
   Diagnostics d;
   auto with = [&](const std::string& key, const std::string& value) {
     auto l = lines;
     l[line_of(l, key) - 1] = value;
-    return join(l);
+    return test::join_lines(l);
   };
   expect_error([&] { read_fort15_text("b.15", with("! DT -", " 5.0x ! DT - TIME STEP"), d); }, line_of(lines, "! DT -"),
                "DT");
@@ -504,5 +483,5 @@ TEST(Fort15Errors, SharedFileDamaged) {
   expect_error([&] { read_fort15_text("b.15", with("ELEVATION RECORDING", " 5 ! NSTAE"), d); }, line_of(lines, "NOUTV"),
                "NSTAE = 5 but only 4");
   std::vector<std::string> head(lines.begin(), lines.begin() + 30);
-  expect_error([&] { read_fort15_text("b.15", join(head), d); }, 30, "unexpected end of file");
+  expect_error([&] { read_fort15_text("b.15", test::join_lines(head), d); }, 30, "unexpected end of file");
 }

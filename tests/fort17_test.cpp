@@ -102,25 +102,10 @@ const char* const kSquare = R"(5  ! edges
 0.2 40.0
 )";
 
-std::vector<std::string> split(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  for (std::string l; std::getline(in, l);)
-    out.push_back(l);
-  return out;
-}
-
-std::string join(const std::vector<std::string>& lines) {
-  std::string s;
-  for (const auto& l : lines)
-    s += l + "\n";
-  return s;
-}
-
 std::string with(std::size_t line, const std::string& value) {
-  auto l = split(kSquare);
+  auto l = test::split_lines(kSquare);
   l.at(line - 1) = value;
-  return join(l);
+  return test::join_lines(l);
 }
 
 } // namespace
@@ -153,13 +138,13 @@ TEST(Fort17Square, HandWrittenFileParses) {
 }
 
 TEST(Fort17Square, RadiationAndRiverKinds) {
-  auto l = split(kSquare);
+  auto l = test::split_lines(kSquare);
   // Move land edge 5 to radiation and sea edge 4 to river; drop the forcing of the moved sea edge.
   l = {l.begin(), l.begin() + 10};
   for (const char* s : {"1 ! land", "1 1", "1 ! radiation", "1 5", "1 ! river", "1 4", "1 ! sea", "1 3", "0.5 10.0"})
     l.push_back(s);
   Diagnostics d;
-  const Fort17 f = read_fort17_text("square.17", join(l), d);
+  const Fort17 f = read_fort17_text("square.17", test::join_lines(l), d);
   const auto b = io::fort17_boundary_edges(f);
   ASSERT_EQ(b.size(), 4u);
   EXPECT_EQ(b[1].second, BoundaryKind::Radiation);
@@ -183,23 +168,23 @@ TEST(Fort17Errors, BadInputsNameTheLine) {
   expect_error([&] { rd(with(11, "7 ! land")); }, 11, "exceeds");
   expect_error([&] { rd(with(3, "2 3 1 1 99")); }, 3, "out of range");
   // Truncated: the last constituent lacks its second value.
-  auto l = split(kSquare);
+  auto l = test::split_lines(kSquare);
   l.pop_back();
-  expect_error([&] { rd(join(l)); }, 21, "has 1 of 2 open-sea values");
+  expect_error([&] { rd(test::join_lines(l)); }, 21, "has 1 of 2 open-sea values");
   // Truncated inside the element list.
   l = {l.begin(), l.begin() + 7};
-  expect_error([&] { rd(join(l)); }, 7, "unexpected end of file");
+  expect_error([&] { rd(test::join_lines(l)); }, 7, "unexpected end of file");
   // Forcing values with no sea edges.
-  l = split(kSquare);
+  l = test::split_lines(kSquare);
   l.at(16 - 1) = "0 ! sea";
   l.erase(l.begin() + 16, l.begin() + 18);
-  expect_error([&] { rd(join(l)); }, 17, "no open-sea edges");
+  expect_error([&] { rd(test::join_lines(l)); }, 17, "no open-sea edges");
   // A land entry naming the interior edge (the interior list emptied first).
-  l = split(kSquare);
+  l = test::split_lines(kSquare);
   l.at(9 - 1) = "0 ! interior";
   l.erase(l.begin() + 9);
   l.at(11 - 1) = "1 2";
-  expect_error([&] { rd(join(l)); }, 11, "land list names interior edge 2");
+  expect_error([&] { rd(test::join_lines(l)); }, 11, "land list names interior edge 2");
   EXPECT_THROW(read_fort17("/nonexistent/fort.17", d), InputError);
 }
 

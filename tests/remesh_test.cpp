@@ -42,20 +42,6 @@ OceanMesh load_metric(const std::string& path, std::optional<CppProjection> cent
   return om;
 }
 
-// Boundary vertices where the kind class changes, with their positions.
-std::vector<Vec2> features(const OceanMesh& m) {
-  const auto edges = boundary_edges(m);
-  std::vector<BoundaryKind> in(m.num_nodes(), BoundaryKind::Interior), out(m.num_nodes(), BoundaryKind::Interior);
-  for (const auto& e : edges) {
-    out[e.a] = e.kind;
-    in[e.b] = e.kind;
-  }
-  std::vector<Vec2> f;
-  for (std::size_t v = 0; v < m.num_nodes(); ++v)
-    if (in[v] != BoundaryKind::Interior && !same_boundary_class(in[v], out[v])) f.push_back(m.xy[v]);
-  return f;
-}
-
 std::size_t edges_of_kind(const HalfedgeMesh& hm, BoundaryKind k) {
   std::size_t n = 0;
   for (auto e : hm.mesh.edges())
@@ -311,11 +297,11 @@ StageOutcome simplify_and_remesh(const OceanMesh& input, int blocks, const Remes
   SimplifyResult s = simplify_to_faces(input, fields.size, so);
   StageOutcome o;
   o.open_before = edges_of_kind(s.mesh, BoundaryKind::OpenSea);
-  o.features_before = features(to_ocean_mesh(s.mesh));
+  o.features_before = test::boundary_feature_points(to_ocean_mesh(s.mesh));
   o.r = remesh_to_faces(s.mesh, fields.size, 2 * blocks, ro);
   o.check = check_mesh(s.mesh, 0.0);
   o.open_after = edges_of_kind(s.mesh, BoundaryKind::OpenSea);
-  o.features_after = features(to_ocean_mesh(s.mesh));
+  o.features_after = test::boundary_feature_points(to_ocean_mesh(s.mesh));
   EXPECT_TRUE(kinds_consistent(s.mesh));
   if (std::getenv("BSGEN_VERBOSE")) {
     const RemeshResult& r = o.r;

@@ -97,20 +97,6 @@ std::size_t holes(const OceanMesh& m) {
   return n;
 }
 
-// Boundary vertices where the kind class changes, with their positions.
-std::vector<Vec2> features(const OceanMesh& m) {
-  const auto edges = boundary_edges(m);
-  std::vector<BoundaryKind> in(m.num_nodes(), BoundaryKind::Interior), out(m.num_nodes(), BoundaryKind::Interior);
-  for (const auto& e : edges) {
-    out[e.a] = e.kind;
-    in[e.b] = e.kind;
-  }
-  std::vector<Vec2> f;
-  for (std::size_t v = 0; v < m.num_nodes(); ++v)
-    if (in[v] != BoundaryKind::Interior && !same_boundary_class(in[v], out[v])) f.push_back(m.xy[v]);
-  return f;
-}
-
 std::size_t open_sea_edges(const OceanMesh& m) {
   std::size_t n = 0;
   for (const auto& e : boundary_edges(m))
@@ -146,7 +132,7 @@ Outcome simplify_and_check(const OceanMesh& input, int blocks, SimplifyOptions o
                 "uncovered=%zu worst=%.4f features=%zu time=%.3fs\n",
                 blocks, o.stats.faces, o.stats.collapses, o.stats.boundary_collapses, o.stats.virtual_contractions,
                 o.stats.islands_removed, holes(input), holes(o.coarse), o.check.min_quality, o.uncovered,
-                o.worst_uncovered, features(input).size(), o.stats.seconds);
+                o.worst_uncovered, test::boundary_feature_points(input).size(), o.stats.seconds);
   return o;
 }
 
@@ -168,7 +154,7 @@ void expect_sound(const Outcome& o, int blocks) {
 TEST(Simplify, BahamasBlockCounts) {
   BSGEN_REQUIRE_MESH(path, "bahamas.14");
   const OceanMesh input = load_metric(path.string());
-  const auto in_features = features(input);
+  const auto in_features = test::boundary_feature_points(input);
   ASSERT_EQ(holes(input), 1u);
   for (int blocks : {50, 53, 100, 250}) {
     SCOPED_TRACE(blocks);
@@ -176,7 +162,7 @@ TEST(Simplify, BahamasBlockCounts) {
     expect_sound(o, blocks);
     EXPECT_GT(open_sea_edges(o.coarse), 0u);
     // Every feature of the input is still a feature, at exactly its position.
-    const auto out_features = features(o.coarse);
+    const auto out_features = test::boundary_feature_points(o.coarse);
     for (const Vec2& f : in_features)
       EXPECT_NE(std::find(out_features.begin(), out_features.end(), f), out_features.end()) << f.x << " " << f.y;
     if (blocks == 250) {
@@ -194,8 +180,8 @@ TEST(Simplify, GulfOfMexico) {
   EXPECT_LT(holes(o.coarse), holes(input)); // small islands disappear
   EXPECT_GT(o.stats.islands_removed, 0u);
   EXPECT_GT(o.stats.virtual_contractions, 0u); // the bridges ran, and the mesh stayed manifold (expect_sound)
-  for (const Vec2& f : features(input)) {
-    const auto out = features(o.coarse);
+  for (const Vec2& f : test::boundary_feature_points(input)) {
+    const auto out = test::boundary_feature_points(o.coarse);
     EXPECT_NE(std::find(out.begin(), out.end(), f), out.end());
   }
 }

@@ -4,6 +4,9 @@
 #include <cstdlib>
 #include <fstream>
 #include <random>
+#include <sstream>
+
+#include "bsgen/simplify/collapse_rules.hpp"
 #include <sys/wait.h>
 
 namespace bsgen::test {
@@ -56,6 +59,41 @@ int run_command(const std::string& command, std::string* output) {
 } // namespace bsgen::test
 
 namespace bsgen::test {
+
+std::string read_text_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::vector<std::string> split_lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);)
+    out.push_back(l);
+  return out;
+}
+
+std::string join_lines(const std::vector<std::string>& lines) {
+  std::string s;
+  for (const auto& l : lines)
+    s += l + "\n";
+  return s;
+}
+
+std::vector<Vec2> boundary_feature_points(const OceanMesh& m) {
+  std::vector<BoundaryKind> in(m.num_nodes(), BoundaryKind::Interior), out(m.num_nodes(), BoundaryKind::Interior);
+  for (const auto& e : boundary_edges(m)) {
+    out[e.a] = e.kind;
+    in[e.b] = e.kind;
+  }
+  std::vector<Vec2> f;
+  for (std::size_t v = 0; v < m.num_nodes(); ++v)
+    if (in[v] != BoundaryKind::Interior && !same_boundary_class(in[v], out[v])) f.push_back(m.xy[v]);
+  return f;
+}
+
 OceanMesh grid_mesh(int nx, int ny, double h, bool hole) {
   OceanMesh m;
   m.title = "grid";

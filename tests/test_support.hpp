@@ -45,9 +45,21 @@ int run_command(const std::string& command, std::string* output = nullptr);
   if (var.empty())                                                                                                     \
   GTEST_SKIP() << "shared mesh " << (name) << " not found in " << ::bsgen::test::mesh_dir() << " (set BSGEN_MESH_DIR)"
 
+#include <vector>
+
 #include "bsgen/mesh/ocean_mesh.hpp"
 
 namespace bsgen::test {
+/// The whole file as a string ("" when it cannot be read).
+std::string read_text_file(const std::filesystem::path& path);
+/// Lines of `text` without their newlines; join_lines is the inverse (every line ends with a newline).
+std::vector<std::string> split_lines(const std::string& text);
+std::string join_lines(const std::vector<std::string>& lines);
+
+/// Positions of the boundary vertices where the boundary kind changes class (e.g. open sea ↔ land; land ↔ island is
+/// no change): the fixed corners of simplification and remeshing.
+std::vector<Vec2> boundary_feature_points(const OceanMesh& mesh);
+
 /// A structured (nx+1)×(ny+1)-node grid of spacing h, each cell split into two CCW triangles; with `hole`, the cells
 /// of the central block [nx/3, 2nx/3)×[ny/3, 2ny/3) are left out (an island). Depth = 10 + x/h. No segments.
 OceanMesh grid_mesh(int nx, int ny, double h = 1.0, bool hole = false);
