@@ -8,6 +8,7 @@
 #include <random>
 #include <string>
 
+#include "bsgen/fields/size_field.hpp"
 #include "bsgen/io/load_mesh.hpp"
 #include "bsgen/mesh/ocean_mesh.hpp"
 
@@ -58,6 +59,24 @@ inline OceanMesh jittered_grid(int nx, int ny, unsigned seed) {
       }
     }
   return m;
+}
+
+/// The metric mesh of shared mesh `name` with its size and depth fields, cached; nullptr when absent.
+struct MeshWithFields {
+  OceanMesh mesh;
+  MeshFields fields;
+};
+inline const MeshWithFields* mesh_with_fields(const std::string& name) {
+  static std::map<std::string, std::unique_ptr<MeshWithFields>> cache;
+  auto& slot = cache[name];
+  if (!slot) {
+    const io::LoadedMesh* lm = loaded_mesh(name);
+    if (!lm) return nullptr;
+    slot = std::make_unique<MeshWithFields>();
+    slot->mesh = lm->metric;
+    slot->fields = build_fields(slot->mesh);
+  }
+  return slot.get();
 }
 
 } // namespace bsgen::bench

@@ -20,21 +20,8 @@ namespace {
 
 using namespace bsgen;
 
-struct Loaded {
-  OceanMesh mesh;
-  MeshFields fields;
-};
-
-const Loaded* load(const std::string& name) {
-  static std::map<std::string, std::unique_ptr<Loaded>> cache;
-  if (auto it = cache.find(name); it != cache.end()) return it->second.get();
-  const io::LoadedMesh* lm = bench::loaded_mesh(name);
-  if (!lm) return nullptr;
-  auto l = std::make_unique<Loaded>();
-  l->mesh = lm->metric;
-  l->fields = build_fields(l->mesh);
-  return (cache[name] = std::move(l)).get();
-}
+using Loaded = bench::MeshWithFields;
+const Loaded* load(const std::string& name) { return bench::mesh_with_fields(name); }
 
 double cpu_now() {
   timespec t{};

@@ -22,21 +22,8 @@ namespace {
 
 using namespace bsgen;
 
-struct Loaded {
-  OceanMesh mesh;
-  MeshFields fields;
-};
-
-const Loaded* load(const std::string& name) {
-  static std::map<std::string, std::unique_ptr<Loaded>> cache;
-  if (auto it = cache.find(name); it != cache.end()) return it->second.get();
-  const io::LoadedMesh* lm = bench::loaded_mesh(name); // projected with the fort.15 centre when lon/lat
-  if (!lm) return nullptr;
-  auto l = std::make_unique<Loaded>();
-  l->mesh = lm->metric;
-  l->fields = build_fields(l->mesh);
-  return (cache[name] = std::move(l)).get();
-}
+using Loaded = bench::MeshWithFields;
+const Loaded* load(const std::string& name) { return bench::mesh_with_fields(name); }
 
 void run(benchmark::State& state, const Loaded* l, std::size_t faces, int samples, bool bridges = true) {
   if (!l) {
