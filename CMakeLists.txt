@@ -31,6 +31,9 @@ find_package(spdlog REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(OpenMP REQUIRED)
+# METIS ships no CMake config on Debian.
+find_path(METIS_INCLUDE_DIR metis.h REQUIRED)
+find_library(METIS_LIBRARY metis REQUIRED)
 
 # The library: one folder per pipeline stage under src/bsgen, one algorithm per file.
 file(GLOB_RECURSE BSGEN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/bsgen/*.cpp)
@@ -38,7 +41,8 @@ add_library(bsgen_lib STATIC ${BSGEN_SOURCES})
 set_target_properties(bsgen_lib PROPERTIES OUTPUT_NAME bsgen)
 target_include_directories(bsgen_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(bsgen_lib PUBLIC OpenMeshCore fmt::fmt nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
-                                PRIVATE CGAL::CGAL nanoflann::nanoflann)
+                                PRIVATE CGAL::CGAL nanoflann::nanoflann ${METIS_LIBRARY})
+target_include_directories(bsgen_lib PRIVATE ${METIS_INCLUDE_DIR})
 target_compile_definitions(bsgen_lib PUBLIC _USE_MATH_DEFINES)
 
 # The CLI: thin; <build>/bsgen.
