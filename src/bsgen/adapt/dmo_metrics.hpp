@@ -89,6 +89,23 @@ template <> struct Simd<double> {
   typedef std::int64_t itype __attribute__((vector_size(64)));
 };
 
+/// newton_sqrt on a whole SIMD vector (same seed and steps, lane by lane identical to the scalar version).
+template <class T> BSGEN_DMO_INLINE typename Simd<T>::type newton_sqrt_v(typename Simd<T>::type a) {
+  using V = typename Simd<T>::type;
+  using I = typename Simd<T>::itype;
+  I bits;
+  __builtin_memcpy(&bits, &a, sizeof(V));
+  if constexpr (std::is_same_v<T, float>)
+    bits = std::int32_t{0x5f3759df} - (bits >> 1);
+  else
+    bits = std::int64_t{0x5fe6eb50c7b537a9} - (bits >> 1);
+  V y;
+  __builtin_memcpy(&y, &bits, sizeof(V));
+  for (int i = 0; i < (std::is_same_v<T, float> ? 3 : 4); ++i)
+    y = y * (T(1.5) - T(0.5) * a * y * y);
+  return a * y;
+}
+
 } // namespace detail
 
 /// Candidates per SIMD block.
@@ -192,43 +209,55 @@ struct Iso {
 /// Density quality with a mean-ratio floor (paper §4.1): q = mrm if mrm ≤ q̂, else q̂ + q_d with
 /// q_d = 1/(r_max − r_min + 1) over the relative spoke lengths r_k = |x − v_k| / h̄_k. Maximising q_d equalises the
 /// relative lengths around v, so edge lengths follow the size function h.
-/// h̄_k is the trapezoidal mean (h(x) + h(v_k))/2 of h along the spoke (exact for a linear h); h(v_k) is sampled once
-/// per evaluation, h(x) once per candidate. (The authors average h at v_k, its two ring neighbours and x; the paper
-/// says "+1" where their code has +1e-4 — we follow the paper.)
+/// h̄_k = (h(v) + h(v_k))/2, the trapezoidal mean of h along the spoke, with h(v) taken at the vertex's CURRENT
+/// position for all candidates of one evaluation: the candidates lie within one ring of v, where h changes by a
+/// small fraction, and that change scales all r_k alike (it moves r_max − r_min only at second order). This keeps h
+/// out of the candidate loop (one sample per spoke and one for v per evaluation), so the loop is pure arithmetic in
+/// SIMD registers; sampling h per candidate cost 10× the mean-ratio sweep. (The authors average h at v_k, its two
+/// ring neighbours and x; the paper says "+1" where their code has +1e-4 — we follow the paper.)
 /// SizeFn: any callable double(Vec2) returning h > 0 at absolute positions (e.g. a ScalarGrid sampler).
 template <class SizeFn> struct DensityMeanRatio {
   SizeFn h;
   double q_hat = 0.3;
 
   template <class T>
-  BSGEN_DMO_INLINE void operator()(const FanView<T>& fan, const T* cx, const T* cy, int m, T* q) const {
+  BSGEN_DMO_INLINE void operator()(const FanView<T>& fan, const T* __restrict cx, const T* __restrict cy, int m,
+                                   T* __restrict q) const {
     fan_min_mean_ratio(fan, cx, cy, m, q);
     const int k = fan.spokes();
-    T* __restrict hk = fan.scratch;
-    T* __restrict hx = hk + k;
-    T* __restrict rmin = hx + kMaxCandidates;
-    T* __restrict rmax = rmin + kMaxCandidates;
+    T* __restrict w = fan.scratch; // per spoke: 1 / h̄_k in local units
+    const double h0 = h(fan.origin);
     for (int i = 0; i < k; ++i)
-      hk[i] = T(h(fan.points[fan.ring[i]]));
-    for (int c = 0; c < m; ++c)
-      hx[c] = T(h(fan.absolute(double(cx[c]), double(cy[c]))));
-    for (int c = 0; c < m; ++c) {
-      rmin[c] = std::numeric_limits<T>::max();
-      rmax[c] = T(0);
-    }
-    const T two_scale = T(2.0 * fan.scale);
-    for (int i = 0; i < k; ++i) {
-      const T vx = fan.x[i], vy = fan.y[i], hv = hk[i];
-      for (int c = 0; c < m; ++c) {
-        const T len = detail::newton_sqrt((vx - cx[c]) * (vx - cx[c]) + (vy - cy[c]) * (vy - cy[c]));
-        const T r = len * two_scale / (hx[c] + hv);
-        rmin[c] = std::min(rmin[c], r);
-        rmax[c] = std::max(rmax[c], r);
-      }
-    }
+      w[i] = T(2.0 * fan.scale / (h0 + h(fan.points[fan.ring[i]])));
     const T qh = T(q_hat);
-    for (int c = 0; c < m; ++c) {
-      const T qd = qh + T(1) / (rmax[c] - rmin[c] + T(1));
+    constexpr int B = kBlock<T>;
+    int c = 0;
+    for (; c + B <= m; c += B) {
+      using V = typename detail::Simd<T>::type;
+      V px, py, qm;
+      __builtin_memcpy(&px, cx + c, sizeof(V));
+      __builtin_memcpy(&py, cy + c, sizeof(V));
+      __builtin_memcpy(&qm, q + c, sizeof(V));
+      V rmin = px * T(0) + std::numeric_limits<T>::max(), rmax = px * T(0);
+      for (int i = 0; i < k; ++i) {
+        const V dx = fan.x[i] - px, dy = fan.y[i] - py;
+        const V r = detail::newton_sqrt_v<T>(dx * dx + dy * dy) * w[i];
+        rmin = r < rmin ? r : rmin;
+        rmax = r > rmax ? r : rmax;
+      }
+      const V qd = qh + T(1) / (rmax - rmin + T(1));
+      const V out = qm <= qh ? qm : qd;
+      __builtin_memcpy(q + c, &out, sizeof(V));
+    }
+    for (; c < m; ++c) {
+      T rmin = std::numeric_limits<T>::max(), rmax = T(0);
+      for (int i = 0; i < k; ++i) {
+        const T dx = fan.x[i] - cx[c], dy = fan.y[i] - cy[c];
+        const T r = detail::newton_sqrt(dx * dx + dy * dy) * w[i];
+        rmin = std::min(rmin, r);
+        rmax = std::max(rmax, r);
+      }
+      const T qd = qh + T(1) / (rmax - rmin + T(1));
       q[c] = q[c] <= qh ? q[c] : qd;
     }
   }

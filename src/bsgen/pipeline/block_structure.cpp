@@ -9,6 +9,7 @@
 #include "bsgen/core/error.hpp"
 #include "bsgen/metrics/quad_quality.hpp"
 #include "bsgen/metrics/relative_length.hpp"
+#include "bsgen/pipeline/stage_clock.hpp"
 #include "bsgen/quad/parity_split.hpp"
 
 namespace bsgen {
@@ -16,30 +17,9 @@ namespace bsgen {
 void Options::validate() const {
   if (blocks < 1) throw OptionError(fmt::format("--blocks must be at least 1 (got {})", blocks));
   if (blocks > 50'000'000) throw OptionError(fmt::format("--blocks {} is beyond what this tool supports", blocks));
+  if (refine.n < 2) throw OptionError(fmt::format("nodes per block edge must be at least 2 (got {})", refine.n));
+  adapt.validate();
 }
-
-namespace {
-
-class StageClock {
-public:
-  StageClock(Progress* p, std::vector<StageTiming>& timings, std::string name)
-      : progress_(p), timings_(timings), name_(std::move(name)), t0_(std::chrono::steady_clock::now()) {
-    if (progress_) progress_->begin(name_);
-  }
-  void done(std::string_view detail) {
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
-    timings_.push_back({name_, s});
-    if (progress_) progress_->end(s, detail);
-  }
-
-private:
-  Progress* progress_;
-  std::vector<StageTiming>& timings_;
-  std::string name_;
-  std::chrono::steady_clock::time_point t0_;
-};
-
-} // namespace
 
 BlockStructure build_block_structure(const OceanMesh& metric_mesh, const Options& options, Progress* progress,
                                      const MeshFields* given_fields) {

@@ -8,13 +8,9 @@
 #include "bsgen/mesh/ocean_mesh.hpp"
 #include "bsgen/mesh/quad_mesh.hpp"
 #include "bsgen/pipeline/options.hpp"
+#include "bsgen/pipeline/stage_clock.hpp"
 
 namespace bsgen {
-
-struct StageTiming {
-  std::string stage;
-  double seconds = 0.0;
-};
 
 struct BlockStructure {
   MeshFields fields;    ///< size and depth fields of the input mesh (built here unless given)

@@ -2,9 +2,11 @@
 // Every parameter of the pipeline in one place, with the paper's defaults. Each stage's own options struct is
 // documented where it is declared (field by field); this struct gathers them and adds the pipeline-level choices.
 
+#include "bsgen/adapt/grid_adaptation.hpp"
 #include "bsgen/fields/size_field.hpp"
 #include "bsgen/quad/blossom_quad.hpp"
 #include "bsgen/quad/quad_smoothing.hpp"
+#include "bsgen/refine/structured_refinement.hpp"
 #include "bsgen/remesh/isotropic_remeshing.hpp"
 #include "bsgen/simplify/edge_collapse_simplification.hpp"
 
@@ -25,6 +27,12 @@ struct Options {
   BlossomCosts blossom;
   /// Vertex smoothing (and hexagon re-splits) of the quad blocks after Blossom-Quad.
   QuadSmoothingOptions quad_smoothing;
+
+  /// Structured refinement of each block (§3.3 end): `refine.n` nodes per block edge, U = 2·(n−1)² triangles per
+  /// block (default n = 9, U = 128, the paper's Gulf of Mexico setting), orientation by mean ratio.
+  RefinementOptions refine;
+  /// Adaptation to the domain (§4): density DMO, masking, boundary fitting.
+  AdaptOptions adapt;
 
   /// Throws OptionError naming the first impossible value.
   void validate() const;

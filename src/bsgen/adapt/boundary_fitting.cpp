@@ -1,0 +1,264 @@
+#include "bsgen/adapt/boundary_fitting.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "bsgen/metrics/quality.hpp"
+
+namespace bsgen {
+
+FanTriangles build_fan_triangles(const OneRings& rings, std::span<const std::array<int, 3>> triangles) {
+  const int nv = rings.n_vertices();
+  // vertex → triangles CSR, then each slot (v, a, b) is the incident triangle holding a and b.
+  std::vector<int> off(static_cast<std::size_t>(nv) + 1, 0);
+  for (const auto& t : triangles)
+    for (int k = 0; k < 3; ++k)
+      ++off[static_cast<std::size_t>(t[k]) + 1];
+  for (int v = 0; v < nv; ++v)
+    off[v + 1] += off[v];
+  std::vector<int> list(static_cast<std::size_t>(off[nv]));
+  std::vector<int> fill(off.begin(), off.end() - 1);
+  for (int t = 0; t < static_cast<int>(triangles.size()); ++t)
+    for (int k = 0; k < 3; ++k)
+      list[fill[triangles[t][k]]++] = t;
+
+  FanTriangles ft;
+  ft.slot_triangle.assign(rings.ring.size(), -1);
+  for (int v = 0; v < nv; ++v) {
+    const int first = rings.offsets[v], last = rings.offsets[v + 1];
+    for (int k = first; k + 1 < last; ++k) {
+      const int a = rings.ring[k], b = rings.ring[k + 1];
+      int found = -1;
+      for (int i = off[v]; i < off[v + 1] && found < 0; ++i) {
+        const auto& t = triangles[list[i]];
+        for (int j = 0; j < 3; ++j)
+          if (t[j] == v && t[(j + 1) % 3] == a && t[(j + 2) % 3] == b) found = list[i];
+      }
+      if (found < 0)
+        throw std::invalid_argument("build_fan_triangles: fan triangle of vertex " + std::to_string(v) +
+                                    " is not in the triangle list");
+      ft.slot_triangle[k] = found;
+    }
+  }
+  return ft;
+}
+
+BoundaryChains trace_active_boundary(int num_nodes, std::span<const std::array<int, 3>> triangles,
+                                     std::span<const std::uint8_t> active) {
+  if (active.size() != triangles.size()) throw std::invalid_argument("trace_active_boundary: active size mismatch");
+  // Directed active edges sorted by key; a boundary edge a→b has no active b→a.
+  std::vector<std::uint64_t> keys;
+  keys.reserve(triangles.size() * 3);
+  auto key = [](int a, int b) { return (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint32_t>(b); };
+  for (std::size_t t = 0; t < triangles.size(); ++t)
+    if (active[t])
+      for (int k = 0; k < 3; ++k)
+        keys.push_back(key(triangles[t][k], triangles[t][(k + 1) % 3]));
+  std::sort(keys.begin(), keys.end());
+  BoundaryChains c;
+  c.prev.assign(num_nodes, -1);
+  c.next.assign(num_nodes, -1);
+  std::vector<std::uint8_t> bad(num_nodes, 0);
+  for (const std::uint64_t k : keys) {
+    const int a = static_cast<int>(k >> 32), b = static_cast<int>(k & 0xffffffffu);
+    if (std::binary_search(keys.begin(), keys.end(), key(b, a))) continue;
+    if (c.next[a] >= 0 || c.prev[b] >= 0) {
+      bad[c.next[a] >= 0 ? a : b] = 1;
+      continue;
+    }
+    c.next[a] = b;
+    c.prev[b] = a;
+  }
+  for (int v = 0; v < num_nodes; ++v) {
+    if (bad[v]) {
+      ++c.non_manifold;
+      c.next[v] = c.prev[v] = -1;
+    }
+  }
+  for (int v = 0; v < num_nodes; ++v)
+    if (c.next[v] >= 0 && c.prev[v] >= 0) c.vertices.push_back(v);
+  return c;
+}
+
+namespace {
+
+/// Quality of v's fan with v at x: the min mean ratio over active slots, and whether all masked slots stay
+/// positively oriented (mean ratio above a tiny floor).
+struct FanQuality {
+  double min_active = 1.0;
+  bool masked_ok = true;
+};
+
+FanQuality fan_quality(std::span<const Vec2> pos, const OneRings& rings, const FanTriangles& slots,
+                       std::span<const std::uint8_t> active, int v, Vec2 x) {
+  FanQuality f;
+  const int first = rings.offsets[v], last = rings.offsets[v + 1];
+  for (int k = first; k + 1 < last; ++k) {
+    const double q = mean_ratio(x, pos[rings.ring[k]], pos[rings.ring[k + 1]]);
+    if (active[slots.slot_triangle[k]])
+      f.min_active = std::min(f.min_active, q);
+    else if (!(q > 1e-6))
+      f.masked_ok = false;
+  }
+  return f;
+}
+
+bool acceptable(const FanQuality& before, const FanQuality& after, double floor) {
+  return after.masked_ok && after.min_active > 0.0 && after.min_active >= std::min(floor, before.min_active);
+}
+
+double mean_incident_edge(std::span<const Vec2> pos, const OneRings& rings, int v) {
+  double s = 0;
+  int n = 0;
+  const auto fan = rings.fan(v);
+  const int spokes =
+      rings.kind[v] == OneRings::Closed ? static_cast<int>(fan.size()) - 1 : static_cast<int>(fan.size());
+  for (int k = 0; k < spokes; ++k, ++n)
+    s += norm(pos[fan[k]] - pos[v]);
+  return n ? s / n : 0.0;
+}
+
+double min_incident_edge(std::span<const Vec2> pos, const OneRings& rings, int v) {
+  double s = std::numeric_limits<double>::infinity();
+  for (const int u : rings.fan(v))
+    s = std::min(s, norm(pos[u] - pos[v]));
+  return std::isfinite(s) ? s : 0.0;
+}
+
+/// Arc-length parametrisation of the contour loops.
+struct ArcLength {
+  std::vector<double> start; ///< per segment: arc length at its start within its loop
+  std::vector<double> loop_length;
+  explicit ArcLength(const Coastline& coast) {
+    start.assign(coast.size(), 0.0);
+    loop_length.assign(coast.loops().size(), 0.0);
+    for (std::size_t l = 0; l < coast.loops().size(); ++l) {
+      const CoastLoop& L = coast.loops()[l];
+      double s = 0;
+      for (int i = L.first; i < L.first + L.count; ++i) {
+        start[i] = s;
+        s += norm(coast.segments()[i].b - coast.segments()[i].a);
+      }
+      loop_length[l] = s;
+    }
+  }
+  double at(const Coastline& coast, const NearestHit& h) const {
+    const CoastSegment& s = coast.segments()[h.segment];
+    return start[h.segment] + h.t * norm(s.b - s.a);
+  }
+  Vec2 point(const Coastline& coast, int loop, double s) const {
+    const CoastLoop& L = coast.loops()[loop];
+    const double len = loop_length[loop];
+    s = std::fmod(s, len);
+    if (s < 0) s += len;
+    // Last segment of the loop starting at or before s.
+    const auto b = start.begin() + L.first, e = b + L.count;
+    const auto it = std::upper_bound(b, e, s);
+    const int i = static_cast<int>((it == b ? b : it - 1) - start.begin());
+    const CoastSegment& seg = coast.segments()[i];
+    const double sl = norm(seg.b - seg.a);
+    const double t = sl > 0 ? std::clamp((s - start[i]) / sl, 0.0, 1.0) : 0.0;
+    return seg.a + t * (seg.b - seg.a);
+  }
+};
+
+bool on_contour(double distance, double min_edge, const BoundaryFitOptions& o) {
+  return distance <= o.on_contour_tolerance * min_edge;
+}
+
+} // namespace
+
+BoundaryFitStats boundary_distance_stats(std::span<const Vec2> positions, const OneRings& rings,
+                                         const BoundaryChains& chains, const Coastline& coast,
+                                         const BoundaryFitOptions& options) {
+  BoundaryFitStats st;
+  st.boundary_vertices = static_cast<int>(chains.vertices.size());
+  for (const int v : chains.vertices) {
+    const double d = coast.nearest(positions[v]).distance;
+    if (on_contour(d, min_incident_edge(positions, rings, v), options)) ++st.on_contour;
+    st.max_distance = std::max(st.max_distance, d);
+    const double h = mean_incident_edge(positions, rings, v);
+    if (h > 0) st.max_relative = std::max(st.max_relative, d / h);
+  }
+  return st;
+}
+
+BoundaryFitStats map_boundary_to_contour(std::vector<Vec2>& positions, const OneRings& rings, const FanTriangles& slots,
+                                         std::span<const std::uint8_t> active, const BoundaryChains& chains,
+                                         const Coastline& coast, const BoundaryFitOptions& options) {
+  BoundaryFitStats st;
+  int seed = -1;
+  for (const int v : chains.vertices) {
+    const Vec2 x = positions[v];
+    const NearestHit hit = coast.nearest(x, seed);
+    seed = hit.segment;
+    if (hit.segment < 0 || on_contour(hit.distance, min_incident_edge(positions, rings, v), options)) continue;
+    const FanQuality before = fan_quality(positions, rings, slots, active, v, x);
+    bool moved = false;
+    for (const double step : {1.0, 0.5, 0.25, 0.125}) {
+      const Vec2 y = step == 1.0 ? hit.point : x + step * (hit.point - x);
+      if (acceptable(before, fan_quality(positions, rings, slots, active, v, y), options.min_quality)) {
+        positions[v] = y;
+        ++(step == 1.0 ? st.mapped : st.partial);
+        moved = true;
+        break;
+      }
+    }
+    if (!moved) ++st.rejected;
+  }
+  const BoundaryFitStats d = boundary_distance_stats(positions, rings, chains, coast, options);
+  st.boundary_vertices = d.boundary_vertices;
+  st.on_contour = d.on_contour;
+  st.max_distance = d.max_distance;
+  st.max_relative = d.max_relative;
+  return st;
+}
+
+BoundaryFitStats smooth_boundary_on_contour(std::vector<Vec2>& positions, const OneRings& rings,
+                                            const FanTriangles& slots, std::span<const std::uint8_t> active,
+                                            const BoundaryChains& chains, const Coastline& coast,
+                                            const BoundaryFitOptions& options) {
+  BoundaryFitStats st;
+  if (coast.empty()) return st;
+  const ArcLength arc(coast);
+  for (const int v : chains.vertices) {
+    const Vec2 x = positions[v];
+    const NearestHit hv = coast.nearest(x);
+    if (!on_contour(hv.distance, min_incident_edge(positions, rings, v), options)) continue;
+    const int p = chains.prev[v], n = chains.next[v];
+    const NearestHit hp = coast.nearest(positions[p], hv.segment), hn = coast.nearest(positions[n], hv.segment);
+    const int loop = coast.segments()[hv.segment].loop;
+    Vec2 target = coast.nearest(0.5 * (positions[p] + positions[n]), hv.segment).point;
+    if (coast.segments()[hp.segment].loop == loop && coast.segments()[hn.segment].loop == loop) {
+      const double L = arc.loop_length[loop];
+      const double sp = arc.at(coast, hp), sn = arc.at(coast, hn), sv = arc.at(coast, hv);
+      const double d = std::fmod(sn - sp + 2 * L, L), dv = std::fmod(sv - sp + 2 * L, L);
+      const double chain = norm(positions[p] - x) + norm(x - positions[n]);
+      if (d > 0 && dv <= d && d <= options.max_path_ratio * chain) target = arc.point(coast, loop, sp + 0.5 * d);
+    }
+    if (norm(target - x) <= 1e-9 * norm(positions[n] - positions[p])) continue;
+    const FanQuality before = fan_quality(positions, rings, slots, active, v, x);
+    for (const double step : {1.0, 0.5}) {
+      // A half step stays on the contour only approximately; project it back.
+      const Vec2 y = step == 1.0 ? target : coast.nearest(x + step * (target - x), hv.segment).point;
+      const FanQuality after = fan_quality(positions, rings, slots, active, v, y);
+      if (acceptable(before, after, options.min_quality) &&
+          (after.min_active >= options.min_quality || after.min_active >= before.min_active)) {
+        positions[v] = y;
+        ++st.smoothed;
+        break;
+      }
+    }
+  }
+  const BoundaryFitStats d = boundary_distance_stats(positions, rings, chains, coast, options);
+  st.boundary_vertices = d.boundary_vertices;
+  st.on_contour = d.on_contour;
+  st.max_distance = d.max_distance;
+  st.max_relative = d.max_relative;
+  return st;
+}
+
+} // namespace bsgen

@@ -1,0 +1,165 @@
+#pragma once
+// Boundary adaptation of the masked grid (paper §4.3, issue 4 item 5): the vertices on the boundary of the ACTIVE
+// triangles are moved onto the true coastline, then spread evenly along it.
+//
+//  1. Map: each active-boundary vertex moves to its closest contour point (Coastline::nearest) when that keeps its
+//     triangles non-degenerate; otherwise the largest of the steps 1/2, 1/4, 1/8 towards it that is acceptable is taken
+//     (later rounds try again, after the interior has relaxed).
+//  2. Smooth: a vertex on the contour moves to the contour point halfway, in arc length, between the contour
+//     positions of its two boundary neighbours when both lie on its own loop and the contour path between them is
+//     not much longer than the boundary chain (a masked-away bay would pull the vertex into the bay); otherwise to the
+//     closest contour point of the chord midpoint. This is the paper's "midpoint between their neighbours", kept on
+//     the coast (the authors walk the contour polyline too, notes §7.4 step 7).
+//
+// Acceptance rule for every move of vertex v (the paper: "producing non-degenerate triangles is more important than
+// placing boundary vertices perfectly"): every triangle of v's FULL fan, masked ones included, keeps a positive
+// orientation (so the whole grid stays untangled), and the minimum mean ratio of v's ACTIVE triangles does not fall
+// below min(min_quality, its value before the move).
+//
+// Everything is sequential in vertex index order (Gauss–Seidel), so the result is deterministic; the boundary is a
+// small part of the grid.
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "bsgen/adapt/dmo.hpp"
+#include "bsgen/fields/coastline.hpp"
+#include "bsgen/geometry/vec2.hpp"
+
+namespace bsgen {
+
+/// The triangle of every fan slot: fan triangle k of vertex v, (v, fan[k], fan[k+1]), is triangle
+/// slot_triangle[rings.offsets[v] + k] (the entry at the last ring position of each vertex is −1).
+struct FanTriangles {
+  std::vector<int> slot_triangle;
+};
+/// Builds FanTriangles for rings built from `triangles`. Throws std::invalid_argument when a fan triangle is not in
+/// the list (rings built from other triangles).
+FanTriangles build_fan_triangles(const OneRings& rings, std::span<const std::array<int, 3>> triangles);
+
+/// The boundary of the active triangles as chains: for an active-boundary vertex, next[v] is the vertex after it
+/// (interior on the left, like the contour), prev[v] the one before; −1 elsewhere.
+struct BoundaryChains {
+  std::vector<int> vertices; ///< active-boundary vertices, ascending
+  std::vector<int> prev, next;
+  int non_manifold = 0; ///< vertices with more than one outgoing boundary edge (not chained; 0 after masking)
+};
+/// Traces the boundary edges (an edge of an active triangle whose twin is masked or missing).
+/// Precondition: `triangles` consistently oriented (CCW), active.size() == triangles.size().
+BoundaryChains trace_active_boundary(int num_nodes, std::span<const std::array<int, 3>> triangles,
+                                     std::span<const std::uint8_t> active);
+
+struct BoundaryFitOptions {
+  /// Moves may not lower the min mean ratio of a vertex's active triangles below this (or below its current value
+  /// when that is lower). 0.3 is the authors' floor for mapping and smoothing (notes §7.4).
+  double min_quality = 0.3;
+  /// A contour path between the two neighbours longer than this × their boundary-chain length (|prev v| + |v next|)
+  /// is a bay or a cape the grid does not follow: smoothing then uses the projected chord midpoint.
+  double max_path_ratio = 2.0;
+  /// A vertex counts as on the contour when closer than this × its shortest incident edge.
+  double on_contour_tolerance = 1e-6;
+};
+
+/// Per-round result.
+struct BoundaryFitStats {
+  int boundary_vertices = 0;
+  int mapped = 0;          ///< moved fully onto the contour in this call
+  int partial = 0;         ///< moved part of the way
+  int rejected = 0;        ///< could not move at all
+  int smoothed = 0;        ///< moved by smoothing
+  int on_contour = 0;      ///< after the call
+  double max_distance = 0; ///< largest remaining distance of a boundary vertex to the contour (metres)
+  double max_relative = 0; ///< the same, divided by the vertex's mean incident edge length
+};
+
+/// Step 1 on every vertex of `chains` (a vertex already on the contour is left alone). `positions` is updated.
+/// Preconditions: rings/slots built from the grid's triangles, positions untangled (then they stay so).
+BoundaryFitStats map_boundary_to_contour(std::vector<Vec2>& positions, const OneRings& rings, const FanTriangles& slots,
+                                         std::span<const std::uint8_t> active, const BoundaryChains& chains,
+                                         const Coastline& coast, const BoundaryFitOptions& options = {});
+
+/// Step 2, one pass over the vertices of `chains` that are on the contour. Same preconditions.
+BoundaryFitStats smooth_boundary_on_contour(std::vector<Vec2>& positions, const OneRings& rings,
+                                            const FanTriangles& slots, std::span<const std::uint8_t> active,
+                                            const BoundaryChains& chains, const Coastline& coast,
+                                            const BoundaryFitOptions& options = {});
+
+/// Distances of the chain vertices to the contour (fills on_contour, max_distance, max_relative only).
+BoundaryFitStats boundary_distance_stats(std::span<const Vec2> positions, const OneRings& rings,
+                                         const BoundaryChains& chains, const Coastline& coast,
+                                         const BoundaryFitOptions& options = {});
+
+/// DMO vertex metric for vertices with masked triangles in their fan: the minimum signed mean ratio over the ACTIVE
+/// fan triangles, masked ones only counting when inverted or degenerate (then their mean ratio, ≤ 0). Used to slide
+/// boundary vertices along the contour (with a projection onto it) and never tangles the masked part.
+struct ActiveFanMeanRatio {
+  const int* ring_base = nullptr;            ///< rings.ring.data()
+  const std::uint8_t* slot_active = nullptr; ///< per ring entry: 1 if that fan slot's triangle is active
+
+  template <class T> void operator()(const dmo::FanView<T>& fan, const T* cx, const T* cy, int m, T* q) const {
+    const std::size_t base = static_cast<std::size_t>(fan.ring - ring_base);
+    for (int c = 0; c < m; ++c) {
+      T acc = T(1);
+      for (int t = 0; t + 1 < fan.n; ++t) {
+        const T ax = fan.x[t], ay = fan.y[t], bx = fan.x[t + 1], by = fan.y[t + 1];
+        const T dax = ax - cx[c], day = ay - cy[c], dbx = bx - cx[c], dby = by - cy[c];
+        const T a2 = dax * dby - day * dbx;
+        const T s =
+            std::max(dax * dax + day * day + dbx * dbx + dby * dby + (bx - ax) * (bx - ax) + (by - ay) * (by - ay),
+                     std::numeric_limits<T>::min());
+        const T mr = a2 / s * T(3.4641016151377545870548926830117447);
+        if (slot_active[base + t] || mr <= T(0)) acc = std::min(acc, mr);
+      }
+      q[c] = acc;
+    }
+  }
+};
+
+/// ActiveFanMeanRatio with the density term of §4.1 on top (for sliding boundary vertices along the contour): where
+/// the active minimum mean ratio exceeds q̂, q = q̂ + 1/(r_max − r_min + 1) over the relative lengths r_k =
+/// |x − v_k| / ((h(v) + h(v_k))/2) of the spokes to the neighbours of active fan triangles. Mapping squeezes pairs of
+/// boundary vertices together at capes (short edges with a fine mean ratio but a tiny CFL quotient); this spreads
+/// them along the coast by the size function. h(v) is taken at the current position (as DensityMeanRatio).
+template <class SizeFn> struct ActiveFanDensity {
+  ActiveFanMeanRatio active;
+  SizeFn h;
+  double q_hat = 0.3;
+
+  template <class T> void operator()(const dmo::FanView<T>& fan, const T* cx, const T* cy, int m, T* q) const {
+    active(fan, cx, cy, m, q);
+    const std::size_t base = static_cast<std::size_t>(fan.ring - active.ring_base);
+    const int spokes = fan.spokes();
+    T* w = fan.scratch;
+    const double h0 = h(fan.origin);
+    for (int i = 0; i < spokes; ++i) {
+      // Spoke i borders fan triangles i−1 and i (cyclically for a closed fan).
+      const int before = i > 0 ? i - 1 : (fan.closed ? fan.n - 2 : -1);
+      const bool used =
+          (i < fan.n - 1 && active.slot_active[base + i]) || (before >= 0 && active.slot_active[base + before]);
+      w[i] = used ? T(2.0 * fan.scale / (h0 + h(fan.points[fan.ring[i]]))) : T(0);
+    }
+    const T qh = T(q_hat);
+    for (int c = 0; c < m; ++c) {
+      if (!(q[c] > qh)) continue;
+      T rmin = std::numeric_limits<T>::max(), rmax = T(0);
+      for (int i = 0; i < spokes; ++i) {
+        if (w[i] == T(0)) continue;
+        const T dx = fan.x[i] - cx[c], dy = fan.y[i] - cy[c];
+        const T r = std::sqrt(dx * dx + dy * dy) * w[i];
+        rmin = std::min(rmin, r);
+        rmax = std::max(rmax, r);
+      }
+      q[c] = rmax > T(0) ? qh + T(1) / (rmax - rmin + T(1)) : q[c];
+    }
+  }
+};
+
+/// Projection of DMO candidates onto the contour (closest point), for sliding boundary vertices along it.
+struct ContourProjection {
+  const Coastline* coast = nullptr;
+  Vec2 operator()(int, Vec2 x) const { return coast->nearest(x).point; }
+};
+
+} // namespace bsgen

@@ -1,0 +1,226 @@
+#include "bsgen/adapt/grid_adaptation.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "bsgen/core/error.hpp"
+#include "bsgen/fields/signed_distance.hpp"
+
+namespace bsgen {
+
+void AdaptOptions::validate() const {
+  if (!(outside_size_factor >= 1.0 && outside_size_factor <= 100.0))
+    throw OptionError("adapt: outside_size_factor must be in [1, 100]");
+  if (!(q_hat >= 0.0 && q_hat < 1.0)) throw OptionError("adapt: q_hat must be in [0, 1)");
+  if (!(slide_q_hat >= 0.0 && slide_q_hat < 1.0)) throw OptionError("adapt: slide_q_hat must be in [0, 1)");
+  if (fit_rounds < 0) throw OptionError("adapt: fit_rounds must be ≥ 0");
+  if (max_fit_rounds < fit_rounds) throw OptionError("adapt: max_fit_rounds must be ≥ fit_rounds");
+  if (!(unmasked_min_quality >= 0.0 && unmasked_min_quality < 1.0))
+    throw OptionError("adapt: unmasked_min_quality must be in [0, 1)");
+  if (relax_iterations < 0) throw OptionError("adapt: relax_iterations must be ≥ 0");
+  if (!(fit.min_quality >= 0.0 && fit.min_quality < 1.0)) throw OptionError("adapt: fit.min_quality must be in [0, 1)");
+  if (!(fit.max_path_ratio >= 1.0)) throw OptionError("adapt: fit.max_path_ratio must be ≥ 1");
+  if (!(fit.on_contour_tolerance >= 0.0)) throw OptionError("adapt: fit.on_contour_tolerance must be ≥ 0");
+  for (const DmoParams* p : {&density_dmo, &wiggle_dmo, &boundary_dmo, &slide_dmo, &masked_dmo})
+    dmo::detail::check_params(*p);
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+void accumulate(BoundaryFitStats& total, const BoundaryFitStats& s) {
+  total.mapped += s.mapped;
+  total.partial += s.partial;
+  total.rejected += s.rejected;
+  total.smoothed += s.smoothed;
+  total.boundary_vertices = s.boundary_vertices;
+  total.on_contour = s.on_contour;
+  total.max_distance = s.max_distance;
+  total.max_relative = s.max_relative;
+}
+
+/// The authors' SdfConstrainedMeanRatio: the fan's mean ratio where the candidate is not inside the water and not
+/// farther from the coast than the vertex was at the start of the sweep; −∞ elsewhere. The coast is queried only for
+/// the best candidates, from the top down until one is admissible (DMO keeps only the maximum): 1–3 queries per
+/// level instead of one per candidate.
+struct TowardsCoast {
+  const Coastline* coast = nullptr;
+  const double* start_distance = nullptr; ///< per vertex, refreshed before each sweep
+
+  /// Not inside the water and not farther than d0 from the coast. When the closest contour point is inside a segment,
+  /// the side of that segment decides inside/outside exactly; at a contour vertex the exact crossing test does.
+  bool admissible(Vec2 x, double d0) const {
+    const NearestHit hit = coast->nearest(x);
+    if (hit.distance > d0) return false;
+    if (hit.distance == 0.0) return true;
+    if (hit.t > 0.0 && hit.t < 1.0) {
+      const CoastSegment& sg = coast->segments()[hit.segment];
+      return orient2d(sg.a, sg.b, x) <= 0.0;
+    }
+    return domain_side(*coast, x) != DomainSide::Inside;
+  }
+
+  template <class T> void operator()(const dmo::FanView<T>& fan, const T* cx, const T* cy, int m, T* q) const {
+    dmo::fan_min_mean_ratio(fan, cx, cy, m, q);
+    const T zero[1] = {T(0)};
+    T q0[1];
+    dmo::fan_min_mean_ratio(fan, zero, zero, 1, q0);
+    const double d0 = start_distance[fan.vertex];
+    // DMO takes the first maximum; check candidates from the best down until one is admissible. The others keep
+    // their (unchecked) value but cannot win.
+    for (;;) {
+      int best = -1;
+      for (int c = 0; c < m; ++c)
+        if (q[c] > q0[0] && (best < 0 || q[c] > q[best])) best = c;
+      if (best < 0) return;
+      const Vec2 x = fan.absolute(double(cx[best]), double(cy[best]));
+      if (admissible(x, d0)) return;
+      q[best] = -std::numeric_limits<T>::infinity();
+    }
+  }
+};
+
+} // namespace
+
+AdaptResult adapt_grid(BlockGrid& grid, const Coastline& coast, const ScalarGrid& size, const AdaptOptions& options,
+                       Progress* progress) {
+  options.validate();
+  if (size.empty()) throw std::invalid_argument("adapt_grid: empty size field");
+  AdaptResult res;
+  AdaptReport& rep = res.report;
+  const std::vector<std::array<int, 3>> tris = grid.triangles();
+  const int nv = grid.num_nodes();
+  const OneRings rings = build_one_rings(nv, tris);
+  const FanTriangles slots = build_fan_triangles(rings, tris);
+  std::vector<Vec2>& xy = grid.xy;
+
+  auto step = [&](const char* name, auto&& fn) {
+    const auto t0 = Clock::now();
+    if (progress) progress->begin(name);
+    fn();
+    const double s = seconds_since(t0);
+    rep.timings.push_back({name, s});
+    if (progress) progress->end(s, "");
+  };
+  const auto h = [&size](Vec2 p) { return size.value(p); };
+  const dmo::DensityMeanRatio density{h, options.q_hat};
+  ScalarGrid inflated = size;
+  if (options.outside_size_factor > 1.0 && !coast.empty()) {
+    const double f = options.outside_size_factor - 1.0;
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < inflated.nx(); ++i)
+      for (int j = 0; j < inflated.ny(); ++j) {
+        const double s = signed_distance(coast, inflated.node(i, j)), hv = size.at(i, j);
+        if (s > 0 && hv > 0) inflated.at(i, j) = hv * (1.0 + f * std::min(1.0, s / hv));
+      }
+  }
+  const auto h_in = [&inflated](Vec2 p) { return inflated.value(p); };
+  const dmo::DensityMeanRatio density_in{h_in, options.q_hat};
+
+  // 1. Interior by density; grid boundary towards the coast from outside.
+  std::vector<int> interior, outer;
+  for (int v = 0; v < nv; ++v)
+    (rings.kind[v] == OneRings::Closed ? interior : outer).push_back(v);
+  const DmoSolver interior_solver(rings, interior);
+  step("density", [&] {
+    rep.density_before_mask = interior_solver.optimize(std::span<Vec2>(xy), density_in, options.density_dmo);
+  });
+  step("boundary", [&] {
+    if (outer.empty() || coast.empty()) return;
+    const DmoSolver outer_solver(rings, outer);
+    std::vector<double> d0(nv, 0.0);
+    DmoParams one = options.boundary_dmo;
+    one.max_iterations = 1;
+    const TowardsCoast metric{&coast, d0.data()};
+    for (int it = 0; it < options.boundary_dmo.max_iterations; ++it) {
+      for (const int v : outer)
+        d0[v] = coast.nearest(xy[v]).distance;
+      const DmoStats st = outer_solver.optimize(std::span<Vec2>(xy), metric, one);
+      rep.boundary_before_mask.iterations += 1;
+      rep.boundary_before_mask.updates += st.updates;
+      rep.boundary_before_mask.moves += st.moves;
+      if (st.moves == 0) break;
+    }
+    // The mean ratio is improved per vertex; a wiggle sweep of the interior keeps both sides consistent.
+    interior_solver.optimize(std::span<Vec2>(xy), dmo::MeanRatio{}, options.wiggle_dmo);
+  });
+
+  // 2. Masking.
+  res.active.assign(tris.size(), 1);
+  if (options.masks && !coast.empty()) {
+    step("mask", [&] {
+      res.mask = mask_grid(xy, tris, coast, options.mask);
+      res.active = res.mask.active;
+    });
+  }
+
+  // 3. Boundary adaptation.
+  const BoundaryChains chains = trace_active_boundary(nv, tris, res.active);
+  std::vector<std::uint8_t> slot_active(rings.ring.size(), 0);
+  for (std::size_t k = 0; k < slots.slot_triangle.size(); ++k)
+    if (slots.slot_triangle[k] >= 0) slot_active[k] = res.active[slots.slot_triangle[k]];
+  std::vector<int> active_interior, masked_only;
+  std::vector<std::uint8_t> on_chain(nv, 0);
+  for (const int v : chains.vertices)
+    on_chain[v] = 1;
+  for (int v = 0; v < nv; ++v) {
+    if (rings.kind[v] != OneRings::Closed || on_chain[v]) continue;
+    bool any = false, all = true;
+    for (int k = rings.offsets[v]; k + 1 < rings.offsets[v + 1]; ++k) {
+      any = any || slot_active[k];
+      all = all && slot_active[k];
+    }
+    if (all)
+      active_interior.push_back(v);
+    else if (!any)
+      masked_only.push_back(v);
+  }
+  const DmoSolver active_solver(rings, active_interior);
+  DmoParams relax = options.wiggle_dmo;
+  relax.max_iterations = options.relax_iterations;
+  if (!coast.empty() && !chains.vertices.empty()) {
+    step("fit", [&] {
+      BoundaryFitOptions fit = options.fit;
+      if (!options.masks) fit.min_quality = std::min(fit.min_quality, options.unmasked_min_quality);
+      const int rounds = options.masks ? options.fit_rounds : options.max_fit_rounds;
+      for (int r = 0; r < rounds; ++r) {
+        const BoundaryFitStats m = map_boundary_to_contour(xy, rings, slots, res.active, chains, coast, fit);
+        accumulate(rep.fit, m);
+        accumulate(rep.fit, smooth_boundary_on_contour(xy, rings, slots, res.active, chains, coast, fit));
+        if (relax.max_iterations > 0) active_solver.optimize(std::span<Vec2>(xy), dmo::MeanRatio{}, relax);
+        if (progress) progress->update(double(r + 1) / rounds);
+        if (r + 1 >= options.fit_rounds && (m.on_contour == m.boundary_vertices || m.mapped + m.partial == 0)) break;
+      }
+    });
+    step("slide", [&] {
+      const DmoSolver slide_solver(rings, chains.vertices);
+      const ActiveFanDensity<decltype(h)> metric{{rings.ring.data(), slot_active.data()}, h, options.slide_q_hat};
+      rep.slide = slide_solver.optimize(std::span<Vec2>(xy), metric, options.slide_dmo, ContourProjection{&coast});
+    });
+  }
+
+  // 4. Interior again, then the masked part.
+  step("density_final", [&] {
+    rep.density_final = active_solver.optimize(std::span<Vec2>(xy), density, options.density_dmo);
+    active_solver.optimize(std::span<Vec2>(xy), dmo::MeanRatio{}, options.wiggle_dmo);
+  });
+  if (!masked_only.empty()) {
+    step("masked", [&] {
+      const DmoSolver masked_solver(rings, masked_only);
+      rep.masked = masked_solver.optimize(std::span<Vec2>(xy), dmo::MeanRatio{}, options.masked_dmo);
+    });
+  }
+  const BoundaryFitStats fin = boundary_distance_stats(xy, rings, chains, coast, options.fit);
+  rep.boundary_vertices = fin.boundary_vertices;
+  rep.boundary_on_contour = fin.on_contour;
+  rep.boundary_max_distance = fin.max_distance;
+  rep.boundary_max_relative = fin.max_relative;
+  return res;
+}
+
+} // namespace bsgen

@@ -1,0 +1,116 @@
+#pragma once
+// Grid adaptation to the domain (paper §4, issue 4 items 2, 4, 5): the refined block grid is moved and masked so
+// that element size follows the input mesh and the active triangles follow the true coastline.
+//
+//  1. Interior repositioning (§4.1): DMO on the interior vertices with the density metric q_d,mrm (relative spoke
+//     lengths against the input size field h, mean-ratio floor q̂), then one mean-ratio sweep against wiggles.
+//     Outside the water h is inflated (outside_size_factor), which pulls elements from land into the water.
+//     The grid-boundary vertices move with the mean ratio under the constraint "sdf stays ≥ 0 and does not grow"
+//     (the authors' SdfConstrainedMeanRatio): they only approach the coast from outside, which straightens block
+//     corners of 180° without uncovering water.
+//  2. Masking (§4.2, adapt/masking.hpp), skipped with masks = false (all triangles stay active).
+//  3. Boundary adaptation (§4.3, adapt/boundary_fitting.hpp), `fit_rounds` times: map the active-boundary vertices
+//     to the contour, smooth them along it, relax the active interior with `relax_iterations` mean-ratio sweeps.
+//     Then the boundary vertices slide along the contour by DMO (candidates projected onto the coast, metric: mean
+//     ratio of the active triangles with the density term above q̂), which lifts the worst boundary triangles and
+//     spreads vertices that mapping squeezed together at capes.
+//  4. Interior repositioning again (density, then one mean-ratio sweep), restricted to vertices whose triangles are
+//     all active; finally the vertices with only masked triangles are smoothed by mean ratio so the full grid (masked
+//     part included) stays untangled and reasonable for viewers and for solvers that keep masked cells.
+//
+// Every move is quality-monotone for the moving vertex (DMO accepts only improvements; boundary moves keep the whole
+// fan positively oriented), so no triangle of the grid, masked or active, is ever inverted.
+// Deterministic for any thread count (DMO colours in sequence, boundary work sequential).
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "bsgen/adapt/boundary_fitting.hpp"
+#include "bsgen/adapt/dmo.hpp"
+#include "bsgen/adapt/masking.hpp"
+#include "bsgen/core/progress.hpp"
+#include "bsgen/fields/coastline.hpp"
+#include "bsgen/fields/scalar_grid.hpp"
+#include "bsgen/refine/block_grid.hpp"
+
+namespace bsgen {
+
+struct AdaptOptions {
+  /// Mask the triangles outside the domain (§4.2). Without masks every triangle stays active and all grid-boundary
+  /// vertices are fitted to the coastline.
+  bool masks = true;
+  /// q̂_mrm of the density metric (§4.1): below it the metric is the mean ratio itself, so density never trades a
+  /// triangle below it. The authors use 0.3 and reach a minimum of 0.30–0.32; 0.35 keeps a margin above 0.3.
+  double q_hat = 0.35;
+  /// Before masking, the size field is multiplied by up to this factor outside the water (ramping up over one local
+  /// size h beyond the coast), so the density DMO makes land triangles larger and water triangles smaller: fewer
+  /// triangles are masked (lower μ) and the water gets their resolution. 1 disables it (the paper's behaviour).
+  double outside_size_factor = 2.0;
+  /// Interior repositioning by density (§4.1), before masking and again at the end. The authors run 100 sweeps; the
+  /// active-set DMO stops earlier once no vertex moves more than the tolerance.
+  DmoParams density_dmo = {.max_iterations = 40, .tolerance = 2e-2, .compute_stats = false};
+  /// The mean-ratio sweeps that remove density wiggles (§4.1: "one iteration").
+  DmoParams wiggle_dmo = {.max_iterations = 1, .compute_stats = false};
+  /// Grid-boundary vertices before masking: mean ratio, only towards the coast from outside.
+  DmoParams boundary_dmo = {.max_iterations = 10, .compute_stats = false};
+  /// Masking rules and thresholds.
+  MaskOptions mask;
+  /// Mapping and smoothing acceptance (floor 0.3, as the authors).
+  BoundaryFitOptions fit;
+  /// Rounds of (map, smooth, relax interior); the authors do 5.
+  int fit_rounds = 5;
+  /// Without masks: more rounds while boundary vertices are still off the coast and the last round moved some of
+  /// them closer (with masks the extra rounds only squeeze boundary triangles: fit_rounds it is).
+  int max_fit_rounds = 20;
+  /// Without masks the grid boundary itself must reach the coast, so the mapping floor is lowered to this (the
+  /// slide step then lifts the quality again); with masks, `fit.min_quality` applies.
+  double unmasked_min_quality = 0.1;
+  /// Mean-ratio DMO sweeps of the active interior per round (the authors: 5).
+  int relax_iterations = 5;
+  /// q̂ of the slide metric: above it boundary vertices spread by density, below it they only improve the mean ratio.
+  /// Higher than q_hat because boundary triangles are the ones mapping has already distorted.
+  double slide_q_hat = 0.5;
+  /// Sliding of the boundary vertices along the contour (DMO with projection onto the coast).
+  /// 4×4 candidates: projected onto the coast they collapse to a curve, where 8×8 buys nothing.
+  DmoParams slide_dmo = {.grid_size = 4, .max_iterations = 10, .compute_stats = false};
+  /// Mean-ratio DMO of the vertices that have only masked triangles.
+  DmoParams masked_dmo = {.max_iterations = 20, .compute_stats = false};
+
+  /// Throws OptionError naming the first impossible value.
+  void validate() const;
+};
+
+struct AdaptTiming {
+  std::string step;
+  double seconds = 0.0;
+};
+
+struct AdaptReport {
+  DmoStats density_before_mask; ///< step 1 interior
+  DmoStats boundary_before_mask;
+  BoundaryFitStats fit; ///< after the last round (mapped/partial/rejected/smoothed summed over rounds)
+  DmoStats slide;
+  DmoStats density_final;
+  DmoStats masked;
+  int boundary_vertices = 0;          ///< of the active region
+  int boundary_on_contour = 0;        ///< of them, on the coastline at the end
+  double boundary_max_distance = 0.0; ///< metres, largest distance of an active-boundary vertex to the coast
+  double boundary_max_relative = 0.0; ///< the same over the vertex's mean incident edge length
+  std::vector<AdaptTiming> timings;
+};
+
+struct AdaptResult {
+  std::vector<std::uint8_t> active; ///< per triangle of grid.triangles(): 1 active, 0 masked
+  MaskResult mask;                  ///< empty `active` when masks are off
+  AdaptReport report;
+};
+
+/// Runs steps 1–4 on `grid` (positions updated in place; connectivity unchanged).
+/// Inputs: the coastline of the input mesh and its size field h (metres, same coordinates as the grid).
+/// Preconditions: check_block_grid(grid) is empty (untangled); then the grid stays untangled.
+/// Throws OptionError for invalid options; std::invalid_argument if the grid is inconsistent.
+AdaptResult adapt_grid(BlockGrid& grid, const Coastline& coast, const ScalarGrid& size,
+                       const AdaptOptions& options = {}, Progress* progress = nullptr);
+
+} // namespace bsgen

@@ -1,0 +1,171 @@
+#include "bsgen/metrics/fidelity.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "bsgen/fields/triangle_locator.hpp"
+#include "bsgen/mesh/ocean_mesh.hpp"
+
+namespace bsgen {
+namespace {
+
+struct Sample {
+  double d = 0.0;
+  double rel = 0.0;
+};
+
+DistanceSummary summarise(std::vector<Sample>& s) {
+  DistanceSummary out;
+  out.samples = s.size();
+  if (s.empty()) return out;
+  double sum = 0, sum_rel = 0;
+  for (const Sample& x : s) {
+    out.max = std::max(out.max, x.d);
+    out.max_relative = std::max(out.max_relative, x.rel);
+    sum += x.d;
+    sum_rel += x.rel;
+  }
+  out.mean = sum / s.size();
+  out.mean_relative = sum_rel / s.size();
+  const std::size_t k = std::min(s.size() - 1, static_cast<std::size_t>(std::ceil(0.95 * s.size())) - 1);
+  std::vector<double> v(s.size());
+  for (std::size_t i = 0; i < s.size(); ++i)
+    v[i] = s[i].d;
+  std::nth_element(v.begin(), v.begin() + k, v.end());
+  out.p95 = v[k];
+  for (std::size_t i = 0; i < s.size(); ++i)
+    v[i] = s[i].rel;
+  std::nth_element(v.begin(), v.begin() + k, v.end());
+  out.p95_relative = v[k];
+  return out;
+}
+
+/// Winding-number test against one loop (exact enough for sampling; points on the loop may go either way).
+bool inside_loop(const Coastline& coast, const CoastLoop& loop, Vec2 p) {
+  int wn = 0;
+  for (int i = loop.first; i < loop.first + loop.count; ++i) {
+    const Vec2 a = coast.segments()[i].a, b = coast.segments()[i].b;
+    const double side = (b.x - a.x) * (p.y - a.y) - (p.x - a.x) * (b.y - a.y);
+    if (a.y <= p.y) {
+      if (b.y > p.y && side > 0) ++wn;
+    } else if (b.y <= p.y && side < 0) {
+      --wn;
+    }
+  }
+  return wn != 0;
+}
+
+} // namespace
+
+Fidelity measure_fidelity(std::span<const Vec2> nodes, std::span<const std::array<int, 3>> triangles,
+                          std::span<const std::uint8_t> active, const Coastline& coast, const ScalarGrid& size,
+                          double island_min_elements) {
+  if (active.size() != triangles.size()) throw std::invalid_argument("measure_fidelity: active size mismatch");
+  Fidelity f;
+  // The active region as a mesh (compact node numbering) and its boundary as a Coastline.
+  OceanMesh act;
+  std::vector<int> map(nodes.size(), -1);
+  for (std::size_t t = 0; t < triangles.size(); ++t) {
+    if (!active[t]) continue;
+    std::array<int, 3> tri{};
+    for (int k = 0; k < 3; ++k) {
+      int& m = map[triangles[t][k]];
+      if (m < 0) {
+        m = static_cast<int>(act.xy.size());
+        act.xy.push_back(nodes[triangles[t][k]]);
+      }
+      tri[k] = m;
+    }
+    act.triangles.push_back(tri);
+  }
+  act.depth.assign(act.xy.size(), 0.0);
+  if (act.triangles.empty() || coast.empty()) return f;
+  const Coastline grid_coast = build_coastline(act);
+
+  auto rel = [&size](double d, Vec2 p) {
+    const double h = size.value(p);
+    return h > 0 ? d / h : 0.0;
+  };
+  {
+    const auto& segs = grid_coast.segments();
+    std::vector<Sample> s(segs.size() * 2);
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < segs.size(); ++i) {
+      const Vec2 a = segs[i].a, m = 0.5 * (segs[i].a + segs[i].b);
+      const double da = coast.nearest(a).distance, dm = coast.nearest(m).distance;
+      s[2 * i] = {da, rel(da, a)};
+      s[2 * i + 1] = {dm, rel(dm, m)};
+    }
+    f.grid_to_coast = summarise(s);
+  }
+  {
+    const auto& segs = coast.segments();
+    std::vector<Sample> s(segs.size() * 2);
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < segs.size(); ++i) {
+      const Vec2 a = segs[i].a, m = 0.5 * (segs[i].a + segs[i].b);
+      const double da = grid_coast.nearest(a).distance, dm = grid_coast.nearest(m).distance;
+      s[2 * i] = {da, rel(da, a)};
+      s[2 * i + 1] = {dm, rel(dm, m)};
+    }
+    f.coast_to_grid = summarise(s);
+  }
+  f.hausdorff = std::max(f.grid_to_coast.max, f.coast_to_grid.max);
+  f.hausdorff_relative = std::max(f.grid_to_coast.max_relative, f.coast_to_grid.max_relative);
+
+  // Islands.
+  OceanMesh full;
+  full.xy.assign(nodes.begin(), nodes.end());
+  full.triangles.assign(triangles.begin(), triangles.end());
+  full.depth.assign(full.xy.size(), 0.0);
+  const TriangleLocator all(full), covered(act);
+  const auto& loops = coast.loops();
+  std::vector<int> state(loops.size(), 0); // 0 not an island, 1 too small, 2 visible, 3 missing
+#pragma omp parallel for schedule(dynamic)
+  for (std::size_t l = 0; l < loops.size(); ++l) {
+    const CoastLoop& L = loops[l];
+    if (!L.is_island()) continue;
+    BBox box;
+    for (int i = L.first; i < L.first + L.count; ++i)
+      box.add(coast.segments()[i].a);
+    constexpr int kLattice = 32;
+    int inside = 0, uncovered = 0;
+    double grid_area = 0;
+    int located = 0;
+    for (int i = 0; i < kLattice; ++i)
+      for (int j = 0; j < kLattice; ++j) {
+        const Vec2 p{box.lo.x + (i + 0.5) / kLattice * (box.hi.x - box.lo.x),
+                     box.lo.y + (j + 0.5) / kLattice * (box.hi.y - box.lo.y)};
+        if (!inside_loop(coast, L, p)) continue;
+        ++inside;
+        if (covered.locate(p) < 0) ++uncovered;
+        const int t = all.locate(p);
+        if (t >= 0) {
+          const auto& tr = triangles[t];
+          grid_area += 0.5 * std::fabs(cross(nodes[tr[1]] - nodes[tr[0]], nodes[tr[2]] - nodes[tr[0]]));
+          ++located;
+        }
+      }
+    if (inside == 0 || located == 0) {
+      state[l] = 1; // outside the grid altogether, or too thin to sample: not judged
+      continue;
+    }
+    const double element = grid_area / located;
+    if (-L.signed_area < island_min_elements * element) {
+      state[l] = 1;
+      continue;
+    }
+    state[l] = 2 * uncovered >= inside ? 2 : 3;
+  }
+  for (std::size_t l = 0; l < loops.size(); ++l) {
+    if (state[l] == 0) continue;
+    ++f.islands.islands;
+    if (state[l] >= 2) ++f.islands.resolvable;
+    if (state[l] == 2) ++f.islands.visible;
+    if (state[l] == 3) f.islands.missing.push_back(static_cast<int>(l));
+  }
+  return f;
+}
+
+} // namespace bsgen

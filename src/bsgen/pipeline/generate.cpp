@@ -1,0 +1,62 @@
+#include "bsgen/pipeline/generate.hpp"
+
+#include <chrono>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "bsgen/fields/triangle_locator.hpp"
+#include "bsgen/pipeline/stage_clock.hpp"
+
+namespace bsgen {
+
+GeneratedGrid generate_grid(const OceanMesh& metric_mesh, const Options& options, Progress* progress,
+                            const ForcingSources& forcing) {
+  const auto t0 = std::chrono::steady_clock::now();
+  options.validate();
+  GeneratedGrid out;
+  out.blocks = build_block_structure(metric_mesh, options, progress);
+  out.timings = out.blocks.timings;
+
+  {
+    StageClock clock(progress, out.timings, "coastline");
+    out.coast = build_coastline(metric_mesh);
+    clock.done(fmt::format("{} segments, {} loops", out.coast.size(), out.coast.loops().size()));
+  }
+  {
+    StageClock clock(progress, out.timings, "refine");
+    out.grid = refine_blocks(out.blocks.quads, options.refine, &out.refinement);
+    clock.done(fmt::format("{} blocks × {} triangles, q min {:.3f}", out.grid.num_fragments(),
+                           out.grid.triangles_per_fragment(), out.refinement.quality.min));
+  }
+  {
+    StageClock clock(progress, out.timings, "adapt");
+    out.adapt = adapt_grid(out.grid, out.coast, out.blocks.fields.size, options.adapt, nullptr);
+    for (const AdaptTiming& t : out.adapt.report.timings)
+      out.timings.push_back({"adapt." + t.step, t.seconds});
+    clock.done(fmt::format("{} of {} triangles active",
+                           out.adapt.mask.active.empty() ? out.grid.num_triangles() : out.adapt.mask.active_triangles,
+                           out.grid.num_triangles()));
+  }
+  {
+    // Depth by linear interpolation in the input mesh; nodes outside it (masked land, or a boundary vertex that
+    // could not reach the coast) take the harmonically extended depth field. Boundary kinds and forcing.
+    StageClock clock(progress, out.timings, "attributes");
+    const TriangleLocator locator(metric_mesh);
+    out.grid.depth = interpolate_depth(out.grid.xy, metric_mesh, locator, &out.blocks.fields.depth);
+    const auto tris = out.grid.triangles();
+    out.boundary = classify_active_boundary(out.grid.xy, tris, out.adapt.active, out.coast);
+    out.mask_codes = exastencils_mask_codes(tris, out.adapt.active, out.boundary);
+    out.side_kinds = fragment_side_kinds(out.grid, out.coast);
+    out.forcing =
+        interpolate_open_forcing(out.grid.xy, out.boundary, metric_mesh, out.coast, forcing.fort15, forcing.fort17);
+    clock.done(fmt::format("{} boundary edges, {} open-sea nodes, {} tidal constituents", out.boundary.edges.size(),
+                           out.forcing.open_nodes.size(), out.forcing.names.size()));
+  }
+  if (const std::string problem = check_block_grid(out.grid); !problem.empty())
+    throw std::runtime_error("generate: the final grid is invalid: " + problem);
+  out.total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+} // namespace bsgen

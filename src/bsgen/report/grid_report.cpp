@@ -1,0 +1,137 @@
+#include "bsgen/report/grid_report.hpp"
+
+#include <cmath>
+
+namespace bsgen {
+namespace {
+
+QualityStats subset_stats(const std::vector<double>& v, const std::vector<std::uint8_t>& keep) {
+  std::vector<double> s;
+  s.reserve(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (keep.empty() || keep[i]) s.push_back(v[i]);
+  return quality_stats(s);
+}
+
+nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+
+nlohmann::json distance_json(const DistanceSummary& d) {
+  return {{"max_m", num(d.max)},
+          {"mean_m", num(d.mean)},
+          {"p95_m", num(d.p95)},
+          {"max_rel", num(d.max_relative)},
+          {"mean_rel", num(d.mean_relative)},
+          {"p95_rel", num(d.p95_relative)},
+          {"samples", d.samples}};
+}
+
+} // namespace
+
+GridReport measure_grid(const GeneratedGrid& g, const OceanMesh& metric_input) {
+  GridReport r;
+  const BlockGrid& grid = g.grid;
+  r.blocks = grid.num_fragments();
+  r.elements_per_block = grid.triangles_per_fragment();
+  r.nodes_per_block_edge = grid.n;
+  r.exastencils_compatible = exastencils_compatible(grid.n);
+  r.triangles = grid.num_triangles();
+  const std::vector<std::uint8_t>& active = g.adapt.active;
+  r.active_triangles = 0;
+  for (const std::uint8_t a : active)
+    r.active_triangles += a != 0;
+  r.masked_fraction = r.triangles ? double(r.triangles - r.active_triangles) / double(r.triangles) : 0.0;
+
+  const OceanMesh mesh = to_ocean_mesh(grid);
+  r.quality = triangle_quality(mesh);
+  r.cfl = cfl_quotients(mesh);
+  r.active_quality = subset_stats(r.quality, active);
+  r.all_quality = quality_stats(r.quality);
+  {
+    std::vector<double> c;
+    for (std::size_t i = 0; i < r.cfl.size(); ++i)
+      if (active[i]) c.push_back(r.cfl[i]);
+    r.active_cfl = cfl_stats(c);
+  }
+  r.input_nodes = metric_input.num_nodes();
+  r.input_triangles = metric_input.num_triangles();
+  r.input_quality = quality_stats(triangle_quality(metric_input));
+  r.input_cfl = cfl_stats(cfl_quotients(metric_input));
+  const auto tris = grid.triangles();
+  r.fidelity = measure_fidelity(grid.xy, tris, active, g.coast, g.blocks.fields.size);
+  return r;
+}
+
+nlohmann::json report_json(const GridReport& r, const GeneratedGrid& g) {
+  nlohmann::json j;
+  j["blocks"] = r.blocks;
+  j["elements_per_block"] = r.elements_per_block;
+  j["nodes_per_block_edge"] = r.nodes_per_block_edge;
+  j["exastencils_compatible"] = r.exastencils_compatible;
+  j["triangles"] = r.triangles;
+  j["active_triangles"] = r.active_triangles;
+  j["masked_fraction"] = r.masked_fraction;
+  j["quality"] = {{"min", num(r.active_quality.min)},
+                  {"mean", num(r.active_quality.mean)},
+                  {"histogram", r.active_quality.histogram},
+                  {"inverted_all", r.all_quality.inverted},
+                  {"min_all", num(r.all_quality.min)}};
+  j["cfl"] = {{"min", num(r.active_cfl.min)}, {"max", num(r.active_cfl.max)}, {"dry", r.active_cfl.dry}};
+  j["input"] = {{"nodes", r.input_nodes},
+                {"triangles", r.input_triangles},
+                {"quality", {{"min", num(r.input_quality.min)}, {"mean", num(r.input_quality.mean)}}},
+                {"cfl", {{"min", num(r.input_cfl.min)}, {"max", num(r.input_cfl.max)}, {"dry", r.input_cfl.dry}}}};
+  const Fidelity& f = r.fidelity;
+  j["fidelity"] = {{"grid_to_coast", distance_json(f.grid_to_coast)},
+                   {"coast_to_grid", distance_json(f.coast_to_grid)},
+                   {"hausdorff_m", num(f.hausdorff)},
+                   {"hausdorff_rel", num(f.hausdorff_relative)},
+                   {"islands",
+                    {{"total", f.islands.islands},
+                     {"resolvable", f.islands.resolvable},
+                     {"visible", f.islands.visible},
+                     {"missing", f.islands.missing}}}};
+  const AdaptReport& a = g.adapt.report;
+  j["boundary"] = {{"vertices", a.boundary_vertices},
+                   {"on_coastline", a.boundary_on_contour},
+                   {"max_distance_m", a.boundary_max_distance},
+                   {"max_distance_rel", a.boundary_max_relative},
+                   {"mapped", a.fit.mapped},
+                   {"partial", a.fit.partial},
+                   {"rejected", a.fit.rejected},
+                   {"smoothed", a.fit.smoothed}};
+  auto dmo_json = [](const DmoStats& d) {
+    return nlohmann::json{
+        {"iterations", d.iterations}, {"updates", d.updates}, {"moves", d.moves}, {"converged", d.converged}};
+  };
+  j["dmo"] = {{"density", dmo_json(a.density_before_mask)},
+              {"boundary", dmo_json(a.boundary_before_mask)},
+              {"slide", dmo_json(a.slide)},
+              {"density_final", dmo_json(a.density_final)},
+              {"masked", dmo_json(a.masked)}};
+  nlohmann::json kinds = nlohmann::json::object();
+  for (int k = 1; k < kBoundaryKindCount; ++k)
+    if (g.boundary.edge_counts[k])
+      kinds[std::string(to_string(static_cast<BoundaryKind>(k)))] = g.boundary.edge_counts[k];
+  j["boundary"]["edges_by_kind"] = kinds;
+  j["forcing"] = {{"constituents", g.forcing.names}, {"open_nodes", g.forcing.open_nodes.size()}};
+  const MaskCounts& m = g.adapt.mask.counts;
+  j["masking"] = {{"enabled", !g.adapt.mask.active.empty()},
+                  {"outside", m.outside},
+                  {"major_outside", m.major_outside},
+                  {"vertex_rule", m.vertex_rule},
+                  {"manifold_masked", m.manifold_masked},
+                  {"manifold_unmasked", m.manifold_unmasked},
+                  {"zigzag", m.zigzag},
+                  {"strait_restored", m.strait_restored}};
+  j["refinement"] = {{"rotated", g.refinement.rotated_blocks},
+                     {"repaired", g.refinement.repaired_blocks},
+                     {"nonconvex", g.refinement.nonconvex_blocks}};
+  nlohmann::json t = nlohmann::json::object();
+  for (const StageTiming& s : g.timings)
+    t[s.stage] = s.seconds;
+  t["total"] = g.total_seconds;
+  j["timings_s"] = t;
+  return j;
+}
+
+} // namespace bsgen

@@ -1,0 +1,50 @@
+#pragma once
+// The figures of a generated grid (issue 4, report.json): sizes, masked fraction μ (paper Eq. 9), quality and CFL of
+// the active triangles against the input's, boundary fitting and fidelity, timings.
+
+#include <array>
+#include <cstddef>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "bsgen/metrics/cfl.hpp"
+#include "bsgen/metrics/fidelity.hpp"
+#include "bsgen/metrics/quality.hpp"
+#include "bsgen/pipeline/generate.hpp"
+
+namespace bsgen {
+
+struct GridReport {
+  int blocks = 0;
+  int elements_per_block = 0;   ///< U
+  int nodes_per_block_edge = 0; ///< n
+  bool exastencils_compatible = false;
+  std::size_t triangles = 0;        ///< |T| = N_B·U
+  std::size_t active_triangles = 0; ///< |F|
+  double masked_fraction = 0.0;     ///< μ = (|T| − |F|)/|T|
+  std::vector<double> quality;      ///< mean ratio per triangle (all, grid order)
+  std::vector<double> cfl;          ///< CFL quotient per triangle (all; NaN where dry)
+  QualityStats active_quality;      ///< over active triangles
+  QualityStats all_quality;         ///< over all triangles (masked included: must have no inverted one)
+  CflStats active_cfl;
+  std::size_t input_nodes = 0, input_triangles = 0;
+  QualityStats input_quality;
+  CflStats input_cfl;
+  Fidelity fidelity;
+};
+
+/// Measures `g` against the input mesh it was generated from (metres). Deterministic.
+GridReport measure_grid(const GeneratedGrid& g, const OceanMesh& metric_input);
+
+/// report.json: `blocks`, `elements_per_block`, `nodes_per_block_edge`, `exastencils_compatible`, `triangles`,
+/// `active_triangles`, `masked_fraction`, `quality` {min, mean, histogram (10 bins of 0.1, active triangles),
+/// inverted_all (over all triangles)}, `cfl` {min, max, dry}, `input` {nodes, triangles, quality {min, mean}, cfl {min,
+/// max}}, `fidelity` {grid_to_coast, coast_to_grid: {max_m, mean_m, p95_m, max_rel, mean_rel, p95_rel}, hausdorff_m,
+/// hausdorff_rel, islands {total, resolvable, visible, missing}}, `boundary` {vertices, on_coastline, max_distance_m,
+/// max_distance_rel, mapped, partial, rejected, smoothed, edges_by_kind}, `forcing` {constituents, open_nodes},
+/// `masking` {rule counts}, `refinement` {rotated, repaired, nonconvex}, `dmo` {density, boundary, slide,
+/// density_final, masked: {iterations, updates, moves, converged}}, `timings_s` {stage: seconds, …, total}.
+nlohmann::json report_json(const GridReport& r, const GeneratedGrid& g);
+
+} // namespace bsgen

@@ -1,0 +1,153 @@
+// End-to-end tests of the final grid (issue 4): structured refinement, DMO, masking, boundary fitting.
+// Suites named *Slow* run only in the Release CI pass (the sanitizer pass excludes them).
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "bsgen/adapt/masking.hpp"
+#include "bsgen/examples/example_domains.hpp"
+#include "bsgen/io/load_mesh.hpp"
+#include "bsgen/pipeline/generate.hpp"
+#include "bsgen/report/grid_report.hpp"
+#include "test_support.hpp"
+
+namespace bsgen {
+namespace {
+
+struct Case {
+  GeneratedGrid g;
+  GridReport r;
+};
+
+Case run(const OceanMesh& metric, int blocks, int n, bool masks = true) {
+  Options o;
+  o.blocks = blocks;
+  o.refine.n = n;
+  o.adapt.masks = masks;
+  Case c{generate_grid(metric, o), {}};
+  c.r = measure_grid(c.g, metric);
+  const auto& f = c.r.fidelity;
+  std::printf("[generate] N_B %d n %d masks %d: |F| %zu mu %.3f q %.3f/%.3f cfl %.1f-%.1f (input %.1f-%.1f) "
+              "fidelity p95 %.3f/%.3f h, islands %d/%d, boundary %d/%d on coast, %.2f s\n",
+              blocks, n, masks, c.r.active_triangles, c.r.masked_fraction, c.r.active_quality.min,
+              c.r.active_quality.mean, c.r.active_cfl.min, c.r.active_cfl.max, c.r.input_cfl.min, c.r.input_cfl.max,
+              f.grid_to_coast.p95_relative, f.coast_to_grid.p95_relative, f.islands.visible, f.islands.resolvable,
+              c.g.adapt.report.boundary_on_contour, c.g.adapt.report.boundary_vertices, c.g.total_seconds);
+  return c;
+}
+
+/// The properties every generated grid must have, masked or not.
+void expect_valid_grid(const Case& c, int blocks, int n) {
+  const int U = 2 * (n - 1) * (n - 1);
+  EXPECT_EQ(c.g.grid.num_fragments(), blocks);
+  EXPECT_EQ(c.r.triangles, static_cast<std::size_t>(blocks) * U);
+  EXPECT_EQ(c.g.adapt.active.size(), c.r.triangles);
+  EXPECT_EQ(check_block_grid(c.g.grid), "");
+  EXPECT_EQ(c.r.all_quality.inverted, 0u) << "masked triangles must stay untangled too";
+  EXPECT_GT(c.r.all_quality.min, 0.0);
+  EXPECT_EQ(c.r.active_quality.count, c.r.active_triangles);
+  for (double d : c.g.grid.depth)
+    ASSERT_TRUE(std::isfinite(d));
+}
+
+/// Masked runs: the issue's targets.
+void expect_masked_targets(const Case& c, double max_mu = 0.15) {
+  EXPECT_GE(c.r.active_quality.min, 0.30);
+  EXPECT_LE(c.r.masked_fraction, max_mu);
+  EXPECT_GT(c.r.masked_fraction, 0.0);
+  // CFL of the same order as the input's (within a factor 10 at both ends).
+  EXPECT_GT(c.r.active_cfl.min, c.r.input_cfl.min / 10);
+  EXPECT_LT(c.r.active_cfl.max, c.r.input_cfl.max * 10);
+  // The active boundary follows the coast: 95 % of its points within 0.25 h of it, and all mapped vertices on it.
+  EXPECT_LT(c.r.fidelity.grid_to_coast.p95_relative, 0.25);
+  const AdaptReport& a = c.g.adapt.report;
+  EXPECT_GE(a.boundary_on_contour, a.boundary_vertices * 98 / 100);
+  EXPECT_EQ(count_non_manifold_vertices(c.g.grid.num_nodes(), c.g.grid.triangles(), c.g.adapt.active), 0);
+}
+
+TEST(Generate, ArchipelagoKeepsItsSmallIslandsAndTheStrait) {
+  const OceanMesh m = make_example({"archipelago", 0, 1});
+  const Case c = run(m, 120, 9);
+  expect_valid_grid(c, 120, 9);
+  expect_masked_targets(c);
+  // All 7 islands (3 of them smaller than a block) come back as holes through masking.
+  EXPECT_EQ(c.r.fidelity.islands.islands, 7);
+  EXPECT_EQ(c.r.fidelity.islands.visible, c.r.fidelity.islands.resolvable);
+  EXPECT_GE(c.r.fidelity.islands.visible, 6);
+  // The strait (3 elements of the input wide) stays open: the water is one edge-connected active region.
+  std::vector<int> comp;
+  EXPECT_EQ(active_components(c.g.grid.num_nodes(), c.g.grid.triangles(), c.g.adapt.active, comp), 1);
+}
+
+TEST(Generate, ArchipelagoWithoutMasksPutsTheBoundaryOnTheCoast) {
+  const OceanMesh m = make_example({"archipelago", 0, 1});
+  const Case c = run(m, 60, 5, false);
+  expect_valid_grid(c, 60, 5);
+  EXPECT_EQ(c.r.active_triangles, c.r.triangles);
+  const AdaptReport& a = c.g.adapt.report;
+  EXPECT_EQ(a.boundary_on_contour, a.boundary_vertices);
+}
+
+TEST(Generate, IsDeterministic) {
+  const OceanMesh m = make_example({"archipelago", 3000.0, 2});
+  Options o;
+  o.blocks = 40;
+  o.refine.n = 5;
+  const GeneratedGrid a = generate_grid(m, o), b = generate_grid(m, o);
+  EXPECT_EQ(a.grid.xy, b.grid.xy);
+  EXPECT_EQ(a.grid.depth, b.grid.depth);
+  EXPECT_EQ(a.adapt.active, b.adapt.active);
+}
+
+TEST(Generate, BahamasN53U32) {
+  BSGEN_REQUIRE_MESH(path, "bahamas.14");
+  Diagnostics diag;
+  const auto lm = io::load_mesh(path.string(), {}, diag);
+  const Case c = run(lm.metric, 53, 5);
+  expect_valid_grid(c, 53, 5);
+  expect_masked_targets(c);
+  EXPECT_EQ(c.r.fidelity.islands.visible, c.r.fidelity.islands.resolvable);
+  const Case u = run(lm.metric, 53, 5, false);
+  expect_valid_grid(u, 53, 5);
+  EXPECT_EQ(u.g.adapt.report.boundary_on_contour, u.g.adapt.report.boundary_vertices);
+}
+
+/// The issue's four real cases with masks, and without.
+struct RealCase {
+  const char* mesh;
+  int blocks;
+  int n;
+  double max_mu;
+};
+
+class GenerateSlow : public ::testing::TestWithParam<RealCase> {};
+
+TEST_P(GenerateSlow, MeetsTheTargets) {
+  const RealCase rc = GetParam();
+  BSGEN_REQUIRE_MESH(path, rc.mesh);
+  Diagnostics diag;
+  const auto lm = io::load_mesh(path.string(), {}, diag);
+  const Case c = run(lm.metric, rc.blocks, rc.n);
+  expect_valid_grid(c, rc.blocks, rc.n);
+  expect_masked_targets(c, rc.max_mu);
+  // Most islands larger than a few elements stay visible.
+  EXPECT_GE(c.r.fidelity.islands.visible * 10, c.r.fidelity.islands.resolvable * 6);
+  const Case u = run(lm.metric, rc.blocks, rc.n, false);
+  expect_valid_grid(u, rc.blocks, rc.n);
+  const AdaptReport& a = u.g.adapt.report;
+  EXPECT_GE(a.boundary_on_contour, a.boundary_vertices * 99 / 100);
+}
+
+INSTANTIATE_TEST_SUITE_P(Issue4, GenerateSlow,
+                         ::testing::Values(RealCase{"gulf_of_mexico.14", 300, 9, 0.15},
+                                           RealCase{"wnat_east.14", 1000, 5, 0.15},
+                                           RealCase{"galveston_utm.14", 120, 9, 0.22}),
+                         [](const auto& info) {
+                           std::string s = info.param.mesh;
+                           return s.substr(0, s.find('.'));
+                         });
+
+} // namespace
+} // namespace bsgen
