@@ -7,7 +7,8 @@
 // (BalanceMode::Fragments); a solver that skips masked cells is balanced by active triangles instead
 // (BalanceMode::Active).
 //
-// Method (Fragments mode): METIS (k-way, with and without the contiguity constraint, and recursive bisection, each
+// Method (Fragments mode): METIS (k-way, with the contiguity constraint when the grid is connected and without, and
+// recursive bisection, each
 // with a tight and a loose imbalance tolerance) on the fragment adjacency graph — one vertex per fragment, one edge per
 // pair of fragments sharing a side, weighted by the number of sides they share, so the graph's edge cut equals the
 // shared-side count. METIS only balances approximately, so each result is followed by an exact rebalancing step
