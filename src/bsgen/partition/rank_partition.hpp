@@ -8,14 +8,14 @@
 // (BalanceMode::Active).
 //
 // Method (Fragments mode): METIS (k-way, with the contiguity constraint when the grid is connected and without, and
-// recursive bisection, each
-// with a tight and a loose imbalance tolerance) on the fragment adjacency graph — one vertex per fragment, one edge per
-// pair of fragments sharing a side, weighted by the number of sides they share, so the graph's edge cut equals the
-// shared-side count. METIS only balances approximately, so each result is followed by an exact rebalancing step
-// (boundary fragments move from overfull to underfull ranks, directly or along a chain of adjacent ranks, always the
-// move that raises the cut least) and a size-preserving pairwise swap refinement (Kernighan–Lin style) that only
-// accepts swaps lowering the cut. The index-order assignment, refined the same way, is one more candidate, so the
-// result is never worse than the authors' assignment. The candidate with the fewest shared sides wins.
+// recursive bisection, each with a tight and a loose imbalance tolerance) on the fragment adjacency graph — one vertex
+// per fragment, one edge per pair of fragments sharing a side, weighted by the number of sides they share, so the
+// graph's edge cut equals the shared-side count. METIS only balances approximately, so each result is followed by an
+// exact rebalancing step (boundary fragments move from overfull to underfull ranks, directly or along a chain of
+// adjacent ranks, always the move that raises the cut least) and a size-preserving pairwise swap refinement
+// (Kernighan–Lin style) that only accepts swaps lowering the cut. The index-order assignment, refined the same way, is
+// one more candidate, so the result is never worse than the authors' assignment. The candidate with the fewest shared
+// sides wins.
 //
 // Everything is serial and uses fixed METIS options (seed, cuts, iterations), so the result depends only on the grid.
 
