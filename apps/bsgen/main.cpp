@@ -3,6 +3,7 @@
 // Exit codes: 0 success; 2 bad input or impossible options (message "bsgen: error: file:line: problem"); 1 internal
 // failure.
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -19,9 +20,12 @@
 #include "bsgen/io/blocks_output.hpp"
 #include "bsgen/io/fort14.hpp"
 #include "bsgen/io/gmsh.hpp"
+#include "bsgen/io/grid_output.hpp"
 #include "bsgen/io/load_mesh.hpp"
 #include "bsgen/io/vtu.hpp"
 #include "bsgen/pipeline/block_structure.hpp"
+#include "bsgen/pipeline/generate.hpp"
+#include "bsgen/report/grid_report.hpp"
 #include "bsgen/report/mesh_info.hpp"
 #include "progress_bar.hpp"
 
@@ -79,6 +83,16 @@ void apply_load_options(const std::string& forcing, bool geo, bool cart, double 
   if (geo) opt.geographic = true;
   if (cart) opt.geographic = false;
   if (depth > 0) opt.gmsh.default_depth = depth;
+}
+
+/// n for U = 2·(n−1)² elements per block; OptionError naming the nearest valid U otherwise.
+int nodes_for_block_elements(int u) {
+  const int m = static_cast<int>(std::lround(std::sqrt(std::max(u, 2) / 2.0)));
+  if (u >= 2 && 2 * m * m == u) return m + 1;
+  const int lo = std::max(1, m - (2 * m * m > u ? 1 : 0)), hi = lo + 1;
+  throw bsgen::OptionError(fmt::format("--block-elements {} is not of the form 2·(n−1)² (nearest: {} or {}; "
+                                       "ExaStencils needs n−1 a power of two: 32, 128, 512, 2048)",
+                                       u, 2 * lo * lo, 2 * hi * hi));
 }
 
 } // namespace
@@ -141,6 +155,26 @@ int main(int argc, char** argv) {
                   "blocks.json)");
   add_load_options(blk, blk_forcing, blk_opt, blk_geo, blk_cart, blk_depth);
 
+  // bsgen generate
+  auto* gen = app.add_subcommand("generate", "the whole pipeline: N_B blocks of U triangles each, masked and fitted to "
+                                             "the coastline (paper §3–4)");
+  std::string gen_mesh, gen_out = "out", gen_forcing;
+  bool gen_geo = false, gen_cart = false, gen_no_masks = false;
+  double gen_depth = 0.0;
+  int gen_u = 128;
+  bsgen::io::LoadOptions gen_opt;
+  bsgen::Options gen_options;
+  gen->add_option("mesh", gen_mesh, "fort.14 or Gmsh .msh")->required();
+  gen->add_option("-b,--blocks", gen_options.blocks, "N_B, the exact number of blocks")
+      ->required()
+      ->check(CLI::PositiveNumber);
+  gen->add_option("-U,--block-elements", gen_u,
+                  "U, triangles per block: 2·(n−1)² for n nodes per block edge (32, 128, 512, …; default 128)")
+      ->check(CLI::PositiveNumber);
+  gen->add_flag("--no-masks", gen_no_masks, "keep every triangle active and fit the grid boundary to the coast");
+  gen->add_option("-o,--output", gen_out, "output folder (grid.vtu, report.json)");
+  add_load_options(gen, gen_forcing, gen_opt, gen_geo, gen_cart, gen_depth);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -183,6 +217,30 @@ int main(int argc, char** argv) {
         const auto& q = bs.quad_smoothing.after;
         std::cout << fmt::format("wrote {}/: {} quad blocks, quality eta min {:.3f} mean {:.3f}, {} non-convex\n",
                                  blk_out, bs.quads.quads.size(), q.min_blossom, q.mean_blossom, q.nonconvex);
+      }
+    } else if (gen->parsed()) {
+      apply_load_options(gen_forcing, gen_geo, gen_cart, gen_depth, gen_opt);
+      gen_options.refine.n = nodes_for_block_elements(gen_u);
+      gen_options.adapt.masks = !gen_no_masks;
+      gen_options.validate();
+      auto lm = bsgen::io::load_mesh(gen_mesh, gen_opt, diag);
+      print_warnings(diag, common);
+      bsgen::cli::ProgressBar bar(common.quiet);
+      const bsgen::GeneratedGrid g = bsgen::generate_grid(
+          lm.metric, gen_options, &bar, {lm.fort15 ? &*lm.fort15 : nullptr, lm.fort17 ? &*lm.fort17 : nullptr});
+      const bsgen::GridReport r = bsgen::measure_grid(g, lm.metric);
+      nlohmann::json report = bsgen::report_json(r, g);
+      report["input"]["file"] = gen_mesh;
+      bsgen::io::write_generated_grid(gen_out, g, r, report);
+      if (!common.quiet) {
+        std::cout << fmt::format(
+            "wrote {}/: {} blocks x {} triangles = {}, {} active (mu {:.1f} %), quality min {:.3f} mean {:.3f}, "
+            "CFL {:.1f}-{:.1f} (input {:.1f}-{:.1f}), coast fidelity p95 {:.2f} h, {} of {} resolvable islands "
+            "visible, {:.2f} s\n",
+            gen_out, r.blocks, r.elements_per_block, r.triangles, r.active_triangles, 100 * r.masked_fraction,
+            r.active_quality.min, r.active_quality.mean, r.active_cfl.min, r.active_cfl.max, r.input_cfl.min,
+            r.input_cfl.max, std::max(r.fidelity.grid_to_coast.p95_relative, r.fidelity.coast_to_grid.p95_relative),
+            r.fidelity.islands.visible, r.fidelity.islands.resolvable, g.total_seconds);
       }
     } else if (conv->parsed()) {
       apply_load_options(conv_forcing, conv_geo, conv_cart, conv_depth, conv_opt);

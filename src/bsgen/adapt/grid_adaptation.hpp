@@ -46,20 +46,22 @@ struct AdaptOptions {
   /// Before masking, the size field is multiplied by up to this factor outside the water (ramping up over one local
   /// size h beyond the coast), so the density DMO makes land triangles larger and water triangles smaller: fewer
   /// triangles are masked (lower μ) and the water gets their resolution. 1 disables it (the paper's behaviour).
-  double outside_size_factor = 2.0;
-  /// Interior repositioning by density (§4.1), before masking and again at the end. The authors run 100 sweeps; the
-  /// active-set DMO stops earlier once no vertex moves more than the tolerance.
-  DmoParams density_dmo = {.max_iterations = 40, .tolerance = 2e-2, .compute_stats = false};
+  /// (Starting the ramp one h off the coast, to spare small islands, gave back most of the μ gain and no island.)
+  double outside_size_factor = 4.0;
+  /// Interior repositioning by density (§4.1), before masking and again at the end. The authors run 100 sweeps; 10
+  /// reach the same minimum quality and CFL range on the shared meshes (40 gave q_min 0.351 / CFL min 23.6 on Gulf
+  /// of Mexico 300×128, 10 gave 0.369 / 25.0) at a quarter of the time.
+  DmoParams density_dmo = {.max_iterations = 10, .tolerance = 2e-2, .compute_stats = false};
   /// The mean-ratio sweeps that remove density wiggles (§4.1: "one iteration").
   DmoParams wiggle_dmo = {.max_iterations = 1, .compute_stats = false};
   /// Grid-boundary vertices before masking: mean ratio, only towards the coast from outside.
-  DmoParams boundary_dmo = {.max_iterations = 10, .compute_stats = false};
+  DmoParams boundary_dmo = {.max_iterations = 5, .compute_stats = false};
   /// Masking rules and thresholds.
   MaskOptions mask;
   /// Mapping and smoothing acceptance (floor 0.3, as the authors).
   BoundaryFitOptions fit;
-  /// Rounds of (map, smooth, relax interior); the authors do 5.
-  int fit_rounds = 5;
+  /// Rounds of (map, smooth, relax interior); the authors do 5, 3 give the same result here.
+  int fit_rounds = 3;
   /// Without masks: more rounds while boundary vertices are still off the coast and the last round moved some of
   /// them closer (with masks the extra rounds only squeeze boundary triangles: fit_rounds it is).
   int max_fit_rounds = 20;
@@ -67,15 +69,15 @@ struct AdaptOptions {
   /// slide step then lifts the quality again); with masks, `fit.min_quality` applies.
   double unmasked_min_quality = 0.1;
   /// Mean-ratio DMO sweeps of the active interior per round (the authors: 5).
-  int relax_iterations = 5;
+  int relax_iterations = 3;
   /// q̂ of the slide metric: above it boundary vertices spread by density, below it they only improve the mean ratio.
   /// Higher than q_hat because boundary triangles are the ones mapping has already distorted.
   double slide_q_hat = 0.5;
   /// Sliding of the boundary vertices along the contour (DMO with projection onto the coast).
   /// 4×4 candidates: projected onto the coast they collapse to a curve, where 8×8 buys nothing.
-  DmoParams slide_dmo = {.grid_size = 4, .max_iterations = 10, .compute_stats = false};
+  DmoParams slide_dmo = {.grid_size = 4, .max_iterations = 5, .compute_stats = false};
   /// Mean-ratio DMO of the vertices that have only masked triangles.
-  DmoParams masked_dmo = {.max_iterations = 20, .compute_stats = false};
+  DmoParams masked_dmo = {.max_iterations = 10, .compute_stats = false};
 
   /// Throws OptionError naming the first impossible value.
   void validate() const;

@@ -122,6 +122,7 @@ Fidelity measure_fidelity(std::span<const Vec2> nodes, std::span<const std::arra
   const TriangleLocator all(full), covered(act);
   const auto& loops = coast.loops();
   std::vector<int> state(loops.size(), 0); // 0 not an island, 1 too small, 2 visible, 3 missing
+  std::vector<double> elems(loops.size(), 0.0), cov(loops.size(), 0.0);
 #pragma omp parallel for schedule(dynamic)
   for (std::size_t l = 0; l < loops.size(); ++l) {
     const CoastLoop& L = loops[l];
@@ -152,18 +153,31 @@ Fidelity measure_fidelity(std::span<const Vec2> nodes, std::span<const std::arra
       continue;
     }
     const double element = grid_area / located;
-    if (-L.signed_area < island_min_elements * element) {
+    // Thin islands (barrier islands, spits) narrower than an element cannot be a hole of elements whatever their
+    // area: require the mean width 2A/P to reach the element's edge length too.
+    double perimeter = 0;
+    for (int i = L.first; i < L.first + L.count; ++i)
+      perimeter += norm(coast.segments()[i].b - coast.segments()[i].a);
+    const double edge = std::sqrt(element * 4.0 / std::sqrt(3.0));
+    if (-L.signed_area < island_min_elements * element || 2.0 * -L.signed_area / perimeter < edge) {
       state[l] = 1;
       continue;
     }
     state[l] = 2 * uncovered >= inside ? 2 : 3;
+    elems[l] = -L.signed_area / element;
+    cov[l] = 1.0 - double(uncovered) / inside;
   }
   for (std::size_t l = 0; l < loops.size(); ++l) {
     if (state[l] == 0) continue;
     ++f.islands.islands;
     if (state[l] >= 2) ++f.islands.resolvable;
     if (state[l] == 2) ++f.islands.visible;
-    if (state[l] == 3) f.islands.missing.push_back(static_cast<int>(l));
+    if (state[l] == 3) {
+      f.islands.missing.push_back(static_cast<int>(l));
+      f.islands.missing_area.push_back(-loops[l].signed_area);
+      f.islands.missing_elements.push_back(elems[l]);
+      f.islands.missing_covered.push_back(cov[l]);
+    }
   }
   return f;
 }

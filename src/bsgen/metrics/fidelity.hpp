@@ -11,7 +11,9 @@
 //  larger max. Features smaller than an element (islets, one-element inlets) are lost by design, so the coast → grid
 //  maximum is dominated by them; the percentile and the relative figures are the ones to compare.
 //  - Islands: an island loop of the input is "resolvable" when its area is at least `island_min_elements` grid
-//    triangles (the area of the grid triangle at the island's sample points); it is "visible" when at least half of
+//    triangles (the area of the grid triangle at the island's sample points) and its mean width 2·area/perimeter at
+//    least the edge of an equilateral triangle of that area (a barrier island thinner than one element cannot be a
+//    hole of elements, however long it is); it is "visible" when at least half of
 //    its area (sampled on a 32×32 lattice over its box, points inside the loop) is not covered by active triangles.
 
 #include <array>
@@ -32,10 +34,13 @@ struct DistanceSummary {
 };
 
 struct IslandFidelity {
-  int islands = 0;          ///< island loops of the input contour
-  int resolvable = 0;       ///< of them, at least island_min_elements grid triangles large
-  int visible = 0;          ///< resolvable islands that are holes of the active grid
-  std::vector<int> missing; ///< loop indices of resolvable islands that are not visible
+  int islands = 0;                      ///< island loops of the input contour
+  int resolvable = 0;                   ///< of them, at least island_min_elements grid triangles large
+  int visible = 0;                      ///< resolvable islands that are holes of the active grid
+  std::vector<int> missing;             ///< loop indices of resolvable islands that are not visible
+  std::vector<double> missing_area;     ///< their areas (m²)
+  std::vector<double> missing_elements; ///< their areas in grid triangles
+  std::vector<double> missing_covered;  ///< fraction of their area under active triangles
 };
 
 struct Fidelity {

@@ -89,7 +89,10 @@ nlohmann::json report_json(const GridReport& r, const GeneratedGrid& g) {
                     {{"total", f.islands.islands},
                      {"resolvable", f.islands.resolvable},
                      {"visible", f.islands.visible},
-                     {"missing", f.islands.missing}}}};
+                     {"missing", f.islands.missing},
+                     {"missing_area_m2", f.islands.missing_area},
+                     {"missing_elements", f.islands.missing_elements},
+                     {"missing_covered", f.islands.missing_covered}}}};
   const AdaptReport& a = g.adapt.report;
   j["boundary"] = {{"vertices", a.boundary_vertices},
                    {"on_coastline", a.boundary_on_contour},
