@@ -37,6 +37,8 @@ find_library(METIS_LIBRARY metis REQUIRED)
 # Cairo draws the PNG pictures (io/picture).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+# NetCDF (C API) writes the UGRID grid.nc (io/ugrid).
+pkg_check_modules(NETCDF REQUIRED IMPORTED_TARGET netcdf)
 
 # The library: one folder per pipeline stage under src/bsgen, one algorithm per file.
 file(GLOB_RECURSE BSGEN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/bsgen/*.cpp)
@@ -44,7 +46,8 @@ add_library(bsgen_lib STATIC ${BSGEN_SOURCES})
 set_target_properties(bsgen_lib PROPERTIES OUTPUT_NAME bsgen)
 target_include_directories(bsgen_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(bsgen_lib PUBLIC OpenMeshCore fmt::fmt nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
-                                PRIVATE CGAL::CGAL nanoflann::nanoflann ${METIS_LIBRARY} PkgConfig::CAIRO)
+                                PRIVATE CGAL::CGAL nanoflann::nanoflann ${METIS_LIBRARY} PkgConfig::CAIRO
+                                        PkgConfig::NETCDF)
 target_include_directories(bsgen_lib PRIVATE ${METIS_INCLUDE_DIR})
 target_compile_definitions(bsgen_lib PUBLIC _USE_MATH_DEFINES)
 
