@@ -1,0 +1,416 @@
+// Tests of the Cairo pictures (io/picture.hpp): valid PNGs of the requested size, masked triangles red where they
+// are, zoom, colour maps, automatic element edges, size checks, and one real grid (Bahamas).
+
+#include "bsgen/io/picture.hpp"
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include <cairo/cairo.h> // the library links Cairo; its include folder is not on the tests' path
+#include <gtest/gtest.h>
+
+#include "bsgen/adapt/masking.hpp"
+#include "bsgen/io/load_mesh.hpp"
+#include "bsgen/metrics/quality.hpp"
+#include "bsgen/pipeline/block_structure.hpp"
+#include "bsgen/refine/structured_refinement.hpp"
+#include "test_support.hpp"
+
+using namespace bsgen;
+using bsgen::test::TempDir;
+
+namespace {
+
+/// nx × ny unit squares as a quad mesh (CCW, boundary sides Land).
+QuadMesh square_quads(int nx, int ny) {
+  QuadMesh q;
+  q.title = "squares";
+  for (int j = 0; j <= ny; ++j)
+    for (int i = 0; i <= nx; ++i) {
+      q.xy.push_back({double(i), double(j)});
+      q.depth.push_back(10.0);
+    }
+  auto id = [&](int i, int j) { return j * (nx + 1) + i; };
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i)
+      q.quads.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
+  q.boundary = unshared_sides(q, quad_adjacency(q));
+  return q;
+}
+
+struct PngHeader {
+  bool signature = false;
+  std::uint32_t width = 0, height = 0;
+  std::uintmax_t bytes = 0;
+};
+
+/// The PNG signature and the IHDR chunk (always first: bytes 8–15 length and "IHDR", 16–23 width and height).
+PngHeader read_header(const std::filesystem::path& path) {
+  PngHeader h;
+  std::ifstream in(path, std::ios::binary);
+  unsigned char b[24] = {};
+  if (!in.read(reinterpret_cast<char*>(b), 24)) return h;
+  static constexpr unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  h.signature = std::equal(sig, sig + 8, b) && std::string(reinterpret_cast<char*>(b + 12), 4) == "IHDR";
+  auto be32 = [&](int o) {
+    return std::uint32_t(b[o]) << 24 | std::uint32_t(b[o + 1]) << 16 | std::uint32_t(b[o + 2]) << 8 | b[o + 3];
+  };
+  h.width = be32(16);
+  h.height = be32(20);
+  h.bytes = std::filesystem::file_size(path);
+  return h;
+}
+
+/// The decoded image (re-read with Cairo): pixel (x, y) as 0–255 RGB.
+class Image {
+public:
+  explicit Image(const std::filesystem::path& path) : s_(cairo_image_surface_create_from_png(path.c_str())) {}
+  ~Image() { cairo_surface_destroy(s_); }
+  Image(const Image&) = delete;
+  Image& operator=(const Image&) = delete;
+  bool ok() const { return cairo_surface_status(s_) == CAIRO_STATUS_SUCCESS; }
+  int width() const { return cairo_image_surface_get_width(s_); }
+  int height() const { return cairo_image_surface_get_height(s_); }
+  std::array<int, 3> at(int x, int y) const {
+    const unsigned char* row = cairo_image_surface_get_data(s_) + y * cairo_image_surface_get_stride(s_);
+    const auto px = *reinterpret_cast<const std::uint32_t*>(row + 4 * x); // native-endian 0xAARRGGBB
+    return {int(px >> 16 & 255), int(px >> 8 & 255), int(px & 255)};
+  }
+  bool red(int x, int y) const {
+    const auto c = at(x, y);
+    return c[0] > 200 && c[1] < 70 && c[2] < 70;
+  }
+  /// Fraction of red pixels and their centroid.
+  double red_fraction(double* cx = nullptr, double* cy = nullptr) const {
+    double n = 0, sx = 0, sy = 0;
+    for (int y = 0; y < height(); ++y)
+      for (int x = 0; x < width(); ++x)
+        if (red(x, y)) ++n, sx += x, sy += y;
+    if (cx) *cx = n > 0 ? sx / n : -1;
+    if (cy) *cy = n > 0 ? sy / n : -1;
+    return n / (double(width()) * height());
+  }
+
+private:
+  cairo_surface_t* s_;
+};
+
+std::string bytes_of(const std::filesystem::path& p) { return bsgen::test::read_text_file(p); }
+
+/// Copies a picture to $BSGEN_PICTURE_KEEP (a folder) when set, to look at it.
+void keep(const std::filesystem::path& p) {
+  if (const char* dir = std::getenv("BSGEN_PICTURE_KEEP")) {
+    std::filesystem::create_directories(dir);
+    std::filesystem::copy_file(p, std::filesystem::path(dir) / p.filename(),
+                               std::filesystem::copy_options::overwrite_existing);
+  }
+}
+
+/// 3 × 2 fragments of n = 5 over [0, 3] × [0, 2]; fragment f covers the unit square of quad f.
+BlockGrid small_grid() { return refine_blocks(square_quads(3, 2), {.n = 5}); }
+
+/// The fragment whose quad is q (fragment f refines quad fragments[f].quad).
+int fragment_of_quad(const BlockGrid& g, int q) {
+  for (int f = 0; f < g.num_fragments(); ++f)
+    if (g.fragments[f].quad == q) return f;
+  return -1;
+}
+
+} // namespace
+
+TEST(PictureGrid, ValidPngOfTheRequestedSize) {
+  TempDir dir;
+  const BlockGrid g = small_grid();
+  io::PictureStyle style;
+  style.width = 420;
+  style.height = 300;
+  io::render_grid_png((dir / "a.png").string(), g, {}, {}, nullptr, style, "small");
+  const PngHeader h = read_header(dir / "a.png");
+  EXPECT_TRUE(h.signature);
+  EXPECT_EQ(h.width, 420u);
+  EXPECT_EQ(h.height, 300u);
+  EXPECT_GT(h.bytes, 2000u); // six coloured fragments with edges, not a blank image
+  // No temporary file is left beside it.
+  int files = 0;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir.path()))
+    ++files;
+  EXPECT_EQ(files, 1);
+
+  // Height 0: from the aspect ratio (3 : 2 plot plus title and scale bar bands).
+  style.height = 0;
+  io::render_grid_png((dir / "b.png").string(), g, {}, {}, nullptr, style, "small");
+  const PngHeader hb = read_header(dir / "b.png");
+  EXPECT_EQ(hb.width, 420u);
+  EXPECT_GT(hb.height, 420u * 2 / 3);
+  EXPECT_LT(hb.height, 420u * 2 / 3 + 120);
+  // Deterministic bytes.
+  io::render_grid_png((dir / "c.png").string(), g, {}, {}, nullptr, style, "small");
+  EXPECT_EQ(bytes_of(dir / "b.png"), bytes_of(dir / "c.png"));
+}
+
+TEST(PictureGrid, MaskedTrianglesAreRedWhereTheyAre) {
+  TempDir dir;
+  const BlockGrid g = small_grid();
+  // Mask the whole fragment of quad 0 ([0,1]², bottom left) and the lower triangles of the fragment of quad 5
+  // ([2,3]×[1,2], top right) in its cells' rows 0 … 1 only (a strip along its south side).
+  std::vector<std::uint8_t> active(g.num_triangles(), 1);
+  const std::size_t U = g.triangles_per_fragment();
+  const int f0 = fragment_of_quad(g, 0);
+  std::fill(active.begin() + f0 * U, active.begin() + (f0 + 1) * U, 0);
+  io::PictureStyle style;
+  style.width = 600;
+  style.scale_bar = false;
+  const auto path = dir / "mask.png";
+  io::render_grid_png(path.string(), g, active, {}, nullptr, style, "");
+  Image img(path);
+  ASSERT_TRUE(img.ok());
+  double cx = 0, cy = 0;
+  const double frac = img.red_fraction(&cx, &cy);
+  // One sixth of the plot (which fills most of the image) is red, centred on the bottom-left fragment.
+  EXPECT_GT(frac, 0.10);
+  EXPECT_LT(frac, 1.0 / 6.0);
+  EXPECT_NEAR(cx / img.width(), 1.0 / 6.0, 0.03);
+  EXPECT_NEAR(cy / img.height(), 3.0 / 4.0, 0.04);
+  EXPECT_TRUE(img.red(img.width() / 6, img.height() * 3 / 4));
+  EXPECT_FALSE(img.red(img.width() / 2, img.height() * 3 / 4));
+  EXPECT_FALSE(img.red(img.width() / 6, img.height() / 4));
+
+  // Without the mask: no red at all.
+  io::render_grid_png(path.string(), g, {}, {}, nullptr, style, "");
+  Image plain(path);
+  EXPECT_EQ(plain.red_fraction(), 0.0);
+}
+
+TEST(PictureGrid, ZoomShowsTheDetail) {
+  TempDir dir;
+  const BlockGrid g = small_grid();
+  std::vector<std::uint8_t> active(g.num_triangles(), 1);
+  const std::size_t U = g.triangles_per_fragment();
+  const int f0 = fragment_of_quad(g, 0);
+  std::fill(active.begin() + f0 * U, active.begin() + (f0 + 1) * U, 0);
+  io::PictureStyle style;
+  style.width = 400;
+  io::render_grid_png((dir / "all.png").string(), g, active, {}, nullptr, style, "all");
+  BBox z;
+  z.add({0.1, 0.1});
+  z.add({0.9, 0.9}); // inside the masked fragment
+  style.zoom = z;
+  io::render_grid_png((dir / "zoom.png").string(), g, active, {}, nullptr, style, "zoom");
+  EXPECT_NE(bytes_of(dir / "all.png"), bytes_of(dir / "zoom.png"));
+  Image all(dir / "all.png"), zoom(dir / "zoom.png");
+  EXPECT_LT(all.red_fraction(), 0.17);
+  EXPECT_GT(zoom.red_fraction(), 0.6); // the plot is all red apart from element edges
+  // A square view gives a square-ish image.
+  EXPECT_NEAR(double(zoom.height()) / zoom.width(), 1.0, 0.25);
+}
+
+TEST(PictureGrid, ElementEdgesOnlyWhenVisible) {
+  TempDir dir;
+  io::PictureStyle style;
+  style.width = 200;
+  // 20 × 20 fragments of 8 × 8 cells on ~180 px: elements ~1 px apart, so "auto" draws none.
+  const BlockGrid fine = refine_blocks(square_quads(20, 20), {.n = 9});
+  io::render_grid_png((dir / "auto.png").string(), fine, {}, {}, nullptr, style, "");
+  style.draw_elements = false;
+  io::render_grid_png((dir / "off.png").string(), fine, {}, {}, nullptr, style, "");
+  EXPECT_EQ(bytes_of(dir / "auto.png"), bytes_of(dir / "off.png"));
+  style.draw_elements = true;
+  style.force_elements = true;
+  io::render_grid_png((dir / "forced.png").string(), fine, {}, {}, nullptr, style, "");
+  EXPECT_NE(bytes_of(dir / "auto.png"), bytes_of(dir / "forced.png"));
+  // Few elements (32 px apart): auto draws them.
+  const BlockGrid coarse = small_grid();
+  style.width = 400;
+  style.force_elements = false;
+  io::render_grid_png((dir / "c_auto.png").string(), coarse, {}, {}, nullptr, style, "");
+  style.draw_elements = false;
+  io::render_grid_png((dir / "c_off.png").string(), coarse, {}, {}, nullptr, style, "");
+  EXPECT_NE(bytes_of(dir / "c_auto.png"), bytes_of(dir / "c_off.png"));
+}
+
+TEST(PictureGrid, SizeMismatchesThrow) {
+  TempDir dir;
+  const BlockGrid g = small_grid();
+  const std::string p = (dir / "x.png").string();
+  io::PictureStyle style;
+  style.width = 200;
+  std::vector<std::uint8_t> short_active(g.num_triangles() - 1, 1);
+  EXPECT_THROW(io::render_grid_png(p, g, short_active, {}, nullptr, style), std::invalid_argument);
+  std::vector<int> ranks(g.num_fragments() + 1, 0);
+  EXPECT_THROW(io::render_grid_png(p, g, {}, ranks, nullptr, style), std::invalid_argument);
+  ranks.assign(g.num_fragments(), 0);
+  ranks[2] = -1;
+  EXPECT_THROW(io::render_grid_png(p, g, {}, ranks, nullptr, style), std::invalid_argument);
+  io::PictureStyle bad = style;
+  bad.width = 10;
+  EXPECT_THROW(io::render_grid_png(p, g, {}, {}, nullptr, bad), std::invalid_argument);
+  bad = style;
+  BBox flat;
+  flat.add({0, 0});
+  flat.add({1, 0});
+  bad.zoom = flat;
+  EXPECT_THROW(io::render_grid_png(p, g, {}, {}, nullptr, bad), std::invalid_argument);
+  const OceanMesh m = bsgen::test::grid_mesh(4, 4);
+  std::vector<double> values(m.num_triangles() + 3, 0.5);
+  EXPECT_THROW(io::render_mesh_png(p, m, &values, nullptr, style, ""), std::invalid_argument);
+  EXPECT_THROW(io::render_stages_png(p, {}, nullptr, style, ""), std::invalid_argument);
+  EXPECT_THROW(io::render_stages_png(p, {{"null", io::MeshPanel{}}}, nullptr, style, ""), std::invalid_argument);
+  EXPECT_FALSE(std::filesystem::exists(p)); // nothing written by a refused call
+  // An unwritable path is a runtime_error.
+  EXPECT_THROW(io::render_grid_png((dir / "no" / "such" / "x.png").string(), g, {}, {}, nullptr, style),
+               std::runtime_error);
+}
+
+TEST(PictureMesh, ColourMapFollowsTheValues) {
+  TempDir dir;
+  const OceanMesh m = bsgen::test::grid_mesh(8, 8); // [0, 8]², depth 10 + x
+  std::vector<double> values(m.num_triangles());
+  for (std::size_t t = 0; t < values.size(); ++t) {
+    const auto& tri = m.triangles[t];
+    const double cx = (m.xy[tri[0]].x + m.xy[tri[1]].x + m.xy[tri[2]].x) / 3.0;
+    values[t] = cx < 4.0 ? 0.0 : 1.0;
+  }
+  io::PictureStyle style;
+  style.width = 500;
+  style.value_label = "quality";
+  const auto path = dir / "values.png";
+  io::render_mesh_png(path.string(), m, &values, nullptr, style, "values");
+  Image img(path);
+  ASSERT_TRUE(img.ok());
+  EXPECT_EQ(img.width(), 500);
+  // Sample the middle of each half, between element edges (cells are ~60 px): viridis(0) dark violet, (1) yellow.
+  const int y = img.height() / 2 - 10;
+  const auto left = img.at(img.width() / 4 + 7, y), right = img.at(3 * img.width() / 4 + 7, y);
+  const auto lo = io::viridis(0.0), hi = io::viridis(1.0);
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_NEAR(left[c], 255 * lo[c], 25) << c;
+    EXPECT_NEAR(right[c], 255 * hi[c], 25) << c;
+  }
+  // Log scale with a NaN value renders too (NaN grey).
+  values[0] = std::nan("");
+  for (double& v : values)
+    if (v == 0.0) v = 1e-3;
+  style.log_scale = true;
+  io::render_mesh_png(path.string(), m, &values, nullptr, style, "log");
+  EXPECT_TRUE(read_header(path).signature);
+}
+
+TEST(PictureColours, ViridisAndClassColours) {
+  const auto a = io::viridis(0.0), b = io::viridis(1.0), mid = io::viridis(0.5);
+  EXPECT_LT(a[1], 0.05); // dark violet
+  EXPECT_GT(b[0], 0.95); // yellow
+  EXPECT_NEAR(mid[1], 0.567, 1e-9);
+  // Perceptual order: luminance grows monotonically.
+  double prev = -1.0;
+  for (int k = 0; k <= 20; ++k) {
+    const auto c = io::viridis(k / 20.0);
+    const double lum = 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
+    EXPECT_GT(lum, prev);
+    prev = lum;
+  }
+  // Consecutive classes differ clearly; none is as saturated a red as the mask colour.
+  for (int k = 0; k < 200; ++k) {
+    const auto c = io::class_colour(k), d = io::class_colour(k + 1);
+    const double dist = std::abs(c[0] - d[0]) + std::abs(c[1] - d[1]) + std::abs(c[2] - d[2]);
+    EXPECT_GT(dist, 0.2) << k;
+    EXPECT_FALSE(c[0] > 0.8 && c[1] < 0.3 && c[2] < 0.3) << k;
+    EXPECT_GT(c[0] + c[1] + c[2], 1.2) << k; // light enough for dark edges
+  }
+}
+
+TEST(PictureHistogram, BarsAndSize) {
+  TempDir dir;
+  const std::array<std::size_t, 10> bins{0, 0, 1, 3, 10, 40, 100, 300, 900, 400};
+  const auto path = dir / "hist.png";
+  io::render_histogram_png(path.string(), bins, "Quality");
+  const PngHeader h = read_header(path);
+  EXPECT_TRUE(h.signature);
+  EXPECT_EQ(h.width, 900u);
+  EXPECT_EQ(h.height, 540u);
+  Image img(path);
+  // The tallest bar (bin 8) reaches the upper half of the plot; the empty bin 0 column stays white there.
+  const int x8 = 80 + int(8.5 * (900 - 80 - 24) / 10.0), x0 = 80 + int(0.5 * (900 - 80 - 24) / 10.0);
+  const auto bar = img.at(x8, 300), empty = img.at(x0, 300);
+  EXPECT_LT(bar[2], 200); // viridis, not white
+  EXPECT_EQ(empty[0] + empty[1] + empty[2] > 700, true);
+}
+
+TEST(PictureStages, SixPanelsOfTheRealPipeline) {
+  BSGEN_REQUIRE_MESH(mesh_path, "bahamas.14");
+  TempDir dir;
+  Diagnostics diag;
+  const io::LoadedMesh lm = io::load_mesh(mesh_path.string(), {}, diag);
+  Options opt;
+  opt.blocks = 53;
+  const BlockStructure bs = build_block_structure(lm.metric, opt);
+  const BlockGrid g = refine_blocks(bs.quads, {.n = 5});
+  const Coastline coast = build_coastline(lm.metric);
+  const MaskResult mask = mask_grid(g.xy, g.triangles(), coast);
+  std::vector<int> rank(g.num_fragments());
+  for (int f = 0; f < g.num_fragments(); ++f)
+    rank[f] = f * 4 / g.num_fragments(); // four ranks in index order
+  const int masked = static_cast<int>(g.num_triangles()) - mask.active_triangles;
+  ASSERT_GT(masked, 0);
+
+  io::PictureStyle style;
+  style.width = 1400;
+  const auto overview = dir / "bahamas_overview.png";
+  io::render_grid_png(overview.string(), g, mask.active, rank, &coast, style, "Bahamas, N_B = 53, n = 5, 4 ranks");
+  keep(overview);
+  const PngHeader h = read_header(overview);
+  EXPECT_TRUE(h.signature);
+  EXPECT_EQ(h.width, 1400u);
+  Image img(overview);
+  ASSERT_TRUE(img.ok());
+  // Masked triangles are a few percent of the grid; their red shows in proportion (the plot covers part of the image).
+  double cx = 0, cy = 0;
+  const double red = img.red_fraction(&cx, &cy);
+  EXPECT_GT(red, 0.001);
+  EXPECT_LT(red, 0.2);
+  // Every rank's fill colour appears somewhere.
+  for (int r = 0; r < 4; ++r) {
+    const auto want = io::class_colour(r);
+    bool found = false;
+    for (int y = 0; y < img.height() && !found; y += 3)
+      for (int x = 0; x < img.width() && !found; x += 3) {
+        const auto c = img.at(x, y);
+        found = std::abs(c[0] - 255 * want[0]) < 3 && std::abs(c[1] - 255 * want[1]) < 3 &&
+                std::abs(c[2] - 255 * want[2]) < 3;
+      }
+    EXPECT_TRUE(found) << "rank " << r;
+  }
+
+  // The six steps of Fig. 1 in one figure, then a quality map and histogram of the refined grid.
+  const OceanMesh refined = to_ocean_mesh(g);
+  const std::vector<double> quality = triangle_quality(refined);
+  std::vector<std::uint8_t> all_active(g.num_triangles(), 1);
+  const std::vector<io::StagePanel> panels{{"input", io::MeshPanel{&lm.metric}},
+                                           {"simplified", io::MeshPanel{&bs.simplified}},
+                                           {"quads", io::QuadPanel{&bs.quads}},
+                                           {"refined", io::GridPanel{&g, all_active, {}}},
+                                           {"masked", io::GridPanel{&g, mask.active, {}}},
+                                           {"final, 4 ranks", io::GridPanel{&g, mask.active, rank}}};
+  const auto stages = dir / "bahamas_stages.png";
+  io::render_stages_png(stages.string(), panels, nullptr, style, "Bahamas, N_B = 53");
+  keep(stages);
+  const PngHeader hs = read_header(stages);
+  EXPECT_TRUE(hs.signature);
+  EXPECT_EQ(hs.width, 1400u);
+  EXPECT_GT(hs.height, 400u);
+  Image simg(stages);
+  ASSERT_TRUE(simg.ok());
+  EXPECT_GT(simg.red_fraction(), 0.0); // panels (e) and (f) show the mask
+
+  style.value_label = "mean ratio";
+  style.value_min = 0.0;
+  style.value_max = 1.0;
+  const auto qmap = dir / "bahamas_quality.png";
+  io::render_mesh_png(qmap.string(), refined, &quality, &coast, style, "Bahamas, element quality");
+  keep(qmap);
+  EXPECT_TRUE(read_header(qmap).signature);
+  const auto hist = dir / "bahamas_histogram.png";
+  io::render_histogram_png(hist.string(), quality_stats(quality).histogram, "Bahamas, element quality");
+  keep(hist);
+  EXPECT_TRUE(read_header(hist).signature);
+}
