@@ -1,0 +1,382 @@
+// ADCIRC output of the final grid (issue 5 item 3): active mesh, grid.14, grid.15.
+
+#include "bsgen/io/adcirc_output.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <set>
+
+#include "bsgen/examples/example_domains.hpp"
+#include "bsgen/geometry/projection.hpp"
+#include "bsgen/io/fort14.hpp"
+#include "bsgen/io/load_mesh.hpp"
+#include "bsgen/mesh/topology.hpp"
+#include "bsgen/mesh/validate.hpp"
+#include "test_support.hpp"
+
+namespace bsgen {
+namespace {
+
+/// One small generated grid shared by the tests (generation is the slow part).
+const GeneratedGrid& archipelago() {
+  static const GeneratedGrid g = [] {
+    Options o;
+    o.blocks = 20;
+    o.refine.n = 5;
+    return generate_grid(make_example({"archipelago", 4500.0, 1}), o);
+  }();
+  return g;
+}
+
+std::size_t active_count(const GeneratedGrid& g) {
+  std::size_t n = 0;
+  for (auto a : g.adapt.active)
+    n += a ? 1 : 0;
+  return n;
+}
+
+/// Every boundary edge of `m` is spanned by exactly one segment (consecutive nodes, plus last → first if closed), and
+/// every segment edge is a boundary edge in the domain-on-the-left direction.
+void expect_segments_cover_boundary(const OceanMesh& m) {
+  std::map<std::pair<int, int>, int> count;
+  for (const auto& e : boundary_edges(m))
+    count[{e.a, e.b}] = 0;
+  for (const auto& s : m.segments) {
+    ASSERT_GE(s.nodes.size(), 2u);
+    const std::size_t k = s.closed ? s.nodes.size() : s.nodes.size() - 1;
+    for (std::size_t i = 0; i < k; ++i) {
+      auto it = count.find({s.nodes[i], s.nodes[(i + 1) % s.nodes.size()]});
+      ASSERT_NE(it, count.end()) << "segment edge " << s.nodes[i] << "-" << s.nodes[(i + 1) % s.nodes.size()]
+                                 << " is no boundary edge with the domain on its left";
+      ++it->second;
+    }
+  }
+  for (const auto& [e, c] : count)
+    EXPECT_EQ(c, 1) << "boundary edge " << e.first << "-" << e.second;
+}
+
+/// Open segments first, then land; codes as documented.
+void expect_adcirc_order(const OceanMesh& m) {
+  bool land_seen = false;
+  for (const auto& s : m.segments) {
+    if (s.source == SegmentSource::OpenList) {
+      EXPECT_FALSE(land_seen) << "open segment after a land segment";
+      EXPECT_EQ(s.kind, BoundaryKind::OpenSea);
+      EXPECT_EQ(s.code, 0);
+    } else {
+      ASSERT_EQ(s.source, SegmentSource::LandList);
+      land_seen = true;
+      const int expected = s.kind == BoundaryKind::Island      ? 1
+                           : s.kind == BoundaryKind::River     ? io::kRiverIbtype
+                           : s.kind == BoundaryKind::Radiation ? 30
+                                                               : 0;
+      EXPECT_EQ(s.code, expected);
+      EXPECT_EQ(kind_from_ibtype(s.code), s.kind);
+    }
+  }
+}
+
+TEST(AdcircOutput, ActiveMeshIsAValidAdcircMesh) {
+  const GeneratedGrid& g = archipelago();
+  std::vector<int> old_of;
+  const OceanMesh m = io::active_mesh(g, CoordinateSystem{}, &old_of);
+  EXPECT_EQ(m.num_triangles(), active_count(g));
+  ASSERT_EQ(old_of.size(), m.num_nodes());
+  ASSERT_EQ(m.depth.size(), m.num_nodes());
+  EXPECT_TRUE(std::is_sorted(old_of.begin(), old_of.end()));
+  EXPECT_EQ(std::set<int>(old_of.begin(), old_of.end()).size(), old_of.size());
+  // Cartesian input: coordinates and depths are the grid's, exactly.
+  for (std::size_t v = 0; v < m.num_nodes(); ++v) {
+    EXPECT_EQ(m.xy[v], g.grid.xy[old_of[v]]);
+    EXPECT_EQ(m.depth[v], g.grid.depth[old_of[v]]);
+  }
+  // Triangles are the active ones, in grid order.
+  const auto tris = g.grid.triangles();
+  std::size_t k = 0;
+  for (std::size_t t = 0; t < tris.size(); ++t)
+    if (g.adapt.active[t]) {
+      ASSERT_LT(k, m.num_triangles());
+      for (int c = 0; c < 3; ++c)
+        EXPECT_EQ(old_of[m.triangles[k][c]], tris[t][c]);
+      ++k;
+    }
+
+  OceanMesh copy = m;
+  SourceLines lines;
+  Diagnostics diag;
+  EXPECT_NO_THROW(validate_mesh(copy, "active", lines, diag));
+  EXPECT_TRUE(diag.warnings.empty()) << diag.warnings.front();
+  EXPECT_EQ(copy.num_nodes(), m.num_nodes()) << "no unused node";
+
+  expect_segments_cover_boundary(m);
+  expect_adcirc_order(m);
+  // The archipelago has an open sea side, a mainland and islands.
+  int open = 0, islands = 0;
+  for (const auto& s : m.segments) {
+    open += s.source == SegmentSource::OpenList;
+    islands += s.kind == BoundaryKind::Island && s.closed;
+  }
+  EXPECT_GE(open, 1);
+  EXPECT_GE(islands, 1);
+  std::printf("[adcirc] archipelago: %zu active of %zu triangles, %zu nodes, %zu segments (%d open, %d islands)\n",
+              m.num_triangles(), g.adapt.active.size(), m.num_nodes(), m.segments.size(), open, islands);
+  // Closed island loops go clockwise (domain on the left).
+  for (const auto& s : m.segments)
+    if (s.closed) {
+      double area = 0.0;
+      for (std::size_t i = 0; i < s.nodes.size(); ++i) {
+        const Vec2 a = m.xy[s.nodes[i]], b = m.xy[s.nodes[(i + 1) % s.nodes.size()]];
+        area += a.x * b.y - b.x * a.y;
+      }
+      EXPECT_LT(area, 0.0);
+    }
+  // The open nodes are open-sea nodes of the grid.
+  for (const auto& s : m.segments)
+    if (s.source == SegmentSource::OpenList) {
+      for (int v : s.nodes)
+        EXPECT_EQ(g.boundary.node_kind[old_of[v]], BoundaryKind::OpenSea);
+    }
+}
+
+TEST(AdcircOutput, GeographicInputGoesBackToLonLat) {
+  const GeneratedGrid& g = archipelago();
+  CoordinateSystem crs;
+  crs.kind = CoordinateKind::Geographic;
+  crs.projection.lon0_deg = -77.0;
+  crs.projection.lat0_deg = 24.5;
+  std::vector<int> old_of;
+  const OceanMesh m = io::active_mesh(g, crs, &old_of);
+  EXPECT_EQ(m.crs.kind, CoordinateKind::Geographic);
+  EXPECT_EQ(m.crs.projection.lon0_deg, -77.0);
+  for (std::size_t v = 0; v < m.num_nodes(); v += 7) {
+    const Vec2 ll = cpp_inverse(crs.projection, g.grid.xy[old_of[v]]);
+    EXPECT_EQ(m.xy[v], ll);
+    const Vec2 back = cpp_forward(crs.projection, m.xy[v]);
+    EXPECT_NEAR(back.x, g.grid.xy[old_of[v]].x, 1e-6);
+  }
+  // The segments do not depend on the coordinate system.
+  const OceanMesh metric = io::active_mesh(g, CoordinateSystem{});
+  ASSERT_EQ(m.segments.size(), metric.segments.size());
+  for (std::size_t s = 0; s < m.segments.size(); ++s)
+    EXPECT_EQ(m.segments[s].nodes, metric.segments[s].nodes);
+}
+
+TEST(AdcircOutput, Grid14RoundTripsAndLoads) {
+  const GeneratedGrid& g = archipelago();
+  const OceanMesh m = io::active_mesh(g, CoordinateSystem{});
+  test::TempDir dir;
+  const std::string path = (dir / "grid.14").string();
+  io::write_grid14(path, m);
+  Diagnostics diag;
+  const OceanMesh r = io::read_fort14(path, diag);
+  EXPECT_EQ(r.xy, m.xy);
+  EXPECT_EQ(r.depth, m.depth);
+  EXPECT_EQ(r.triangles, m.triangles);
+  ASSERT_EQ(r.segments.size(), m.segments.size());
+  for (std::size_t s = 0; s < m.segments.size(); ++s) {
+    const auto& a = r.segments[s];
+    const auto& b = m.segments[s];
+    EXPECT_EQ(a.source, b.source);
+    EXPECT_EQ(a.kind, b.kind);
+    EXPECT_EQ(a.code, b.code);
+    if (!b.closed && b.nodes.front() == b.nodes.back()) {
+      // A loop of one non-island kind repeats its first node; the reader drops it and marks the segment closed.
+      EXPECT_TRUE(a.closed);
+      EXPECT_EQ(a.nodes, std::vector<int>(b.nodes.begin(), b.nodes.end() - 1));
+    } else {
+      EXPECT_EQ(a.closed, b.closed) << s;
+      EXPECT_EQ(a.nodes, b.nodes);
+    }
+  }
+  // What `bsgen info` reads.
+  io::LoadOptions lo;
+  lo.geographic = false;
+  const io::LoadedMesh lm = io::load_mesh(path, lo, diag);
+  EXPECT_EQ(lm.input.num_triangles(), m.num_triangles());
+  EXPECT_EQ(lm.input.num_nodes(), m.num_nodes());
+  EXPECT_EQ(boundary_loops(lm.input).size(), boundary_loops(m).size());
+  EXPECT_FALSE(lm.fort15.has_value());
+}
+
+// A plain fort.15 with NBFR 2 and tables for 3 open nodes (as in fort15_test), stations after the tables.
+const char* const kPlain = R"(test run                         ! RUNDES
+run01                            ! RUNID
+1                                ! NFOVER
+0                                ! NABOUT
+1                                ! NSCREEN
+0                                ! IHOT
+1                                ! ICS
+0                                ! IM
+1                                ! NOLIBF
+2                                ! NOLIFA
+1                                ! NOLICA
+1                                ! NOLICAT
+0                                ! NWP
+0                                ! NCOR
+0                                ! NTIP
+0                                ! NWS
+1                                ! NRAMP
+9.81                             ! G
+0.005                            ! TAU0
+2.0                              ! DTDP
+0.0                              ! STATIM
+0.0                              ! REFTIM
+3.5                              ! RNDAY
+0.5                              ! DRAMP
+0.35 0.30 0.35                   ! A00 B00 C00
+0.05 0 0 0.01                    ! H0 ...
+-70.5 40.25                      ! SLAM0 SFEA0
+0.0025                           ! CF
+5.0                              ! ESLM
+0.0                              ! CORI
+0                                ! NTIF
+2                                ! NBFR
+M2
+0.000140518902509 0.98 12.5
+K1
+0.000072921158358 1.05 -3.0
+M2
+0.5 10.0
+0.6 11.0
+0.7 12.0
+K1
+0.1 200.0
+0.2 201.0
+0.3 202.0
+110.0                            ! ANGINN
+1 0.0 3.5 30                     ! NOUTE TOUTSE TOUTFE NSPOOLE
+2                                ! NSTAE
+1000.0 2000.0                    ! Pier A
+3000.0 4000.0                    ! Buoy B
+0 0.0 3.5 30                     ! NOUTV TOUTSV TOUTFV NSPOOLV
+0                                ! NSTAV
+1 0.0 3.5 300                    ! NOUTGE
+0 0.0 3.5 300                    ! NOUTGV
+0                                ! NFREQ
+)";
+
+TEST(AdcircOutput, Grid15RewritesTheForcingTables) {
+  const GeneratedGrid& g = archipelago();
+  std::vector<int> old_of;
+  const OceanMesh m = io::active_mesh(g, CoordinateSystem{}, &old_of);
+  Diagnostics diag;
+  const io::Fort15 in = io::read_fort15_text("plain.15", kPlain, diag);
+  ASSERT_TRUE(in.has_forcing_tables);
+
+  // Synthetic forcing on every grid node, constituents in the other order than the fort.15 (matched by name).
+  NodeForcing f;
+  f.names = {"K1", "M2"};
+  f.frequency = {7.29e-5, 1.405e-4};
+  const std::size_t np = g.grid.xy.size();
+  f.amplitude.assign(2, std::vector<double>(np));
+  f.phase_deg.assign(2, std::vector<double>(np));
+  for (int c = 0; c < 2; ++c)
+    for (std::size_t v = 0; v < np; ++v) {
+      f.amplitude[c][v] = 0.1 * (c + 1) + 1e-4 * static_cast<double>(v);
+      f.phase_deg[c][v] = std::fmod(7.0 * static_cast<double>(v) + 90.0 * c, 360.0);
+    }
+
+  std::vector<int> neta;
+  for (const auto& s : m.segments)
+    if (s.source == SegmentSource::OpenList) neta.insert(neta.end(), s.nodes.begin(), s.nodes.end());
+  ASSERT_GT(neta.size(), 3u);
+
+  test::TempDir dir;
+  const std::string path = (dir / "grid.15").string();
+  io::write_grid15(path, in, m, f, old_of);
+  const io::Fort15 out = io::read_fort15(path, diag, static_cast<int>(neta.size()));
+  ASSERT_TRUE(out.has_forcing_tables);
+  EXPECT_EQ(out.forcing_nodes, neta.size());
+  ASSERT_EQ(out.boundary_forcing.size(), 2u);
+  for (int c = 0; c < 2; ++c) {
+    const auto& bf = out.boundary_forcing[c];
+    const int k = bf.name == "K1" ? 0 : 1;
+    EXPECT_EQ(bf.name, c == 0 ? "M2" : "K1");
+    EXPECT_EQ(bf.frequency, in.boundary_forcing[c].frequency);
+    ASSERT_EQ(bf.amplitude.size(), neta.size());
+    for (std::size_t i = 0; i < neta.size(); ++i) {
+      EXPECT_EQ(bf.amplitude[i], f.amplitude[k][old_of[neta[i]]]);
+      EXPECT_EQ(bf.phase_deg[i], f.phase_deg[k][old_of[neta[i]]]);
+    }
+  }
+  // Everything else is kept: stations, controls, tail lines.
+  ASSERT_EQ(out.elevation_stations.size(), 2u);
+  EXPECT_EQ(out.elevation_stations[1].name, in.elevation_stations[1].name);
+  EXPECT_EQ(out.elevation_stations[1].x, 3000.0);
+  EXPECT_EQ(out.rundes, in.rundes);
+  EXPECT_EQ(out.anginn, in.anginn);
+  const std::size_t tail = in.lines.size() - in.forcing_table_lines.end;
+  ASSERT_EQ(out.lines.size(),
+            in.lines.size() - (in.forcing_table_lines.end - in.forcing_table_lines.begin) + 2 * (neta.size() + 1));
+  for (std::size_t i = 0; i < in.forcing_table_lines.begin; ++i)
+    EXPECT_EQ(out.lines[i], in.lines[i]);
+  for (std::size_t i = 0; i < tail; ++i)
+    EXPECT_EQ(out.lines[out.lines.size() - 1 - i], in.lines[in.lines.size() - 1 - i]);
+
+  // Missing constituent values and a wrong node map are refused.
+  NodeForcing none = f;
+  none.names = {"S2", "N2", "O1"};
+  EXPECT_THROW(io::write_grid15(path, in, m, none, old_of), std::invalid_argument);
+  EXPECT_THROW(io::write_grid15(path, in, m, f, std::vector<int>(3, 0)), std::invalid_argument);
+}
+
+TEST(AdcircOutput, BahamasGrid15WithoutTablesIsCopied) {
+  BSGEN_REQUIRE_MESH(path, "bahamas.14");
+  Diagnostics diag;
+  const io::LoadedMesh lm = io::load_mesh(path.string(), {}, diag);
+  ASSERT_TRUE(lm.fort15.has_value());
+  ASSERT_FALSE(lm.fort15->has_forcing_tables);
+  Options o;
+  o.blocks = 20;
+  o.refine.n = 5;
+  ForcingSources src;
+  src.fort15 = &*lm.fort15;
+  src.fort17 = lm.fort17 ? &*lm.fort17 : nullptr;
+  const GeneratedGrid g = generate_grid(lm.metric, o, nullptr, src);
+  std::vector<int> old_of;
+  const OceanMesh m = io::active_mesh(g, lm.input.crs, &old_of);
+  EXPECT_EQ(m.num_triangles(), active_count(g));
+  EXPECT_EQ(m.crs.kind, lm.input.crs.kind);
+  expect_segments_cover_boundary(m);
+  expect_adcirc_order(m);
+  std::size_t neta = 0;
+  for (const auto& s : m.segments)
+    if (s.source == SegmentSource::OpenList) neta += s.nodes.size();
+  EXPECT_GT(neta, 0u) << "Bahamas has an open boundary";
+  std::printf("[adcirc] bahamas: crs kind %d, %zu triangles, %zu segments, NETA %zu\n", static_cast<int>(m.crs.kind),
+              m.num_triangles(), m.segments.size(), neta);
+  // Back in the input's coordinates: inside the input's bounding box (grown by a tenth).
+  Vec2 lo = lm.input.xy[0], hi = lm.input.xy[0];
+  for (Vec2 p : lm.input.xy) {
+    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y)};
+    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y)};
+  }
+  const Vec2 pad = {0.1 * (hi.x - lo.x), 0.1 * (hi.y - lo.y)};
+  for (Vec2 p : m.xy) {
+    EXPECT_GE(p.x, lo.x - pad.x);
+    EXPECT_LE(p.x, hi.x + pad.x);
+    EXPECT_GE(p.y, lo.y - pad.y);
+    EXPECT_LE(p.y, hi.y + pad.y);
+  }
+
+  test::TempDir dir;
+  io::write_grid14((dir / "grid.14").string(), m);
+  io::write_grid15((dir / "grid.15").string(), *lm.fort15, m, g.forcing, old_of);
+  EXPECT_EQ(test::read_text_file(dir / "grid.15"), test::join_lines(lm.fort15->lines));
+  const io::Fort15 r = io::read_fort15((dir / "grid.15").string(), diag);
+  EXPECT_EQ(r.variant, lm.fort15->variant);
+  EXPECT_EQ(r.elevation_stations.size(), lm.fort15->elevation_stations.size());
+  EXPECT_EQ(r.boundary_forcing.size(), lm.fort15->boundary_forcing.size());
+  // The pair loads as the user's input would (grid.15 beside grid.14 is picked up).
+  const io::LoadedMesh back = io::load_mesh((dir / "grid.14").string(), {}, diag);
+  EXPECT_TRUE(back.fort15.has_value());
+  EXPECT_EQ(back.input.num_triangles(), m.num_triangles());
+  EXPECT_EQ(back.input.crs.kind, lm.input.crs.kind);
+}
+
+} // namespace
+} // namespace bsgen
