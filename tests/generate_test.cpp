@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include <omp.h>
+
 #include "bsgen/adapt/masking.hpp"
 #include "bsgen/examples/example_domains.hpp"
 #include "bsgen/io/load_mesh.hpp"
@@ -90,15 +92,20 @@ TEST(Generate, ArchipelagoWithoutMasksPutsTheBoundaryOnTheCoast) {
   EXPECT_EQ(a.boundary_on_contour, a.boundary_vertices);
 }
 
-TEST(Generate, IsDeterministic) {
+TEST(Generate, IsDeterministicForAnyThreadCount) {
   const OceanMesh m = make_example({"archipelago", 3000.0, 2});
   Options o;
   o.blocks = 40;
   o.refine.n = 5;
-  const GeneratedGrid a = generate_grid(m, o), b = generate_grid(m, o);
+  const GeneratedGrid a = generate_grid(m, o);
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const GeneratedGrid b = generate_grid(m, o);
+  omp_set_num_threads(threads);
   EXPECT_EQ(a.grid.xy, b.grid.xy);
   EXPECT_EQ(a.grid.depth, b.grid.depth);
   EXPECT_EQ(a.adapt.active, b.adapt.active);
+  EXPECT_EQ(a.mask_codes, b.mask_codes);
 }
 
 TEST(Generate, BahamasN53U32) {

@@ -1,5 +1,6 @@
 #include "bsgen/adapt/grid_adaptation.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -109,17 +110,28 @@ AdaptResult adapt_grid(BlockGrid& grid, const Coastline& coast, const ScalarGrid
   };
   const auto h = [&size](Vec2 p) { return size.value(p); };
   const dmo::DensityMeanRatio density{h, options.q_hat};
-  ScalarGrid inflated = size;
+  // The land multiplier lives on its own grid of about 4 nodes per grid vertex: it only has to resolve the block
+  // grid's elements, and one signed distance per size-field node cost more than the DMO itself on fine fields.
+  ScalarGrid multiplier;
   if (options.outside_size_factor > 1.0 && !coast.empty()) {
+    const BBox box = size.box();
+    const double w = box.hi.x - box.lo.x, hgt = box.hi.y - box.lo.y;
+    const double target = std::clamp(4.0 * nv, 1024.0, double(size.nx()) * size.ny());
+    const int mx = std::clamp(static_cast<int>(std::sqrt(target * w / std::max(hgt, 1e-300))), 2, size.nx());
+    const int my = std::clamp(static_cast<int>(target / mx), 2, size.ny());
+    multiplier = ScalarGrid(box, mx, my, 1.0);
     const double f = options.outside_size_factor - 1.0;
 #pragma omp parallel for schedule(static)
-    for (int i = 0; i < inflated.nx(); ++i)
-      for (int j = 0; j < inflated.ny(); ++j) {
-        const double s = signed_distance(coast, inflated.node(i, j)), hv = size.at(i, j);
-        if (s > 0 && hv > 0) inflated.at(i, j) = hv * (1.0 + f * std::min(1.0, s / hv));
+    for (int i = 0; i < mx; ++i)
+      for (int j = 0; j < my; ++j) {
+        const Vec2 p = multiplier.node(i, j);
+        const double s = signed_distance(coast, p), hv = size.value(p);
+        if (s > 0 && hv > 0) multiplier.at(i, j) = 1.0 + f * std::min(1.0, s / hv);
       }
   }
-  const auto h_in = [&inflated](Vec2 p) { return inflated.value(p); };
+  const auto h_in = [&size, &multiplier](Vec2 p) {
+    return multiplier.empty() ? size.value(p) : size.value(p) * multiplier.value(p);
+  };
   const dmo::DensityMeanRatio density_in{h_in, options.q_hat};
 
   // 1. Interior by density; grid boundary towards the coast from outside.

@@ -1,7 +1,10 @@
 #include "bsgen/io/grid_output.hpp"
 
 #include "bsgen/io/atomic_file.hpp"
+#include "bsgen/io/picture.hpp"
 #include "bsgen/io/vtu.hpp"
+
+#include <fmt/format.h>
 
 namespace bsgen::io {
 
@@ -49,6 +52,10 @@ std::vector<std::string> write_generated_grid(const std::filesystem::path& dir, 
   std::vector<std::string> files;
   write_vtu((dir / "grid.vtu").string(), grid_vtu(g, r));
   files.push_back("grid.vtu");
+  render_grid_png((dir / "overview.png").string(), g.grid, g.adapt.active, {}, &g.coast, PictureStyle{},
+                  fmt::format("{} blocks × {} triangles, {} active (μ {:.1f} %)", r.blocks, r.elements_per_block,
+                              r.active_triangles, 100.0 * r.masked_fraction));
+  files.push_back("overview.png");
   files.push_back("report.json");
   report["files"] = files;
   report["coordinates"] = {{"vtu", "metres (CPP projection of lon/lat input, else as the input)"}};

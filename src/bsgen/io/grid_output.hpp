@@ -19,8 +19,9 @@ namespace bsgen::io {
 /// `tide_phase_<name>` per constituent (open-sea nodes; 0 elsewhere), `on_skeleton` (1 on block sides and corners).
 VtuData grid_vtu(const GeneratedGrid& g, const GridReport& r);
 
-/// Writes grid.vtu and report.json (`report` plus `files` and `coordinates`) into `dir` (created if needed); each
-/// file whole or not at all. Returns the paths written.
+/// Writes grid.vtu, overview.png (fragments in colour, masked triangles red, the coastline) and report.json (`report`
+/// plus `files` and `coordinates`) into `dir` (created if needed); each file whole or not at all. Returns the paths
+/// written.
 std::vector<std::string> write_generated_grid(const std::filesystem::path& dir, const GeneratedGrid& g,
                                               const GridReport& r, nlohmann::json report);
 
