@@ -172,7 +172,16 @@ int main(int argc, char** argv) {
                   "U, triangles per block: 2·(n−1)² for n nodes per block edge (32, 128, 512, …; default 128)")
       ->check(CLI::PositiveNumber);
   gen->add_flag("--no-masks", gen_no_masks, "keep every triangle active and fit the grid boundary to the coast");
-  gen->add_option("-o,--output", gen_out, "output folder (grid.vtu, report.json)");
+  gen->add_option("-P,--ranks", gen_options.partition.ranks,
+                  "MPI ranks: blocks are split into P spatially compact sets (N_B/P each)")
+      ->check(CLI::PositiveNumber);
+  std::string gen_balance = "fragments";
+  gen->add_option("--balance", gen_balance,
+                  "what the rank partition balances: fragments (exactly N_B/P blocks per rank) or active (unmasked "
+                  "triangles, for solvers that skip masked cells)")
+      ->check(CLI::IsMember({"fragments", "active"}));
+  gen->add_option("-o,--output", gen_out,
+                  "output folder (grid.vtu, grid.14, grid.15, grid.nc, exastencils/, overview.png, report.json)");
   add_load_options(gen, gen_forcing, gen_opt, gen_geo, gen_cart, gen_depth);
 
   try {
@@ -222,6 +231,8 @@ int main(int argc, char** argv) {
       apply_load_options(gen_forcing, gen_geo, gen_cart, gen_depth, gen_opt);
       gen_options.refine.n = nodes_for_block_elements(gen_u);
       gen_options.adapt.masks = !gen_no_masks;
+      gen_options.partition.balance =
+          gen_balance == "active" ? bsgen::BalanceMode::Active : bsgen::BalanceMode::Fragments;
       gen_options.validate();
       auto lm = bsgen::io::load_mesh(gen_mesh, gen_opt, diag);
       print_warnings(diag, common);
@@ -231,16 +242,30 @@ int main(int argc, char** argv) {
       const bsgen::GridReport r = bsgen::measure_grid(g, lm.metric);
       nlohmann::json report = bsgen::report_json(r, g);
       report["input"]["file"] = gen_mesh;
-      bsgen::io::write_generated_grid(gen_out, g, r, report);
+      bsgen::io::OutputContext ctx;
+      ctx.name = fs::path(gen_mesh).stem().string();
+      ctx.input_crs = lm.input.crs;
+      ctx.fort15 = lm.fort15 ? &*lm.fort15 : nullptr;
+      bsgen::io::write_generated_grid(gen_out, g, r, report, ctx);
       if (!common.quiet) {
+        const auto& f = r.fidelity;
         std::cout << fmt::format(
-            "wrote {}/: {} blocks x {} triangles = {}, {} active (mu {:.1f} %), quality min {:.3f} mean {:.3f}, "
-            "CFL {:.1f}-{:.1f} (input {:.1f}-{:.1f}), coast fidelity p95 {:.2f} h, {} of {} resolvable islands "
-            "visible, {:.2f} s\n",
-            gen_out, r.blocks, r.elements_per_block, r.triangles, r.active_triangles, 100 * r.masked_fraction,
-            r.active_quality.min, r.active_quality.mean, r.active_cfl.min, r.active_cfl.max, r.input_cfl.min,
-            r.input_cfl.max, std::max(r.fidelity.grid_to_coast.p95_relative, r.fidelity.coast_to_grid.p95_relative),
-            r.fidelity.islands.visible, r.fidelity.islands.resolvable, g.total_seconds);
+            "\nwrote {}/ (grid.vtu, grid.14, grid.nc, {}overview.png, report.json)\n"
+            "  blocks       {} x {} triangles (n = {}) = {}, {} active, masked {:.1f} %\n"
+            "  quality      mean ratio min {:.3f} mean {:.3f} (input {:.3f} / {:.3f}), inverted {} of {}\n"
+            "  CFL          {:.1f} - {:.1f} (input {:.1f} - {:.1f})\n"
+            "  coastline    grid->coast p95 {:.2f} h, coast->grid p95 {:.2f} h, islands visible {} of {} "
+            "resolvable ({} in the input)\n"
+            "  ranks        {} x {} blocks, {} shared block sides (index order {}), active imbalance {:.3f}\n"
+            "  time         {:.2f} s\n",
+            gen_out, bsgen::exastencils_compatible(r.nodes_per_block_edge) ? "exastencils/, " : "", r.blocks,
+            r.elements_per_block, r.nodes_per_block_edge, r.triangles, r.active_triangles, 100 * r.masked_fraction,
+            r.active_quality.min, r.active_quality.mean, r.input_quality.min, r.input_quality.mean,
+            r.all_quality.inverted, r.triangles, r.active_cfl.min, r.active_cfl.max, r.input_cfl.min, r.input_cfl.max,
+            f.grid_to_coast.p95_relative, f.coast_to_grid.p95_relative, f.islands.visible, f.islands.resolvable,
+            f.islands.islands, g.partition.ranks,
+            g.partition.fragments_per_rank.empty() ? 0 : g.partition.fragments_per_rank[0], g.partition.shared_sides,
+            g.index_partition.shared_sides, g.partition.active_imbalance, g.total_seconds);
       }
     } else if (conv->parsed()) {
       apply_load_options(conv_forcing, conv_geo, conv_cart, conv_depth, conv_opt);

@@ -1,10 +1,12 @@
 #include "bsgen/io/grid_output.hpp"
 
-#include "bsgen/io/atomic_file.hpp"
-#include "bsgen/io/picture.hpp"
-#include "bsgen/io/vtu.hpp"
-
 #include <fmt/format.h>
+
+#include "bsgen/io/adcirc_output.hpp"
+#include "bsgen/io/atomic_file.hpp"
+#include "bsgen/io/exastencils.hpp"
+#include "bsgen/io/picture.hpp"
+#include "bsgen/io/ugrid.hpp"
 
 namespace bsgen::io {
 
@@ -23,19 +25,21 @@ VtuData grid_vtu(const GeneratedGrid& g, const GridReport& r) {
     d.offsets.push_back(static_cast<std::int64_t>(d.connectivity.size()));
     d.types.push_back(static_cast<std::uint8_t>(VtkCell::Triangle));
   }
-  std::vector<std::int32_t> block(nt), mask(nt);
+  std::vector<std::int32_t> block(nt), mask(nt), rank(nt);
   const int U = grid.triangles_per_fragment();
   for (std::size_t t = 0; t < nt; ++t) {
     block[t] = static_cast<std::int32_t>(t / U);
     mask[t] = g.adapt.active[t] ? 0 : 1;
+    rank[t] = g.partition.rank.empty() ? 0 : g.partition.rank[t / U];
   }
   d.add_cell_ints("block", std::move(block));
+  d.add_cell_ints("rank", std::move(rank));
   d.add_cell_ints("mask", std::move(mask));
   d.add_cell_scalars("quality", r.quality);
   d.add_cell_scalars("cfl", r.cfl);
   d.add_point_scalars("depth", grid.depth);
-  std::vector<std::int32_t> kind(grid.xy.size());
-  for (std::size_t v = 0; v < kind.size(); ++v)
+  std::vector<std::int32_t> kind(grid.xy.size(), 0);
+  for (std::size_t v = 0; v < kind.size() && v < g.boundary.node_kind.size(); ++v)
     kind[v] = static_cast<std::int32_t>(g.boundary.node_kind[v]);
   d.add_point_ints("boundary_kind", std::move(kind));
   for (std::size_t c = 0; c < g.forcing.names.size(); ++c) {
@@ -47,18 +51,57 @@ VtuData grid_vtu(const GeneratedGrid& g, const GridReport& r) {
 }
 
 std::vector<std::string> write_generated_grid(const std::filesystem::path& dir, const GeneratedGrid& g,
-                                              const GridReport& r, nlohmann::json report) {
+                                              const GridReport& r, nlohmann::json report,
+                                              const OutputContext& context) {
   std::filesystem::create_directories(dir);
   std::vector<std::string> files;
   write_vtu((dir / "grid.vtu").string(), grid_vtu(g, r));
   files.push_back("grid.vtu");
-  render_grid_png((dir / "overview.png").string(), g.grid, g.adapt.active, {}, &g.coast, PictureStyle{},
-                  fmt::format("{} blocks × {} triangles, {} active (μ {:.1f} %)", r.blocks, r.elements_per_block,
-                              r.active_triangles, 100.0 * r.masked_fraction));
+
+  std::vector<int> grid_node_of;
+  const OceanMesh active = active_mesh(g, context.input_crs, &grid_node_of);
+  write_grid14((dir / "grid.14").string(), active);
+  files.push_back("grid.14");
+  if (context.fort15) {
+    write_grid15((dir / "grid.15").string(), *context.fort15, active, g.forcing, grid_node_of);
+    files.push_back("grid.15");
+  }
+  write_ugrid((dir / "grid.nc").string(), g, g.partition.rank, r.quality, &context.input_crs);
+  files.push_back("grid.nc");
+
+  if (exastencils_compatible(g.grid.n)) {
+    ExaStencilsData e;
+    e.name = context.name;
+    e.grid = &g.grid;
+    e.rank = g.partition.rank;
+    e.comm_id = g.partition.comm_id;
+    e.ranks = g.partition.ranks;
+    e.mask_code = g.mask_codes;
+    e.side_kind = g.side_kinds;
+    e.emo = g.forcing.amplitude;
+    e.efa = g.forcing.phase_deg;
+    const auto written = write_exastencils(dir / "exastencils", e);
+    for (const auto& f : written)
+      files.push_back(std::filesystem::path(f).lexically_relative(dir).string());
+    report["exastencils"] = {{"written", true}, {"folder", "exastencils"}, {"coordinates", "metres"}};
+  } else {
+    report["exastencils"] = {
+        {"written", false},
+        {"reason", fmt::format("n = {} nodes per block edge: ExaStencils needs n − 1 a power of two", g.grid.n)}};
+  }
+
+  render_grid_png((dir / "overview.png").string(), g.grid, g.adapt.active, g.partition.rank, &g.coast, PictureStyle{},
+                  fmt::format("{}: {} blocks × {} triangles on {} ranks, {} active (μ {:.1f} %)", context.name,
+                              r.blocks, r.elements_per_block, g.partition.ranks, r.active_triangles,
+                              100.0 * r.masked_fraction));
   files.push_back("overview.png");
   files.push_back("report.json");
   report["files"] = files;
-  report["coordinates"] = {{"vtu", "metres (CPP projection of lon/lat input, else as the input)"}};
+  const bool lonlat = context.input_crs.kind != CoordinateKind::Cartesian;
+  report["coordinates"] = {{"vtu", "metres (CPP projection of lon/lat input, else as the input)"},
+                           {"grid.14", lonlat ? "lon/lat degrees (as the input)" : "metres (as the input)"},
+                           {"grid.nc", lonlat ? "metres (x, y) and lon/lat degrees" : "metres (x, y)"},
+                           {"exastencils", "metres"}};
   AtomicFile json(dir / "report.json");
   json.write(report.dump(2));
   json.write("\n");

@@ -1,12 +1,15 @@
 #pragma once
-// Files of `bsgen generate`: the final grid for ParaView and the JSON report.
+// Files of `bsgen generate`: the final grid for ParaView, QGIS, ADCIRC-style solvers and ExaStencils/GHODDESS, a
+// picture and the JSON report.
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "bsgen/io/fort15.hpp"
 #include "bsgen/io/vtu.hpp"
 #include "bsgen/pipeline/generate.hpp"
 #include "bsgen/report/grid_report.hpp"
@@ -14,15 +17,29 @@
 namespace bsgen::io {
 
 /// The final grid as .vtu data (metres): every triangle, masked ones included, with cell data `block` (fragment
-/// index), `mask` (0 active, 1 masked), `quality` (mean ratio), `cfl` (CFL quotient, NaN where dry) and point data
-/// `depth`, `boundary_kind` (BoundaryKind of active-boundary nodes, 0 elsewhere), `tide_amplitude_<name>` and
+/// index), `rank`, `mask` (0 active, 1 masked), `quality` (mean ratio), `cfl` (CFL quotient, NaN where dry) and point
+/// data `depth`, `boundary_kind` (BoundaryKind of active-boundary nodes, 0 elsewhere), `tide_amplitude_<name>` and
 /// `tide_phase_<name>` per constituent (open-sea nodes; 0 elsewhere), `on_skeleton` (1 on block sides and corners).
 VtuData grid_vtu(const GeneratedGrid& g, const GridReport& r);
 
-/// Writes grid.vtu, overview.png (fragments in colour, masked triangles red, the coastline) and report.json (`report`
-/// plus `files` and `coordinates`) into `dir` (created if needed); each file whole or not at all. Returns the paths
-/// written.
+/// What the writers need besides the grid.
+struct OutputContext {
+  std::string name = "grid";      ///< ExaStencils name (<name>.bsg) and picture title prefix
+  CoordinateSystem input_crs;     ///< the input's coordinates: grid.14 and grid.nc lon/lat go back to them
+  const Fort15* fort15 = nullptr; ///< rewritten as grid.15 when given
+};
+
+/// Writes into `dir` (created if needed), each file whole or not at all:
+///  - grid.vtu (above), overview.png (blocks coloured by rank, masked triangles red, the coastline);
+///  - grid.14: the active triangles with open-sea and land/island segments in ADCIRC order, input coordinates;
+///  - grid.15: the input fort.15 with the open-boundary forcing tables rewritten for the new nodes (when given);
+///  - grid.nc: UGRID-1.0 mesh2d of all triangles with depth, fragment, rank, mask, quality;
+///  - exastencils/: the ExaStencils/GHODDESS files (<name>.bsg, b<rank>_<n>.block, bath, masks, emo/efa) when n − 1
+///    is a power of two (else skipped, with the reason in report.json `exastencils`); coordinates in metres;
+///  - report.json: `report` plus `files` and `coordinates`.
+/// Returns the paths written (relative to dir). Throws what the writers throw (std::runtime_error on I/O errors).
 std::vector<std::string> write_generated_grid(const std::filesystem::path& dir, const GeneratedGrid& g,
-                                              const GridReport& r, nlohmann::json report);
+                                              const GridReport& r, nlohmann::json report,
+                                              const OutputContext& context = {});
 
 } // namespace bsgen::io

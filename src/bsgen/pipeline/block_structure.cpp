@@ -19,6 +19,14 @@ void Options::validate() const {
   if (blocks > 50'000'000) throw OptionError(fmt::format("--blocks {} is beyond what this tool supports", blocks));
   if (refine.n < 2) throw OptionError(fmt::format("nodes per block edge must be at least 2 (got {})", refine.n));
   adapt.validate();
+  if (partition.ranks < 1) throw OptionError(fmt::format("--ranks must be at least 1 (got {})", partition.ranks));
+  if (partition.ranks > blocks || (partition.balance == BalanceMode::Fragments && blocks % partition.ranks != 0)) {
+    const int nearest = nearest_divisible_blocks(blocks, partition.ranks);
+    throw FeasibilityError(fmt::format("--blocks {} cannot be split evenly over --ranks {}: every rank needs the same "
+                                       "number of blocks (nearest valid: --blocks {})",
+                                       blocks, partition.ranks, nearest),
+                           nearest);
+  }
 }
 
 BlockStructure build_block_structure(const OceanMesh& metric_mesh, const Options& options, Progress* progress,

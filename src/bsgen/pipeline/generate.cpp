@@ -53,6 +53,15 @@ GeneratedGrid generate_grid(const OceanMesh& metric_mesh, const Options& options
     clock.done(fmt::format("{} boundary edges, {} open-sea nodes, {} tidal constituents", out.boundary.edges.size(),
                            out.forcing.open_nodes.size(), out.forcing.names.size()));
   }
+  {
+    StageClock clock(progress, out.timings, "partition");
+    out.partition = partition_ranks(out.grid, out.adapt.active, options.partition);
+    if (options.partition.balance == BalanceMode::Fragments)
+      out.index_partition = index_order_partition(out.grid, out.adapt.active, options.partition.ranks);
+    clock.done(fmt::format("{} ranks, {} shared block sides (index order: {}), active imbalance {:.3f}",
+                           out.partition.ranks, out.partition.shared_sides, out.index_partition.shared_sides,
+                           out.partition.active_imbalance));
+  }
   if (const std::string problem = check_block_grid(out.grid); !problem.empty())
     throw std::runtime_error("generate: the final grid is invalid: " + problem);
   out.total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -29,7 +29,9 @@ struct GeneratedGrid {
   std::vector<int> mask_codes; ///< ExaStencils code per triangle (0 active, −5000 masked, boundary code next to F)
   std::vector<std::array<BoundaryKind, 4>> side_kinds; ///< per fragment side: majority kind on the grid boundary
   NodeForcing forcing;                                 ///< tidal amplitude/phase per constituent on the open-sea nodes
-  std::vector<StageTiming> timings;                    ///< every stage in order, block-structure stages included
+  RankPartition partition;                             ///< blocks → ranks (options.partition)
+  RankPartition index_partition;    ///< the authors' index-order assignment, for comparison (Fragments mode only)
+  std::vector<StageTiming> timings; ///< every stage in order, block-structure stages included
   double total_seconds = 0.0;
 };
 

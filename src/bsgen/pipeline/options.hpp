@@ -4,6 +4,7 @@
 
 #include "bsgen/adapt/grid_adaptation.hpp"
 #include "bsgen/fields/size_field.hpp"
+#include "bsgen/partition/rank_partition.hpp"
 #include "bsgen/quad/blossom_quad.hpp"
 #include "bsgen/quad/quad_smoothing.hpp"
 #include "bsgen/refine/structured_refinement.hpp"
@@ -33,6 +34,8 @@ struct Options {
   RefinementOptions refine;
   /// Adaptation to the domain (§4): density DMO, masking, boundary fitting.
   AdaptOptions adapt;
+  /// Assignment of the blocks to MPI ranks (ExaStencils blocks): P = partition.ranks, exactly N_B/P each by default.
+  RankPartitionOptions partition;
 
   /// Throws OptionError naming the first impossible value.
   void validate() const;

@@ -117,6 +117,18 @@ nlohmann::json report_json(const GridReport& r, const GeneratedGrid& g) {
       kinds[std::string(to_string(static_cast<BoundaryKind>(k)))] = g.boundary.edge_counts[k];
   j["boundary"]["edges_by_kind"] = kinds;
   j["forcing"] = {{"constituents", g.forcing.names}, {"open_nodes", g.forcing.open_nodes.size()}};
+  const RankPartition& p = g.partition;
+  j["ranks"] = p.ranks;
+  j["fragments_per_rank"] = p.fragments_per_rank;
+  j["active_triangles_per_rank"] = p.active_per_rank;
+  j["rank_imbalance_active"] = p.active_imbalance;
+  j["rank_shared_sides"] = p.shared_sides;
+  j["rank_split_ranks"] = p.split_ranks;
+  j["rank_method"] = p.method;
+  if (g.index_partition.ranks > 0)
+    j["index_order"] = {{"rank_shared_sides", g.index_partition.shared_sides},
+                        {"rank_imbalance_active", g.index_partition.active_imbalance},
+                        {"rank_split_ranks", g.index_partition.split_ranks}};
   const MaskCounts& m = g.adapt.mask.counts;
   j["masking"] = {{"enabled", !g.adapt.mask.active.empty()},
                   {"outside", m.outside},
