@@ -180,6 +180,13 @@ int main(int argc, char** argv) {
                   "what the rank partition balances: fragments (exactly N_B/P blocks per rank) or active (unmasked "
                   "triangles, for solvers that skip masked cells)")
       ->check(CLI::IsMember({"fragments", "active"}));
+  bool gen_stages = false, gen_force = false;
+  std::vector<double> gen_zoom;
+  gen->add_flag("--stages", gen_stages, "also draw stages.png (the six steps of the paper's Fig. 1) and cfl.png");
+  gen->add_option("--zoom", gen_zoom, "pictures show only x0,y0,x1,y1 (metres, the coordinates of grid.vtu)")
+      ->delimiter(',')
+      ->expected(4);
+  gen->add_flag("--force", gen_force, "write into a non-empty output folder");
   gen->add_option("-o,--output", gen_out,
                   "output folder (grid.vtu, grid.14, grid.15, grid.nc, exastencils/, overview.png, report.json)");
   add_load_options(gen, gen_forcing, gen_opt, gen_geo, gen_cart, gen_depth);
@@ -234,6 +241,11 @@ int main(int argc, char** argv) {
       gen_options.partition.balance =
           gen_balance == "active" ? bsgen::BalanceMode::Active : bsgen::BalanceMode::Fragments;
       gen_options.validate();
+      if (!gen_zoom.empty() && !(gen_zoom[2] > gen_zoom[0] && gen_zoom[3] > gen_zoom[1]))
+        throw bsgen::OptionError("--zoom x0,y0,x1,y1 needs x1 > x0 and y1 > y0");
+      if (fs::exists(gen_out) && !(fs::is_directory(gen_out) && fs::is_empty(gen_out)) && !gen_force)
+        throw bsgen::OptionError("output folder " + gen_out +
+                                 " exists and is not empty (use --force to write into it)");
       auto lm = bsgen::io::load_mesh(gen_mesh, gen_opt, diag);
       print_warnings(diag, common);
       bsgen::cli::ProgressBar bar(common.quiet);
@@ -246,11 +258,19 @@ int main(int argc, char** argv) {
       ctx.name = fs::path(gen_mesh).stem().string();
       ctx.input_crs = lm.input.crs;
       ctx.fort15 = lm.fort15 ? &*lm.fort15 : nullptr;
+      ctx.input = &lm.metric;
+      ctx.stages = gen_stages;
+      if (!gen_zoom.empty()) {
+        bsgen::BBox box;
+        box.add({gen_zoom[0], gen_zoom[1]});
+        box.add({gen_zoom[2], gen_zoom[3]});
+        ctx.zoom = box;
+      }
       bsgen::io::write_generated_grid(gen_out, g, r, report, ctx);
       if (!common.quiet) {
         const auto& f = r.fidelity;
         std::cout << fmt::format(
-            "\nwrote {}/ (grid.vtu, grid.14, grid.nc, {}overview.png, report.json)\n"
+            "\nwrote {}/ (grid.vtu, grid.14, grid.nc, {}overview.png, quality.png, report.json)\n"
             "  blocks       {} x {} triangles (n = {}) = {}, {} active, masked {:.1f} %\n"
             "  quality      mean ratio min {:.3f} mean {:.3f} (input {:.3f} / {:.3f}), inverted {} of {}\n"
             "  CFL          {:.1f} - {:.1f} (input {:.1f} - {:.1f})\n"

@@ -90,7 +90,34 @@ std::vector<std::string> write_generated_grid(const std::filesystem::path& dir, 
         {"reason", fmt::format("n = {} nodes per block edge: ExaStencils needs n − 1 a power of two", g.grid.n)}};
   }
 
-  render_grid_png((dir / "overview.png").string(), g.grid, g.adapt.active, g.partition.rank, &g.coast, PictureStyle{},
+  PictureStyle style;
+  style.zoom = context.zoom;
+  render_histogram_png((dir / "quality.png").string(), r.active_quality.histogram,
+                       fmt::format("{}: mean ratio of the {} active triangles (min {:.3f})", context.name,
+                                   r.active_triangles, r.active_quality.min));
+  files.push_back("quality.png");
+  if (context.stages) {
+    std::vector<StagePanel> panels;
+    if (context.input) panels.push_back({"input", MeshPanel{context.input, nullptr}});
+    panels.push_back({"simplified", MeshPanel{&g.blocks.simplified, nullptr}});
+    panels.push_back({"remeshed", MeshPanel{&g.blocks.remeshed, nullptr}});
+    panels.push_back({"quad blocks", QuadPanel{&g.blocks.quads}});
+    panels.push_back({"refined and adapted", GridPanel{&g.grid, {}, {}}});
+    panels.push_back({"masked", GridPanel{&g.grid, g.adapt.active, {}}});
+    PictureStyle wide = style;
+    wide.width = 2400;
+    render_stages_png((dir / "stages.png").string(), panels, &g.coast, wide, context.name);
+    files.push_back("stages.png");
+    const OceanMesh mesh = to_ocean_mesh(g.grid);
+    PictureStyle cfl = style;
+    cfl.log_scale = true;
+    cfl.value_label = "CFL quotient";
+    render_mesh_png(
+        (dir / "cfl.png").string(), mesh, &r.cfl, &g.coast, cfl,
+        fmt::format("{}: CFL quotient Δx/√H, {:.1f} – {:.1f}", context.name, r.active_cfl.min, r.active_cfl.max));
+    files.push_back("cfl.png");
+  }
+  render_grid_png((dir / "overview.png").string(), g.grid, g.adapt.active, g.partition.rank, &g.coast, style,
                   fmt::format("{}: {} blocks × {} triangles on {} ranks, {} active (μ {:.1f} %)", context.name,
                               r.blocks, r.elements_per_block, g.partition.ranks, r.active_triangles,
                               100.0 * r.masked_fraction));

@@ -24,13 +24,18 @@ VtuData grid_vtu(const GeneratedGrid& g, const GridReport& r);
 
 /// What the writers need besides the grid.
 struct OutputContext {
-  std::string name = "grid";      ///< ExaStencils name (<name>.bsg) and picture title prefix
-  CoordinateSystem input_crs;     ///< the input's coordinates: grid.14 and grid.nc lon/lat go back to them
-  const Fort15* fort15 = nullptr; ///< rewritten as grid.15 when given
+  std::string name = "grid";        ///< ExaStencils name (<name>.bsg) and picture title prefix
+  CoordinateSystem input_crs;       ///< the input's coordinates: grid.14 and grid.nc lon/lat go back to them
+  const Fort15* fort15 = nullptr;   ///< rewritten as grid.15 when given
+  const OceanMesh* input = nullptr; ///< the input mesh (metres), for the stage figure
+  bool stages = false;              ///< also write stages.png (Fig. 1) and cfl.png
+  std::optional<BBox> zoom;         ///< detail box (metres, grid.vtu coordinates) for every picture
 };
 
 /// Writes into `dir` (created if needed), each file whole or not at all:
-///  - grid.vtu (above), overview.png (blocks coloured by rank, masked triangles red, the coastline);
+///  - grid.vtu (above), overview.png (blocks coloured by rank, masked triangles red, the coastline), quality.png
+///    (histogram of the active triangles' mean ratio); with `stages`: stages.png (input, simplified, remeshed, quad
+///    blocks, refined and adapted grid, masked grid: the paper's Fig. 1) and cfl.png (CFL quotient, log scale);
 ///  - grid.14: the active triangles with open-sea and land/island segments in ADCIRC order, input coordinates;
 ///  - grid.15: the input fort.15 with the open-boundary forcing tables rewritten for the new nodes (when given);
 ///  - grid.nc: UGRID-1.0 mesh2d of all triangles with depth, fragment, rank, mask, quality;
