@@ -51,6 +51,16 @@ TEST(GenerateCli, ArchipelagoWritesGridAndReport) {
   for (const char* f : {"grid.vtu", "grid.14", "grid.nc", "overview.png", "exastencils/a.bsg", "exastencils/b0_5.block",
                         "exastencils/maskLower_b3_5.txt"})
     EXPECT_TRUE(std::filesystem::exists(dir / "out" / f)) << f;
+  if (std::filesystem::exists("/usr/bin/ncdump")) {
+    ASSERT_EQ(run_command("/usr/bin/ncdump -h " + (dir / "out" / "grid.nc").string(), &out), 0) << out;
+    EXPECT_NE(out.find("cf_role = \"mesh_topology\""), std::string::npos) << out;
+    EXPECT_NE(out.find("UGRID-1.0"), std::string::npos) << out;
+  }
+  // A non-empty output folder needs --force.
+  const std::string again = cli_path() + " -q generate " + mesh + " --blocks 40 --block-elements 32 -o " + folder;
+  EXPECT_EQ(run_command(again, &out), 2);
+  EXPECT_NE(out.find("--force"), std::string::npos) << out;
+  EXPECT_EQ(run_command(again + " --force", &out), 0) << out;
   ASSERT_EQ(run_command(cli_path() + " info --json " + (dir / "out" / "grid.14").string(), &out), 0) << out;
   const auto info = nlohmann::json::parse(out);
   EXPECT_EQ(info["triangles"], j["active_triangles"]);

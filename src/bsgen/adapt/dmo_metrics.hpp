@@ -89,8 +89,9 @@ template <> struct Simd<double> {
   typedef std::int64_t itype __attribute__((vector_size(64)));
 };
 
-/// newton_sqrt on a whole SIMD vector (same seed and steps, lane by lane identical to the scalar version).
-template <class T> BSGEN_DMO_INLINE typename Simd<T>::type newton_sqrt_v(typename Simd<T>::type a) {
+/// newton_sqrt on a whole SIMD vector, in place (same seed and steps, lane by lane identical to the scalar version).
+/// By reference: passing or returning a 64-byte vector by value changes the ABI between the ISA variants (-Wpsabi).
+template <class T> BSGEN_DMO_INLINE void newton_sqrt_v(typename Simd<T>::type& a) {
   using V = typename Simd<T>::type;
   using I = typename Simd<T>::itype;
   I bits;
@@ -103,7 +104,7 @@ template <class T> BSGEN_DMO_INLINE typename Simd<T>::type newton_sqrt_v(typenam
   __builtin_memcpy(&y, &bits, sizeof(V));
   for (int i = 0; i < (std::is_same_v<T, float> ? 3 : 4); ++i)
     y = y * (T(1.5) - T(0.5) * a * y * y);
-  return a * y;
+  a = a * y;
 }
 
 } // namespace detail
@@ -241,7 +242,9 @@ template <class SizeFn> struct DensityMeanRatio {
       V rmin = px * T(0) + std::numeric_limits<T>::max(), rmax = px * T(0);
       for (int i = 0; i < k; ++i) {
         const V dx = fan.x[i] - px, dy = fan.y[i] - py;
-        const V r = detail::newton_sqrt_v<T>(dx * dx + dy * dy) * w[i];
+        V r = dx * dx + dy * dy;
+        detail::newton_sqrt_v<T>(r);
+        r = r * w[i];
         rmin = r < rmin ? r : rmin;
         rmax = r > rmax ? r : rmax;
       }
