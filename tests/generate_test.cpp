@@ -150,7 +150,7 @@ TEST_P(GenerateSlow, MeetsTheTargets) {
 INSTANTIATE_TEST_SUITE_P(Issue4, GenerateSlow,
                          ::testing::Values(RealCase{"gulf_of_mexico.14", 300, 9, 0.15},
                                            RealCase{"wnat_east.14", 1000, 5, 0.15},
-                                           RealCase{"galveston_utm.14", 120, 9, 0.22}),
+                                           RealCase{"galveston_utm.14", 120, 9, 0.155}),
                          [](const auto& info) {
                            std::string s = info.param.mesh;
                            return s.substr(0, s.find('.'));

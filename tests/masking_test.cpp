@@ -34,28 +34,6 @@ Coastline strait_domain(double w) {
   return Coastline::from_loops({outer, island});
 }
 
-/// A QuadMesh of nx × ny squares of side `h` with lower-left corner `origin`.
-QuadMesh square_quads(Vec2 origin, int nx, int ny, double h = 1.0) {
-  QuadMesh m;
-  for (int j = 0; j <= ny; ++j)
-    for (int i = 0; i <= nx; ++i)
-      m.xy.push_back(origin + h * Vec2{double(i), double(j)});
-  m.depth.assign(m.xy.size(), 10.0);
-  auto id = [&](int i, int j) { return j * (nx + 1) + i; };
-  for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i)
-      m.quads.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
-  for (int q = 0; q < static_cast<int>(m.quads.size()); ++q) {
-    const int i = q % nx, j = q / nx;
-    const auto& v = m.quads[q];
-    if (j == 0) m.boundary.push_back({v[0], v[1], BoundaryKind::Land, q, 0});
-    if (i == nx - 1) m.boundary.push_back({v[1], v[2], BoundaryKind::Land, q, 1});
-    if (j == ny - 1) m.boundary.push_back({v[2], v[3], BoundaryKind::Land, q, 2});
-    if (i == 0) m.boundary.push_back({v[3], v[0], BoundaryKind::Land, q, 3});
-  }
-  return m;
-}
-
 Vec2 centroid(const std::vector<Vec2>& xy, const std::array<int, 3>& t) {
   return (xy[t[0]] + xy[t[1]] + xy[t[2]]) / 3.0;
 }
@@ -87,7 +65,7 @@ struct StraitCase {
 
 StraitCase strait_case(double w) {
   StraitCase c;
-  const QuadMesh qm = square_quads({-0.5, -0.5}, 11, 5);
+  const QuadMesh qm = test::square_quads({-0.5, -0.5}, 11, 5);
   EXPECT_EQ(check_quad_mesh(qm), "");
   c.grid = refine_blocks(qm, {.n = 5}); // cells of 0.25
   c.tris = c.grid.triangles();
@@ -258,7 +236,7 @@ TEST(Masking, BahamasUnderARectangularGrid) {
   const BBox box = coast.bbox();
   const double h = std::max(box.size().x, box.size().y) / 12.0;
   const int nx = static_cast<int>(std::ceil(box.size().x / h)), ny = static_cast<int>(std::ceil(box.size().y / h));
-  const BlockGrid g = refine_blocks(square_quads(box.lo, nx, ny, h), {.n = 9});
+  const BlockGrid g = refine_blocks(test::square_quads(box.lo, nx, ny, h), {.n = 9});
   const auto tris = g.triangles();
   const MaskResult r = mask_grid(g.xy, tris, coast);
   const int island_tris = expect_real_mask(g.xy, tris, coast, r);

@@ -127,4 +127,25 @@ OceanMesh grid_mesh(int nx, int ny, double h, bool hole) {
     c.triangles.push_back({index[t[0]], index[t[1]], index[t[2]]});
   return c;
 }
+
+QuadMesh square_quads(Vec2 origin, int nx, int ny, double h) {
+  QuadMesh m;
+  for (int j = 0; j <= ny; ++j)
+    for (int i = 0; i <= nx; ++i)
+      m.xy.push_back(origin + h * Vec2{double(i), double(j)});
+  m.depth.assign(m.xy.size(), 10.0);
+  auto id = [&](int i, int j) { return j * (nx + 1) + i; };
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i)
+      m.quads.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
+  for (int q = 0; q < static_cast<int>(m.quads.size()); ++q) {
+    const int i = q % nx, j = q / nx;
+    const auto& v = m.quads[q];
+    if (j == 0) m.boundary.push_back({v[0], v[1], BoundaryKind::Land, q, 0});
+    if (i == nx - 1) m.boundary.push_back({v[1], v[2], BoundaryKind::Land, q, 1});
+    if (j == ny - 1) m.boundary.push_back({v[2], v[3], BoundaryKind::Land, q, 2});
+    if (i == 0) m.boundary.push_back({v[3], v[0], BoundaryKind::Land, q, 3});
+  }
+  return m;
+}
 } // namespace bsgen::test

@@ -48,6 +48,7 @@ int run_command(const std::string& command, std::string* output = nullptr);
 #include <vector>
 
 #include "bsgen/mesh/ocean_mesh.hpp"
+#include "bsgen/mesh/quad_mesh.hpp"
 
 namespace bsgen::test {
 /// The whole file as a string ("" when it cannot be read).
@@ -63,4 +64,7 @@ std::vector<Vec2> boundary_feature_points(const OceanMesh& mesh);
 /// A structured (nx+1)×(ny+1)-node grid of spacing h, each cell split into two CCW triangles; with `hole`, the cells
 /// of the central block [nx/3, 2nx/3)×[ny/3, 2ny/3) are left out (an island). Depth = 10 + x/h. No segments.
 OceanMesh grid_mesh(int nx, int ny, double h = 1.0, bool hole = false);
+
+/// A QuadMesh of nx × ny squares of side `h` with lower-left corner `origin`, all boundary sides Land.
+QuadMesh square_quads(Vec2 origin, int nx, int ny, double h = 1.0);
 } // namespace bsgen::test
