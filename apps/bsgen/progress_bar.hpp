@@ -19,6 +19,7 @@ public:
   void begin(std::string_view stage) override {
     stage_ = stage;
     last_draw_ = {};
+    start_ = std::chrono::steady_clock::now();
     if (!quiet_ && tty_) draw(0.0);
   }
   void update(double fraction) override {
@@ -38,9 +39,14 @@ public:
 private:
   void draw(double fraction) {
     constexpr int width = 30;
+    fraction = fraction < 0 ? 0 : (fraction > 1 ? 1 : fraction);
     const int filled = static_cast<int>(fraction * width + 0.5);
-    std::fprintf(stderr, "\r\033[K  %-10s [%s%s] %3.0f%%", stage_.c_str(), std::string(filled, '#').c_str(),
-                 std::string(width - filled, ' ').c_str(), fraction * 100.0);
+    // ETA by linear extrapolation of the stage's elapsed time, once a few percent are done.
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    char eta[32] = "";
+    if (fraction > 0.02 && fraction < 1) std::snprintf(eta, sizeof eta, "  ETA %.0f s", elapsed * (1 / fraction - 1));
+    std::fprintf(stderr, "\r\033[K  %-10s [%s%s] %3.0f%%%s", stage_.c_str(), std::string(filled, '#').c_str(),
+                 std::string(width - filled, ' ').c_str(), fraction * 100.0, eta);
     std::fflush(stderr);
   }
 
@@ -48,6 +54,7 @@ private:
   bool tty_;
   std::string stage_;
   std::chrono::steady_clock::time_point last_draw_{};
+  std::chrono::steady_clock::time_point start_{};
 };
 
 } // namespace bsgen::cli
