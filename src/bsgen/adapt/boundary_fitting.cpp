@@ -186,6 +186,22 @@ BoundaryFitStats boundary_distance_stats(std::span<const Vec2> positions, const 
   return st;
 }
 
+namespace {
+
+/// `st` with the distance fields of boundary_distance_stats after the pass.
+BoundaryFitStats with_distances(BoundaryFitStats st, std::span<const Vec2> positions, const OneRings& rings,
+                                const BoundaryChains& chains, const Coastline& coast,
+                                const BoundaryFitOptions& options) {
+  const BoundaryFitStats d = boundary_distance_stats(positions, rings, chains, coast, options);
+  st.boundary_vertices = d.boundary_vertices;
+  st.on_contour = d.on_contour;
+  st.max_distance = d.max_distance;
+  st.max_relative = d.max_relative;
+  return st;
+}
+
+} // namespace
+
 BoundaryFitStats map_boundary_to_contour(std::vector<Vec2>& positions, const OneRings& rings, const FanTriangles& slots,
                                          std::span<const std::uint8_t> active, const BoundaryChains& chains,
                                          const Coastline& coast, const BoundaryFitOptions& options) {
@@ -209,12 +225,7 @@ BoundaryFitStats map_boundary_to_contour(std::vector<Vec2>& positions, const One
     }
     if (!moved) ++st.rejected;
   }
-  const BoundaryFitStats d = boundary_distance_stats(positions, rings, chains, coast, options);
-  st.boundary_vertices = d.boundary_vertices;
-  st.on_contour = d.on_contour;
-  st.max_distance = d.max_distance;
-  st.max_relative = d.max_relative;
-  return st;
+  return with_distances(st, positions, rings, chains, coast, options);
 }
 
 BoundaryFitStats smooth_boundary_on_contour(std::vector<Vec2>& positions, const OneRings& rings,
@@ -253,12 +264,7 @@ BoundaryFitStats smooth_boundary_on_contour(std::vector<Vec2>& positions, const 
       }
     }
   }
-  const BoundaryFitStats d = boundary_distance_stats(positions, rings, chains, coast, options);
-  st.boundary_vertices = d.boundary_vertices;
-  st.on_contour = d.on_contour;
-  st.max_distance = d.max_distance;
-  st.max_relative = d.max_relative;
-  return st;
+  return with_distances(st, positions, rings, chains, coast, options);
 }
 
 } // namespace bsgen

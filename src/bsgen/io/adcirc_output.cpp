@@ -194,9 +194,7 @@ void write_grid15(const std::string& path, const Fort15& input15, const OceanMes
     }
     add_lines(r.end, input15.lines.size());
   }
-  AtomicFile f(path);
-  f.write(out);
-  f.commit();
+  write_text_atomically(path, out);
 }
 
 } // namespace bsgen::io

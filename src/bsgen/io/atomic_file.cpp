@@ -46,4 +46,10 @@ void AtomicFile::commit() {
   }
 }
 
+void write_text_atomically(const std::filesystem::path& path, std::string_view text) {
+  AtomicFile f(path);
+  f.write(text);
+  f.commit();
+}
+
 } // namespace bsgen::io

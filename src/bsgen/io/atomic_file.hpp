@@ -9,6 +9,9 @@
 
 namespace bsgen::io {
 
+/// Writes `text` to `path` through an AtomicFile (whole or not at all).
+void write_text_atomically(const std::filesystem::path& path, std::string_view text);
+
 class AtomicFile {
 public:
   /// Opens the temporary file; throws std::runtime_error naming `path` if it cannot be created.

@@ -129,10 +129,7 @@ std::vector<std::string> write_block_structure(const std::filesystem::path& dir,
                             {"msh", metric_crs.kind != CoordinateKind::ProjectedCpp
                                         ? "metres (as the input)"
                                         : "lon/lat degrees (as the input)"}};
-  AtomicFile json(dir / "blocks.json");
-  json.write(summary.dump(2));
-  json.write("\n");
-  json.commit();
+  write_text_atomically(dir / "blocks.json", summary.dump(2) + "\n");
   return files;
 }
 

@@ -129,10 +129,7 @@ std::vector<std::string> write_generated_grid(const std::filesystem::path& dir, 
                            {"grid.14", lonlat ? "lon/lat degrees (as the input)" : "metres (as the input)"},
                            {"grid.nc", lonlat ? "metres (x, y) and lon/lat degrees" : "metres (x, y)"},
                            {"exastencils", "metres"}};
-  AtomicFile json(dir / "report.json");
-  json.write(report.dump(2));
-  json.write("\n");
-  json.commit();
+  write_text_atomically(dir / "report.json", report.dump(2) + "\n");
   return files;
 }
 

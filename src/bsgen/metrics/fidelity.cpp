@@ -41,6 +41,21 @@ DistanceSummary summarise(std::vector<Sample>& s) {
   return out;
 }
 
+/// Distances from the ends and midpoints of `from`'s segments to `to`, absolute and over h at the sample.
+DistanceSummary sample_distances(const Coastline& from, const Coastline& to, const ScalarGrid& size) {
+  const auto& segs = from.segments();
+  std::vector<Sample> s(segs.size() * 2);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < segs.size(); ++i) {
+    const Vec2 points[2] = {segs[i].a, 0.5 * (segs[i].a + segs[i].b)};
+    for (int k = 0; k < 2; ++k) {
+      const double d = to.nearest(points[k]).distance, h = size.value(points[k]);
+      s[2 * i + k] = {d, h > 0 ? d / h : 0.0};
+    }
+  }
+  return summarise(s);
+}
+
 /// Winding-number test against one loop (exact enough for sampling; points on the loop may go either way).
 bool inside_loop(const Coastline& coast, const CoastLoop& loop, Vec2 p) {
   int wn = 0;
@@ -83,34 +98,8 @@ Fidelity measure_fidelity(std::span<const Vec2> nodes, std::span<const std::arra
   if (act.triangles.empty() || coast.empty()) return f;
   const Coastline grid_coast = build_coastline(act);
 
-  auto rel = [&size](double d, Vec2 p) {
-    const double h = size.value(p);
-    return h > 0 ? d / h : 0.0;
-  };
-  {
-    const auto& segs = grid_coast.segments();
-    std::vector<Sample> s(segs.size() * 2);
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < segs.size(); ++i) {
-      const Vec2 a = segs[i].a, m = 0.5 * (segs[i].a + segs[i].b);
-      const double da = coast.nearest(a).distance, dm = coast.nearest(m).distance;
-      s[2 * i] = {da, rel(da, a)};
-      s[2 * i + 1] = {dm, rel(dm, m)};
-    }
-    f.grid_to_coast = summarise(s);
-  }
-  {
-    const auto& segs = coast.segments();
-    std::vector<Sample> s(segs.size() * 2);
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < segs.size(); ++i) {
-      const Vec2 a = segs[i].a, m = 0.5 * (segs[i].a + segs[i].b);
-      const double da = grid_coast.nearest(a).distance, dm = grid_coast.nearest(m).distance;
-      s[2 * i] = {da, rel(da, a)};
-      s[2 * i + 1] = {dm, rel(dm, m)};
-    }
-    f.coast_to_grid = summarise(s);
-  }
+  f.grid_to_coast = sample_distances(grid_coast, coast, size);
+  f.coast_to_grid = sample_distances(coast, grid_coast, size);
   f.hausdorff = std::max(f.grid_to_coast.max, f.coast_to_grid.max);
   f.hausdorff_relative = std::max(f.grid_to_coast.max_relative, f.coast_to_grid.max_relative);
 
