@@ -1,7 +1,6 @@
 #include "bsgen/adapt/grid_adaptation.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -29,10 +28,6 @@ void AdaptOptions::validate() const {
 }
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 void accumulate(BoundaryFitStats& total, const BoundaryFitStats& s) {
   total.mapped += s.mapped;
@@ -101,12 +96,9 @@ AdaptResult adapt_grid(BlockGrid& grid, const Coastline& coast, const ScalarGrid
   std::vector<Vec2>& xy = grid.xy;
 
   auto step = [&](const char* name, auto&& fn) {
-    const auto t0 = Clock::now();
-    if (progress) progress->begin(name);
+    StageClock clock(progress, rep.timings, name);
     fn();
-    const double s = seconds_since(t0);
-    rep.timings.push_back({name, s});
-    if (progress) progress->end(s, "");
+    clock.done("");
   };
   const auto h = [&size](Vec2 p) { return size.value(p); };
   const dmo::DensityMeanRatio density{h, options.q_hat};

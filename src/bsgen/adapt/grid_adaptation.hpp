@@ -30,6 +30,7 @@
 #include "bsgen/adapt/dmo.hpp"
 #include "bsgen/adapt/masking.hpp"
 #include "bsgen/core/progress.hpp"
+#include "bsgen/core/stage_clock.hpp"
 #include "bsgen/fields/coastline.hpp"
 #include "bsgen/fields/scalar_grid.hpp"
 #include "bsgen/refine/block_grid.hpp"
@@ -83,11 +84,6 @@ struct AdaptOptions {
   void validate() const;
 };
 
-struct AdaptTiming {
-  std::string step;
-  double seconds = 0.0;
-};
-
 struct AdaptReport {
   DmoStats density_before_mask; ///< step 1 interior
   DmoStats boundary_before_mask;
@@ -99,7 +95,7 @@ struct AdaptReport {
   int boundary_on_contour = 0;        ///< of them, on the coastline at the end
   double boundary_max_distance = 0.0; ///< metres, largest distance of an active-boundary vertex to the coast
   double boundary_max_relative = 0.0; ///< the same over the vertex's mean incident edge length
-  std::vector<AdaptTiming> timings;
+  std::vector<StageTiming> timings;   ///< per step (density, boundary, mask, fit, slide, density_final, masked)
 };
 
 struct AdaptResult {

@@ -7,9 +7,9 @@
 #include <fmt/format.h>
 
 #include "bsgen/core/error.hpp"
+#include "bsgen/core/stage_clock.hpp"
 #include "bsgen/metrics/quad_quality.hpp"
 #include "bsgen/metrics/relative_length.hpp"
-#include "bsgen/pipeline/stage_clock.hpp"
 #include "bsgen/quad/parity_split.hpp"
 
 namespace bsgen {

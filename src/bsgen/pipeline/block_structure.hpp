@@ -4,11 +4,11 @@
 // merging (§3.3) → quad smoothing.
 
 #include "bsgen/core/progress.hpp"
+#include "bsgen/core/stage_clock.hpp"
 #include "bsgen/fields/size_field.hpp"
 #include "bsgen/mesh/ocean_mesh.hpp"
 #include "bsgen/mesh/quad_mesh.hpp"
 #include "bsgen/pipeline/options.hpp"
-#include "bsgen/pipeline/stage_clock.hpp"
 
 namespace bsgen {
 

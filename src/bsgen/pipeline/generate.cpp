@@ -5,8 +5,8 @@
 
 #include <fmt/format.h>
 
+#include "bsgen/core/stage_clock.hpp"
 #include "bsgen/fields/triangle_locator.hpp"
-#include "bsgen/pipeline/stage_clock.hpp"
 
 namespace bsgen {
 
@@ -32,8 +32,8 @@ GeneratedGrid generate_grid(const OceanMesh& metric_mesh, const Options& options
   {
     StageClock clock(progress, out.timings, "adapt");
     out.adapt = adapt_grid(out.grid, out.coast, out.blocks.fields.size, options.adapt, nullptr);
-    for (const AdaptTiming& t : out.adapt.report.timings)
-      out.timings.push_back({"adapt." + t.step, t.seconds});
+    for (const StageTiming& t : out.adapt.report.timings)
+      out.timings.push_back({"adapt." + t.stage, t.seconds});
     clock.done(fmt::format("{} of {} triangles active",
                            out.adapt.mask.active.empty() ? out.grid.num_triangles() : out.adapt.mask.active_triangles,
                            out.grid.num_triangles()));

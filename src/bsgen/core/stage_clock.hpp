@@ -1,5 +1,6 @@
 #pragma once
-// Times one pipeline stage, records it in a timing list and reports it to the Progress sink.
+// Times one pipeline stage (or one step of a stage), records it in a timing list and reports it to the Progress
+// sink. Below the stages so that every stage times its steps the same way.
 
 #include <chrono>
 #include <string>
