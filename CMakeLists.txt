@@ -52,8 +52,15 @@ target_include_directories(bsgen_lib PRIVATE ${METIS_INCLUDE_DIR})
 target_compile_definitions(bsgen_lib PUBLIC _USE_MATH_DEFINES)
 
 # The CLI: thin; <build>/bsgen.
+# The subcommands (apps/bsgen/cmd_*.cpp) form a small library so fuzz targets and tests can drive the real option
+# parsing; main.cpp only dispatches.
+file(GLOB BSGEN_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/bsgen/*.cpp)
+list(REMOVE_ITEM BSGEN_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/apps/bsgen/main.cpp)
+add_library(bsgen_cli STATIC ${BSGEN_CLI_SOURCES})
+target_include_directories(bsgen_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/apps/bsgen)
+target_link_libraries(bsgen_cli PUBLIC bsgen_lib spdlog::spdlog CLI11::CLI11)
 add_executable(bsgen apps/bsgen/main.cpp)
-target_link_libraries(bsgen PRIVATE bsgen_lib spdlog::spdlog CLI11::CLI11)
+target_link_libraries(bsgen PRIVATE bsgen_cli)
 set_target_properties(bsgen PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 if(BSGEN_BUILD_TESTS)

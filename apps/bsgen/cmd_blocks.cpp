@@ -1,0 +1,49 @@
+#include <iostream>
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "bsgen/io/blocks_output.hpp"
+#include "bsgen/pipeline/block_structure.hpp"
+#include "commands.hpp"
+#include "progress_bar.hpp"
+
+namespace bsgen::cli {
+
+Action add_blocks_command(CLI::App& app, const Common& common) {
+  struct State {
+    std::string mesh, out = "out";
+    LoadArgs load;
+    Options options;
+  };
+  auto s = std::make_shared<State>();
+  auto* blk = app.add_subcommand("blocks", "build the coarse block structure: exactly N_B quad blocks (paper §3)");
+  blk->add_option("mesh", s->mesh, "fort.14 or Gmsh .msh")->required();
+  blk->add_option("-b,--blocks", s->options.blocks, "N_B, the exact number of quad blocks")
+      ->required()
+      ->check(CLI::PositiveNumber);
+  blk->add_option("-o,--output", s->out,
+                  "output folder (simplified.vtu, remeshed.vtu, quads.vtu, quads.msh, "
+                  "blocks.json)");
+  add_load_options(blk, s->load);
+  return [s, &common] {
+    s->options.validate();
+    Diagnostics diag;
+    const auto lm = io::load_mesh(s->mesh, load_options(s->load), diag);
+    print_warnings(diag, common);
+    ProgressBar bar(common.quiet);
+    const BlockStructure bs = build_block_structure(lm.metric, s->options, &bar);
+    nlohmann::json summary = io::block_structure_json(bs);
+    summary["input"] = {{"file", s->mesh}, {"triangles", lm.input.num_triangles()}, {"nodes", lm.input.num_nodes()}};
+    summary["blocks"] = s->options.blocks;
+    io::write_block_structure(s->out, bs, lm.metric.crs, summary);
+    if (!common.quiet) {
+      const auto& q = bs.quad_smoothing.after;
+      std::cout << fmt::format("wrote {}/: {} quad blocks, quality eta min {:.3f} mean {:.3f}, {} non-convex\n", s->out,
+                               bs.quads.quads.size(), q.min_blossom, q.mean_blossom, q.nonconvex);
+    }
+    return 0;
+  };
+}
+
+} // namespace bsgen::cli

@@ -1,0 +1,57 @@
+// The subcommands of the bsgen command line. Each add_*_command registers one subcommand (its options bound to state
+// the returned action owns) and returns the action that runs it once parsed. Actions return the exit code and may
+// throw bsgen::InputError / OptionError (exit 2, reported by main) or anything else (exit 1).
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "bsgen/core/error.hpp"
+#include "bsgen/io/load_mesh.hpp"
+#include "bsgen/mesh/ocean_mesh.hpp"
+
+namespace bsgen::cli {
+
+/// Options every subcommand shares (set on the main app, read when the action runs).
+struct Common {
+  bool quiet = false;   ///< errors only
+  bool verbose = false; ///< every warning
+  int threads = 0;      ///< OpenMP threads; 0 = all cores
+};
+
+using Action = std::function<int()>;
+
+Action add_example_command(CLI::App& app, const Common& common);
+Action add_info_command(CLI::App& app, const Common& common);
+Action add_convert_command(CLI::App& app, const Common& common);
+Action add_blocks_command(CLI::App& app, const Common& common);
+Action add_generate_command(CLI::App& app, const Common& common);
+
+// ---- helpers shared by the commands (cli_common.cpp) ----
+
+/// The mesh-loading options of info/convert/blocks/generate.
+struct LoadArgs {
+  std::string forcing;
+  bool geographic = false;
+  bool cartesian = false;
+  double depth = 0.0;
+};
+/// Registers --forcing, --geographic/--cartesian and --depth on `cmd`.
+void add_load_options(CLI::App* cmd, LoadArgs& args);
+/// The library's LoadOptions for the parsed LoadArgs.
+io::LoadOptions load_options(const LoadArgs& args);
+
+/// Prints the loader's warnings (at most 20 unless --verbose; none with --quiet) to stderr.
+void print_warnings(const Diagnostics& diag, const Common& c);
+
+/// Lower-case extension of `p`, with the dot.
+std::string lower_ext(const std::filesystem::path& p);
+
+/// Writes a mesh by the output file's extension: .14/.grd (ADCIRC), .msh (Gmsh 4.1), .vtu (ParaView).
+/// Throws OptionError for any other extension.
+void write_mesh(const OceanMesh& mesh, const std::filesystem::path& out);
+
+} // namespace bsgen::cli
