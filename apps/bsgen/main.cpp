@@ -2,12 +2,13 @@
 // each subcommand is one cmd_*.cpp (commands.hpp).
 //
 // Exit codes: 0 success; 2 bad input or impossible options (message "bsgen: error: file:line: problem"); 1 internal
-// failure.
+// failure. 130 (143): interrupted by SIGINT (SIGTERM), no partial output left.
 
 #include <omp.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include "bsgen/core/cancellation.hpp"
 #include "commands.hpp"
 
 int main(int argc, char** argv) {
@@ -42,8 +43,12 @@ int main(int argc, char** argv) {
   if (common.threads > 0) omp_set_num_threads(common.threads);
 
   try {
+    bsgen::install_cancellation_handlers(); // Ctrl-C unwinds: temporary files are removed, exit 130
     for (auto& [cmd, action] : commands)
       if (cmd->parsed()) return action();
+  } catch (const bsgen::Cancelled& e) {
+    spdlog::error("{}", e.what());
+    return 128 + e.signal_number();
   } catch (const bsgen::InputError& e) {
     spdlog::error("{}", e.what());
     return 2;

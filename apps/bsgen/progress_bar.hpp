@@ -1,5 +1,7 @@
 #pragma once
 // The CLI's progress display: a redrawn bar on a terminal, one line per finished stage otherwise (logs, CI).
+// Every report is also a cancellation checkpoint: after Ctrl-C it throws bsgen::Cancelled (stages call it outside
+// their parallel regions), so the run unwinds between steps.
 
 #include <chrono>
 #include <cstdio>
@@ -8,6 +10,7 @@
 
 #include <unistd.h>
 
+#include "bsgen/core/cancellation.hpp"
 #include "bsgen/core/progress.hpp"
 
 namespace bsgen::cli {
@@ -17,12 +20,14 @@ public:
   explicit ProgressBar(bool quiet) : quiet_(quiet), tty_(::isatty(STDERR_FILENO) != 0) {}
 
   void begin(std::string_view stage) override {
+    throw_if_cancelled();
     stage_ = stage;
     last_draw_ = {};
     start_ = std::chrono::steady_clock::now();
     if (!quiet_ && tty_) draw(0.0);
   }
   void update(double fraction) override {
+    throw_if_cancelled();
     if (quiet_ || !tty_) return;
     const auto now = std::chrono::steady_clock::now();
     if (now - last_draw_ < std::chrono::milliseconds(100)) return; // keep redraws cheap
@@ -30,6 +35,7 @@ public:
     draw(fraction);
   }
   void end(double seconds, std::string_view detail) override {
+    throw_if_cancelled();
     if (quiet_) return;
     if (tty_) std::fputs("\r\033[K", stderr);
     std::fprintf(stderr, "  %-10s %7.3f s  %.*s\n", stage_.c_str(), seconds, static_cast<int>(detail.size()),

@@ -5,9 +5,12 @@
 #include <stdexcept>
 #include <unistd.h>
 
+#include "bsgen/core/cancellation.hpp"
+
 namespace bsgen::io {
 
 AtomicFile::AtomicFile(std::filesystem::path path) : path_(std::move(path)) {
+  throw_if_cancelled(); // an interrupted run starts no further file
   tmp_ = path_;
   tmp_ += ".tmp-" + std::to_string(::getpid());
   file_ = std::fopen(tmp_.c_str(), "wb");
@@ -25,12 +28,14 @@ AtomicFile::~AtomicFile() {
 }
 
 void AtomicFile::write(std::string_view data) {
+  throw_if_cancelled(); // the destructor then removes the temporary file
   if (!data.empty() && std::fwrite(data.data(), 1, data.size(), file_) != data.size())
     throw std::runtime_error(path_.string() + ": write failed: " + std::strerror(errno));
 }
 
 void AtomicFile::commit() {
   if (!file_) throw std::runtime_error(path_.string() + ": commit called twice");
+  throw_if_cancelled(); // never rename a file into place after Ctrl-C; the destructor removes it
   bool ok = std::fflush(file_) == 0 && !std::ferror(file_);
   ok = (std::fclose(file_) == 0) && ok;
   file_ = nullptr;

@@ -1,6 +1,8 @@
 #pragma once
 // Output files appear whole or not at all: data is written to "<name>.tmp-<pid>" and renamed on commit().
-// If the writer throws (or the object dies without commit), the temporary file is removed.
+// If the writer throws (or the object dies without commit), the temporary file is removed. After a cancellation
+// request (core/cancellation.hpp: Ctrl-C) the constructor, write() and commit() throw Cancelled, so an interrupted
+// run leaves only the files it had already completed, never a temporary or half-written one.
 
 #include <cstdio>
 #include <filesystem>
