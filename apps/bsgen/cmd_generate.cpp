@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "bsgen/core/resource_limits.hpp"
 #include "bsgen/io/grid_output.hpp"
 #include "bsgen/pipeline/generate.hpp"
 #include "bsgen/report/grid_report.hpp"
@@ -85,6 +86,7 @@ Action add_generate_command(CLI::App& app, const Common& common) {
   add_load_options(gen, s->load);
 
   return [s, gen, &common] {
+    check_generate_resources(s->options.blocks, s->u, s->mesh); // memory and index limits, before any work
     Options& opt = s->options;
     opt.refine.n = nodes_for_block_elements(s->u);
     opt.adapt.masks = !s->no_masks;
