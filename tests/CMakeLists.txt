@@ -9,3 +9,14 @@ target_compile_definitions(bsgen_tests PRIVATE BSGEN_DEFAULT_MESH_DIR="${BSGEN_M
                                                BSGEN_CLI_PATH="$<TARGET_FILE:bsgen>")
 add_dependencies(bsgen_tests bsgen)
 gtest_discover_tests(bsgen_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# The quick sweep (scripts/sweep --quick: ~12 generate runs on Bahamas and the two examples, every output checked;
+# 1.5–5 min) is too slow for the default suite: it carries the configuration "Sweep", so a plain `ctest` skips it.
+# Run it with: ctest --test-dir build -C Sweep -L Sweep --output-on-failure
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME sweep_quick CONFIGURATIONS Sweep
+           COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/sweep --quick --bsgen $<TARGET_FILE:bsgen>
+                   --meshes ${BSGEN_MESH_DIR})
+  set_tests_properties(sweep_quick PROPERTIES LABELS Sweep TIMEOUT 900)
+endif()
