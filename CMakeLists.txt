@@ -14,6 +14,10 @@ endif()
 option(BSGEN_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(BSGEN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(BSGEN_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(BSGEN_FUZZ "libFuzzer targets in fuzz/ (clang; instruments the whole build with ASan/UBSan)" OFF)
+if(BSGEN_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 set(BSGEN_MESH_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/meshes" CACHE PATH
     "Folder with the real ocean meshes used by end-to-end tests and benchmarks (env BSGEN_MESH_DIR overrides)")
 
