@@ -1,6 +1,7 @@
 #include <cmath>
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 #include <fmt/format.h>
 
@@ -47,6 +48,26 @@ void print_summary(const std::string& out, const GeneratedGrid& g, const GridRep
       g.index_partition.shared_sides, g.partition.active_imbalance, g.total_seconds);
 }
 
+/// The main app's options and the generate section, defaults included, in CLI11's TOML dialect; the output folder
+/// and --force are left out so the file describes the grid, not where it went.
+std::string effective_config(const CLI::App& app, const CLI::App& gen) {
+  std::string text = "# bsgen effective configuration; rerun: bsgen --config config.toml generate -o OUT\n";
+  std::istringstream in(app.config_to_str(true, false));
+  const std::string section = gen.get_name() + ".";
+  for (std::string line; std::getline(in, line);) {
+    const auto eq = line.find('=');
+    // Unset options without a default, and flags not given (a false flag in the file still counts as given, which
+    // trips exclusions such as --geographic/--cartesian), repeat nothing.
+    if (eq == std::string::npos || line.substr(eq + 1) == "\"\"" || line.substr(eq + 1) == "false") continue;
+    const std::string key = line.substr(0, eq);
+    const bool top = key.find('.') == std::string::npos;
+    if (top ? (key == "quiet" || key == "verbose" || key == "config") : key.rfind(section, 0) != 0) continue;
+    if (key == section + "output" || key == section + "force") continue;
+    text += line + "\n";
+  }
+  return text;
+}
+
 } // namespace
 
 Action add_generate_command(CLI::App& app, const Common& common) {
@@ -71,10 +92,12 @@ Action add_generate_command(CLI::App& app, const Common& common) {
   gen->add_flag("--no-masks", s->no_masks, "keep every triangle active and fit the grid boundary to the coast");
   gen->add_option("-P,--ranks", s->options.partition.ranks,
                   "MPI ranks: blocks are split into P spatially compact sets (N_B/P each)")
+      ->capture_default_str()
       ->check(CLI::PositiveNumber);
   gen->add_option("--balance", s->balance,
                   "what the rank partition balances: fragments (exactly N_B/P blocks per rank) or active (unmasked "
                   "triangles, for solvers that skip masked cells)")
+      ->capture_default_str()
       ->check(CLI::IsMember({"fragments", "active"}));
   gen->add_flag("--stages", s->stages, "also draw stages.png (the six steps of the paper's Fig. 1) and cfl.png");
   gen->add_option("--zoom", s->zoom, "pictures show only x0,y0,x1,y1 (metres, the coordinates of grid.vtu)")
@@ -84,8 +107,54 @@ Action add_generate_command(CLI::App& app, const Common& common) {
   gen->add_option("-o,--output", s->out,
                   "output folder (grid.vtu, grid.14, grid.15, grid.nc, exastencils/, overview.png, report.json)");
   add_load_options(gen, s->load);
+  gen->footer("Examples:\n"
+              "  bsgen generate bahamas.14 -b 84 -U 2048 -P 4 -o bahamas_grid      (ExaStencils Bahamas setting)\n"
+              "  bsgen generate gulf_of_mexico.14 -b 300 -U 128 -P 12 --stages -o gom   (paper §5.1, Fig. 1)\n"
+              "  bsgen generate mediterranean.14 -b 2000 -U 128 --zoom 3.0e6,4.4e6,3.3e6,4.7e6 -o med\n"
+              "  bsgen generate north_sea.msh --depth 30 -b 250 --no-masks -o ns   (Gmsh input without depth)\n"
+              "  bsgen --config med/config.toml generate -o med2     (repeat a run; config keys: generate.blocks, …)");
 
-  return [s, gen, &common] {
+  // Algorithm parameters (paper defaults, documented in the options structs). Shown by --help under their groups;
+  // settable on the command line and in a --config file ([generate] section).
+  const char* adv = "Advanced (paper defaults)";
+  Options& o = s->options;
+  gen->add_option("--simplify-min-quality", o.simplify.min_mean_ratio,
+                  "minimum mean ratio of triangles a simplification collapse creates")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0))
+      ->group(adv);
+  gen->add_option("--remesh-max-iterations", o.remesh.max_iterations, "isotropic remeshing iterations at most")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber)
+      ->group(adv);
+  gen->add_option("--q-hat", o.adapt.q_hat, "mean-ratio floor of the density metric q_d,mrm (paper §4.1: 0.35)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0))
+      ->group(adv);
+  gen->add_option("--outside-size-factor", o.adapt.outside_size_factor,
+                  "size field multiplier on land before masking (1 = the paper's plain field)")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 100.0))
+      ->group(adv);
+  gen->add_option("--density-iterations", o.adapt.density_dmo.max_iterations,
+                  "DMO sweeps with the density metric, at most")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber)
+      ->group(adv);
+  gen->add_option("--fit-rounds", o.adapt.fit_rounds, "boundary-fitting rounds (map, smooth, relax)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber)
+      ->group(adv);
+  gen->add_option("--slide-q-hat", o.adapt.slide_q_hat, "mean-ratio floor while sliding boundary vertices")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0))
+      ->group(adv);
+  gen->add_option("--partition-passes", o.partition.refinement_passes, "swap passes after the METIS rank partition")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber)
+      ->group(adv);
+
+  return [s, gen, &app, &common] {
     check_generate_resources(s->options.blocks, s->u, s->mesh); // memory and index limits, before any work
     Options& opt = s->options;
     opt.refine.n = nodes_for_block_elements(s->u);
@@ -117,7 +186,9 @@ Action add_generate_command(CLI::App& app, const Common& common) {
       box.add({z[2], z[3]});
       ctx.zoom = box;
     }
-    (void)gen;
+    // The effective configuration (every option, defaults included): `bsgen --config OUT/config.toml generate`
+    // repeats the run.
+    ctx.config_toml = effective_config(app, *gen);
     io::write_generated_grid(s->out, g, r, report, ctx);
     if (!common.quiet) print_summary(s->out, g, r);
     return 0;

@@ -4,12 +4,70 @@
 // Exit codes: 0 success; 2 bad input or impossible options (message "bsgen: error: file:line: problem"); 1 internal
 // failure. 130 (143): interrupted by SIGINT (SIGTERM), no partial output left.
 
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
 #include <omp.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include "bsgen/core/cancellation.hpp"
 #include "commands.hpp"
+
+namespace {
+
+/// `--config FILE` may be given anywhere (CLI11 reads it only on the main app, before the subcommand): move it to
+/// the front so `bsgen generate --config run.toml` and `bsgen --config run.toml generate` mean the same.
+std::vector<std::string> config_first(int argc, char** argv, std::string& config) {
+  std::vector<std::string> args(argv, argv + argc), front{args[0]}, rest;
+  for (std::size_t i = 1; i < args.size(); ++i) {
+    if (args[i] == "--config" && i + 1 < args.size()) {
+      config = args[i + 1];
+      front.push_back(args[i]);
+      front.push_back(args[++i]);
+    } else if (args[i].rfind("--config=", 0) == 0) {
+      config = args[i].substr(9);
+      front.push_back(args[i]);
+    } else {
+      rest.push_back(args[i]);
+    }
+  }
+  front.insert(front.end(), rest.begin(), rest.end());
+  return front;
+}
+
+/// "FILE:LINE: message" for a CLI11 error caused by the config file: the line is the first `key = …` naming a word
+/// of the message (CLI11 reports the key, not the line).
+std::string config_error(const std::string& config, const std::string& message) {
+  std::ifstream in(config);
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(in, l);)
+    lines.push_back(l);
+  std::istringstream words(message);
+  for (std::string w; words >> w;) {
+    while (!w.empty() && w.front() == '-')
+      w.erase(0, 1);
+    while (!w.empty() && (w.back() == ':' || w.back() == ','))
+      w.pop_back();
+    if (const auto dot = w.rfind('.'); dot != std::string::npos) w = w.substr(dot + 1);
+    if (w.size() < 2) continue;
+    for (std::size_t i = 0; i < lines.size(); ++i) {
+      const std::string& l = lines[i];
+      const auto b = l.find_first_not_of(" \t");
+      if (b == std::string::npos) continue;
+      std::string key = l.substr(b, l.find('=') == std::string::npos ? 0 : l.find('=') - b);
+      while (!key.empty() && (key.back() == ' ' || key.back() == '\t'))
+        key.pop_back();
+      if (const auto dot = key.rfind('.'); dot != std::string::npos) key = key.substr(dot + 1);
+      if (key == w || key == "\"" + w + "\"") return config + ":" + std::to_string(i + 1) + ": " + message;
+    }
+  }
+  return config + ": " + message;
+}
+
+} // namespace
 
 int main(int argc, char** argv) {
   auto logger = spdlog::stderr_color_st("bsgen");
@@ -22,10 +80,21 @@ int main(int argc, char** argv) {
   app.add_flag("-q,--quiet", common.quiet, "print errors only");
   app.add_flag("-v,--verbose", common.verbose, "print every warning and more detail");
   app.add_option("--threads", common.threads, "worker threads (default: all cores)")->check(CLI::PositiveNumber);
+  // Every option is also settable in a TOML file: main options at the top, a command's under [generate] etc. Unknown
+  // keys are errors, not silently ignored. `generate` writes the effective file to OUT/config.toml.
+  app.set_config("--config", "", "read options from a TOML file (see OUT/config.toml of a generate run)");
+  app.allow_config_extras(CLI::config_extras_mode::error);
+  app.footer("Examples:\n"
+             "  bsgen example archipelago -o arch.14\n"
+             "  bsgen info bahamas.14\n"
+             "  bsgen generate bahamas.14 --blocks 84 --block-elements 2048 --ranks 4 -o bahamas_grid\n"
+             "  bsgen generate gulf_of_mexico.14 -b 300 -U 128 -P 12 --stages --zoom -1.0e6,2.6e6,-0.6e6,3.1e6 -o gom\n"
+             "  bsgen --config gom/config.toml generate -o gom2     (repeat a run from its effective config)\n"
+             "Run 'bsgen COMMAND --help' for a command's options.");
 
   using Adder = bsgen::cli::Action (*)(CLI::App&, const bsgen::cli::Common&);
-  const Adder adders[] = {bsgen::cli::add_example_command, bsgen::cli::add_info_command,
-                          bsgen::cli::add_convert_command, bsgen::cli::add_blocks_command,
+  const Adder adders[] = {bsgen::cli::add_example_command,  bsgen::cli::add_info_command,
+                          bsgen::cli::add_convert_command,  bsgen::cli::add_blocks_command,
                           bsgen::cli::add_generate_command};
   std::vector<std::pair<CLI::App*, bsgen::cli::Action>> commands;
   for (Adder add : adders) {
@@ -33,9 +102,22 @@ int main(int argc, char** argv) {
     commands.emplace_back(app.get_subcommands({}).back(), std::move(action));
   }
 
+  std::string config;
+  std::vector<std::string> args = config_first(argc, argv, config);
+  std::vector<char*> cargs;
+  for (auto& a : args)
+    cargs.push_back(a.data());
   try {
-    app.parse(argc, argv);
+    app.parse(static_cast<int>(cargs.size()), cargs.data());
   } catch (const CLI::ParseError& e) {
+    const bool from_config = !config.empty() && (dynamic_cast<const CLI::ConfigError*>(&e) != nullptr ||
+                                                 dynamic_cast<const CLI::ConversionError*>(&e) != nullptr ||
+                                                 dynamic_cast<const CLI::FileError*>(&e) != nullptr ||
+                                                 dynamic_cast<const CLI::ValidationError*>(&e) != nullptr);
+    if (from_config && e.get_exit_code() != 0) {
+      spdlog::error("{}", config_error(config, e.what()));
+      return 2;
+    }
     const int rc = app.exit(e);
     return rc == 0 ? 0 : 2;
   }

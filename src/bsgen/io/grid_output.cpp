@@ -122,6 +122,10 @@ std::vector<std::string> write_generated_grid(const std::filesystem::path& dir, 
                               r.blocks, r.elements_per_block, g.partition.ranks, r.active_triangles,
                               100.0 * r.masked_fraction));
   files.push_back("overview.png");
+  if (!context.config_toml.empty()) {
+    write_text_atomically(dir / "config.toml", context.config_toml);
+    files.push_back("config.toml");
+  }
   files.push_back("report.json");
   report["files"] = files;
   const bool lonlat = context.input_crs.kind != CoordinateKind::Cartesian;

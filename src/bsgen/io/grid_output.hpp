@@ -30,6 +30,7 @@ struct OutputContext {
   const OceanMesh* input = nullptr; ///< the input mesh (metres), for the stage figure
   bool stages = false;              ///< also write stages.png (Fig. 1) and cfl.png
   std::optional<BBox> zoom;         ///< detail box (metres, grid.vtu coordinates) for every picture
+  std::string config_toml;          ///< the effective configuration, written as config.toml when not empty
 };
 
 /// Writes into `dir` (created if needed), each file whole or not at all:
@@ -41,6 +42,7 @@ struct OutputContext {
 ///  - grid.nc: UGRID-1.0 mesh2d of all triangles with depth, fragment, rank, mask, quality;
 ///  - exastencils/: the ExaStencils/GHODDESS files (<name>.bsg, b<rank>_<n>.block, bath, masks, emo/efa) when n − 1
 ///    is a power of two (else skipped, with the reason in report.json `exastencils`); coordinates in metres;
+///  - config.toml: `context.config_toml` (when not empty);
 ///  - report.json: `report` plus `files` and `coordinates`.
 /// Returns the paths written (relative to dir). Throws what the writers throw (std::runtime_error on I/O errors).
 std::vector<std::string> write_generated_grid(const std::filesystem::path& dir, const GeneratedGrid& g,
