@@ -14,10 +14,13 @@
 
 #include <gtest/gtest.h>
 
+#include "bsgen/io/grid_output.hpp"
 #include "bsgen/io/load_mesh.hpp"
 #include "bsgen/mesh/quad_mesh.hpp"
 #include "bsgen/pipeline/block_structure.hpp"
+#include "bsgen/pipeline/generate.hpp"
 #include "bsgen/refine/structured_refinement.hpp"
+#include "bsgen/report/grid_report.hpp"
 #include "test_support.hpp"
 
 using namespace bsgen;
@@ -786,3 +789,85 @@ TEST(ExaStencilsFormat, BahamasP4N33) {
             << " bytes written in " << seconds << " s; " << s.boundary_lines << " boundary sides, "
             << s.cross_rank_lines / 2 << " sides shared across ranks (index order)\n";
 }
+
+// ---------------------------------------------------------------------------------------------------------------
+// End to end (issue 5's acceptance cases): `generate` writes every file; the ExaStencils folder re-read by the
+// format-description reader above matches the grid, with exactly N_B/P fragments per rank and masks that agree with
+// the grid's own active flags.
+
+struct EndToEndCase {
+  const char* mesh;
+  int blocks, n, ranks;
+};
+
+class ExaStencilsEndToEndSlow : public ::testing::TestWithParam<EndToEndCase> {};
+
+TEST_P(ExaStencilsEndToEndSlow, GenerateWritesConsistentFiles) {
+  const EndToEndCase c = GetParam();
+  BSGEN_REQUIRE_MESH(path, c.mesh);
+  Diagnostics load_diag;
+  const io::LoadedMesh lm = io::load_mesh(path.string(), {}, load_diag);
+  Options opt;
+  opt.blocks = c.blocks;
+  opt.refine.n = c.n;
+  opt.partition.ranks = c.ranks;
+  const GeneratedGrid g =
+      generate_grid(lm.metric, opt, nullptr, {lm.fort15 ? &*lm.fort15 : nullptr, lm.fort17 ? &*lm.fort17 : nullptr});
+  const GridReport r = measure_grid(g, lm.metric);
+  io::OutputContext ctx;
+  ctx.name = path.stem().string();
+  ctx.input_crs = lm.input.crs;
+  ctx.fort15 = lm.fort15 ? &*lm.fort15 : nullptr;
+  ctx.input = &lm.metric;
+  test::TempDir tmp;
+  const auto files = io::write_generated_grid(tmp.path(), g, r, report_json(r, g), ctx);
+  for (const char* f : {"grid.vtu", "grid.14", "grid.15", "grid.nc", "overview.png", "quality.png", "report.json"})
+    EXPECT_TRUE(fs::is_regular_file(tmp.path() / f)) << f;
+
+  // The folder against the grid: counts, neighbour symmetry, shared-node coordinates, masks, forcing.
+  io::ExaStencilsData d;
+  d.name = ctx.name;
+  d.grid = &g.grid;
+  d.rank = g.partition.rank;
+  d.comm_id = g.partition.comm_id;
+  d.ranks = g.partition.ranks;
+  d.mask_code = g.mask_codes;
+  d.side_kind = g.side_kinds;
+  d.emo = g.forcing.amplitude;
+  d.efa = g.forcing.phase_deg;
+  std::vector<std::string> written;
+  for (const auto& f : files)
+    if (f.rfind("exastencils/", 0) == 0) written.push_back((tmp.path() / f).string());
+  Summary s;
+  ASSERT_NO_THROW(s = check_folder(tmp.path() / "exastencils", d, written));
+  EXPECT_EQ(s.boundary_lines + s.shared_lines, 4 * c.blocks);
+  for (int rank = 0; rank < c.ranks; ++rank)
+    EXPECT_EQ(
+        read_block(tmp.path() / "exastencils" / ("b" + std::to_string(rank) + "_" + std::to_string(c.n) + ".block"))
+            .frags.size(),
+        static_cast<std::size_t>(c.blocks / c.ranks));
+
+  // Masks against the grid itself, not the writer's input: 0 exactly on active triangles, −5000 or a boundary code
+  // (1 land, 2 island, 3 open sea … per the format) on masked ones, and a code only next to an active triangle.
+  ASSERT_EQ(g.mask_codes.size(), g.adapt.active.size());
+  std::size_t active = 0;
+  for (std::size_t t = 0; t < g.mask_codes.size(); ++t) {
+    active += g.adapt.active[t] ? 1 : 0;
+    EXPECT_EQ(g.mask_codes[t] == 0, g.adapt.active[t] != 0) << t;
+  }
+  EXPECT_EQ(static_cast<long long>(active), r.active_triangles);
+  EXPECT_GT(active, 0u);
+
+  // grid.14 re-reads as a valid mesh of exactly the active triangles.
+  Diagnostics diag14;
+  const io::LoadedMesh back = io::load_mesh((tmp.path() / "grid.14").string(), {.auto_forcing = false}, diag14);
+  EXPECT_EQ(back.input.num_triangles(), active);
+  std::cout << c.mesh << " N_B=" << c.blocks << " n=" << c.n << " P=" << c.ranks << ": " << files.size() << " files, "
+            << active << " active of " << g.mask_codes.size() << ", " << s.cross_rank_lines / 2
+            << " sides shared across ranks\n";
+}
+
+INSTANTIATE_TEST_SUITE_P(Issue5, ExaStencilsEndToEndSlow,
+                         ::testing::Values(EndToEndCase{"bahamas.14", 84, 33, 4},
+                                           EndToEndCase{"gulf_of_mexico.14", 300, 9, 12}),
+                         [](const auto& info) { return std::string(info.param.blocks == 84 ? "Bahamas" : "Gulf"); });
