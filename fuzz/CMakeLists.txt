@@ -29,11 +29,25 @@ function(bsgen_add_fuzz_targets)
   target_include_directories(bsgen_fuzz_readers PUBLIC ${CMAKE_SOURCE_DIR}/src)
   target_link_libraries(bsgen_fuzz_readers PUBLIC fmt::fmt)
   target_compile_definitions(bsgen_fuzz_readers PUBLIC _USE_MATH_DEFINES)
-  set(BSGEN_FUZZ_TARGETS fort14 fort15 fort17 gmsh mesh_pipeline config)
+  # The pipeline target: loading, projection and the `bsgen info` report on top of the readers.
+  add_library(bsgen_fuzz_pipeline STATIC
+              ${src}/io/load_mesh.cpp ${src}/geometry/projection.cpp ${src}/report/mesh_info.cpp
+              ${src}/fields/size_field.cpp ${src}/fields/scalar_grid.cpp ${src}/fields/harmonic_extension.cpp ${src}/metrics/cfl.cpp
+              ${src}/metrics/quality.cpp)
+  target_link_libraries(bsgen_fuzz_pipeline PUBLIC bsgen_fuzz_readers nlohmann_json::nlohmann_json
+                                                   OpenMP::OpenMP_CXX)
+  # config: the real `generate` options (bsgen_cli, hence the whole library); config_toml: CLI11's TOML reader
+  # alone, into options of the same types and checks, for when the whole instrumented library is too slow to build.
+  set(BSGEN_FUZZ_TARGETS fort14 fort15 fort17 gmsh mesh_pipeline config config_toml)
   foreach(name IN LISTS BSGEN_FUZZ_TARGETS)
     add_executable(${name}_fuzz ${dir}/${name}_fuzz.cpp)
-    if(name MATCHES "^(mesh_pipeline|config)$")
+    if(name STREQUAL "config")
       target_link_libraries(${name}_fuzz PRIVATE bsgen_cli)
+    elseif(name STREQUAL "config_toml")
+      target_link_libraries(${name}_fuzz PRIVATE CLI11::CLI11)
+      target_include_directories(${name}_fuzz PRIVATE ${CMAKE_SOURCE_DIR}/src)
+    elseif(name STREQUAL "mesh_pipeline")
+      target_link_libraries(${name}_fuzz PRIVATE bsgen_fuzz_pipeline)
     else()
       target_link_libraries(${name}_fuzz PRIVATE bsgen_fuzz_readers)
     endif()
