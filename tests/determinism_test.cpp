@@ -1,5 +1,8 @@
 // Determinism of `bsgen generate` (issue 7): the same input and options give byte-identical files whatever the
-// thread count and from one run to the next. Only report.json's `timings_s` (wall-clock seconds) may differ.
+// thread count and from one run to the next. Only report.json's `timings_s` (wall-clock seconds) may differ, and
+// config.toml's `threads=` line: the effective configuration records the --threads option given (it does not change
+// the grid). Three real-mesh runs (~6 s each in Release): a Slow suite, so the sanitizer pass skips it (the
+// in-process Generate.IsDeterministicForAnyThreadCount runs there).
 
 #include <gtest/gtest.h>
 
@@ -30,13 +33,18 @@ std::map<std::string, std::string> output_files(const fs::path& dir) {
       EXPECT_TRUE(j.contains("timings_s")) << "the report's timings are the one documented exception";
       j.erase("timings_s");
       text = j.dump(1);
+    } else if (rel == "config.toml") {
+      std::string kept;
+      for (const auto& l : bsgen::test::split_lines(text))
+        if (l.rfind("threads=", 0) != 0) kept += l + "\n";
+      text = kept;
     }
     files.emplace(rel, std::move(text));
   }
   return files;
 }
 
-TEST(Determinism, GenerateWritesIdenticalFilesForOneAndTwoThreadsAndTwoRuns) {
+TEST(DeterminismSlow, GenerateWritesIdenticalFilesForOneAndTwoThreadsAndTwoRuns) {
   BSGEN_REQUIRE_MESH(mesh, "bahamas.14");
   bsgen::test::TempDir dir;
   std::map<std::string, std::string> first;
