@@ -33,6 +33,14 @@ std::vector<std::string> files_under(const fs::path& dir) {
   return out;
 }
 
+/// Whether process `pid` has a SIGINT handler installed (Linux /proc; false when unreadable).
+bool catches_sigint(pid_t pid) {
+  for (const auto& l :
+       bsgen::test::split_lines(bsgen::test::read_text_file("/proc/" + std::to_string(pid) + "/status")))
+    if (l.rfind("SigCgt:", 0) == 0) return (std::stoull(l.substr(7), nullptr, 16) >> (SIGINT - 1)) & 1u;
+  return false;
+}
+
 /// Clears the process-wide request however the test ends.
 struct ClearOnExit {
   ~ClearOnExit() { bsgen::clear_cancellation(); }
@@ -86,6 +94,10 @@ TEST(Cancellation, SigintDuringGenerateExits130AndLeavesNoPartialOutput) {
   pid_t pid = 0;
   ASSERT_EQ(posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ), 0);
   posix_spawn_file_actions_destroy(&actions);
+  // Wait until the handler is installed (SigCgt of /proc/PID/status), so that a slow start (sanitizers, a loaded
+  // machine) cannot turn the test into a kill by the default action; then let it work for 0.5 s.
+  for (int i = 0; i < 200 && !catches_sigint(pid); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   const auto t0 = std::chrono::steady_clock::now();
   ASSERT_EQ(::kill(pid, SIGINT), 0);
