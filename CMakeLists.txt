@@ -43,6 +43,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 # NetCDF (C API) writes the UGRID grid.nc (io/ugrid).
 pkg_check_modules(NETCDF REQUIRED IMPORTED_TARGET netcdf)
+# MPI distributes the shallow-water solver (solve/distribution); only `bsgen simulate` initialises it.
+find_package(MPI REQUIRED COMPONENTS CXX)
 
 # The library: one folder per pipeline stage under src/bsgen, one algorithm per file.
 file(GLOB_RECURSE BSGEN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/bsgen/*.cpp)
@@ -51,7 +53,7 @@ set_target_properties(bsgen_lib PROPERTIES OUTPUT_NAME bsgen)
 target_include_directories(bsgen_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(bsgen_lib PUBLIC OpenMeshCore fmt::fmt nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
                                 PRIVATE CGAL::CGAL nanoflann::nanoflann ${METIS_LIBRARY} PkgConfig::CAIRO
-                                        PkgConfig::NETCDF)
+                                        PkgConfig::NETCDF MPI::MPI_CXX)
 target_include_directories(bsgen_lib PRIVATE ${METIS_INCLUDE_DIR})
 target_compile_definitions(bsgen_lib PUBLIC _USE_MATH_DEFINES)
 

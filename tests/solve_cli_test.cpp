@@ -1,0 +1,178 @@
+// `bsgen simulate` end to end: the harbour as a fort.14 with a plain fort.15 (linear, NOLIBF 0, EMO/EFA tables) and
+// as a grid folder from `bsgen generate`; `mpirun -np 2` must give the same station series as one process.
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <string>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "bsgen/io/fort14.hpp"
+#include "test_support.hpp"
+
+namespace bsgen {
+namespace {
+
+using test::run_command;
+
+/// mpirun as root in a container: --allow-run-as-root, and --oversubscribe since CI machines may have fewer cores.
+std::string mpirun(int np) { return fmt::format("mpirun --allow-run-as-root --oversubscribe -np {} ", np); }
+
+/// A plain ADCIRC fort.15 for the harbour: linear (NOLIFA = NOLICA = 0), linear friction τ = 1e-4, M2 0.3048 m on
+/// every open node, ramp 0.15 days, two stations.
+std::string harbour_fort15(std::size_t neta) {
+  std::string s = R"(harbour                          ! RUNDES
+h01                              ! RUNID
+1                                ! NFOVER
+0                                ! NABOUT
+0                                ! NSCREEN
+0                                ! IHOT
+1                                ! ICS
+0                                ! IM
+0                                ! NOLIBF
+0                                ! NOLIFA
+0                                ! NOLICA
+0                                ! NOLICAT
+0                                ! NWP
+0                                ! NCOR
+0                                ! NTIP
+0                                ! NWS
+1                                ! NRAMP
+9.81                             ! G
+0.005                            ! TAU0
+10.0                             ! DTDP
+0.0                              ! STATIM
+0.0                              ! REFTIM
+1.0                              ! RNDAY
+0.15                             ! DRAMP
+0.35 0.30 0.35                   ! A00 B00 C00
+0.1 0 0 0.01                     ! H0 ...
+0.0 0.0                          ! SLAM0 SFEA0
+0.0001                           ! TAU
+0.0                              ! ESLM
+0.0                              ! CORI
+0                                ! NTIF
+1                                ! NBFR
+M2
+0.000140525700000 1.0 0.0
+M2
+)";
+  for (std::size_t i = 0; i < neta; ++i)
+    s += "0.3048 0.0\n";
+  s += R"(90.0                             ! ANGINN
+1 0.0 1.0 30                     ! NOUTE TOUTSE TOUTFE NSPOOLE
+2                                ! NSTAE
+70000.0 20000.0                  ! inner
+100000.0 100000.0                ! middle
+0 0.0 1.0 30                     ! NOUTV TOUTSV TOUTFV NSPOOLV
+0                                ! NSTAV
+0 0.0 1.0 300                    ! NOUTGE
+0 0.0 1.0 300                    ! NOUTGV
+0                                ! NFREQ
+0.0 1.0 30 0.0                   ! THAS THAF NHAINC FMV
+0 0 0 0                          ! NHALE NHALV NHAGE NHAGV
+0 0                              ! NHSTAR NHSINC
+1 0 1.0E-5 25                    ! ITITER ISLDIA CONVCR ITMAX
+)";
+  return s;
+}
+
+struct Harbour {
+  test::TempDir dir;
+  std::string mesh;
+  Harbour() {
+    mesh = (dir / "harbour.14").string();
+    std::string out;
+    EXPECT_EQ(run_command(test::cli_path() + " example harbour --size 10000 -o " + mesh, &out), 0) << out;
+    Diagnostics d;
+    const OceanMesh m = io::read_fort14(mesh, d);
+    std::size_t neta = 0;
+    for (const auto& s : m.segments)
+      if (s.source == SegmentSource::OpenList) neta += s.nodes.size();
+    test::write_file(dir / "harbour.15", harbour_fort15(neta));
+  }
+};
+
+std::vector<std::string> csv_lines(const std::filesystem::path& p) {
+  return test::split_lines(test::read_text_file(p));
+}
+
+TEST(SolveCli, HarbourMeshOneAndTwoProcessesAgree) {
+  Harbour h;
+  const std::string cli = test::cli_path();
+  std::string out;
+  ASSERT_EQ(run_command(cli + " simulate " + h.mesh + " --days 0.5 --interval 600 -o " + (h.dir / "p1").string(), &out),
+            0)
+      << out;
+  ASSERT_EQ(
+      run_command(mpirun(2) + cli + " simulate " + h.mesh + " --days 0.5 --interval 600 -o " + (h.dir / "p2").string(),
+                  &out),
+      0)
+      << out;
+  const auto a = csv_lines(h.dir / "p1" / "stations.csv"), b = csv_lines(h.dir / "p2" / "stations.csv");
+  ASSERT_EQ(a.size(), 1u + 72u + 1u); // header, t = 0 … 43200 s every 600 s
+  EXPECT_EQ(a[0], "time_s,inner,middle");
+  EXPECT_EQ(a, b); // %.17g: bitwise identical series
+  const auto j1 = nlohmann::json::parse(test::read_text_file(h.dir / "p1" / "simulate.json"));
+  const auto j2 = nlohmann::json::parse(test::read_text_file(h.dir / "p2" / "simulate.json"));
+  EXPECT_EQ(j1["partition"], "serial");
+  EXPECT_EQ(j2["partition"], "metis");
+  ASSERT_EQ(j2["ranks"].size(), 2u);
+  EXPECT_EQ(j2["ranks"][0]["cells"].get<long>() + j2["ranks"][1]["cells"].get<long>(), j1["cells"].get<long>());
+  EXPECT_GT(j2["ranks"][0]["halo_cells"].get<long>(), 0);
+  EXPECT_TRUE(j1["solver"]["linear"].get<bool>()); // NOLIFA = NOLICA = 0
+  EXPECT_EQ(j1["tide_source"], "fort.15 tables");
+  // The tide has arrived: the middle station moves by tens of centimetres in the second half of the run.
+  double lo = 1e9, hi = -1e9;
+  for (std::size_t i = 37; i < a.size(); ++i) {
+    const double v = std::stod(a[i].substr(a[i].rfind(',') + 1));
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  EXPECT_GT(hi - lo, 0.3);
+  EXPECT_LT(hi - lo, 1.2);
+}
+
+TEST(SolveCli, HarbourGridFolderUsesItsRankPartition) {
+  Harbour h;
+  const std::string cli = test::cli_path();
+  std::string out;
+  const std::string grid = (h.dir / "grid").string();
+  ASSERT_EQ(run_command(cli + " -q generate " + h.mesh + " --blocks 12 --block-elements 32 --ranks 2 -o " + grid, &out),
+            0)
+      << out;
+  ASSERT_EQ(run_command(cli + " simulate " + grid + " --days 0.25 -o " + (h.dir / "g1").string(), &out), 0) << out;
+  ASSERT_EQ(run_command(mpirun(2) + cli + " simulate " + grid + " --days 0.25 -o " + (h.dir / "g2").string(), &out), 0)
+      << out;
+  EXPECT_EQ(csv_lines(h.dir / "g1" / "stations.csv"), csv_lines(h.dir / "g2" / "stations.csv"));
+  const auto j = nlohmann::json::parse(test::read_text_file(h.dir / "g2" / "simulate.json"));
+  EXPECT_EQ(j["partition"], "grid");
+  EXPECT_EQ(j["tide_source"], "fort.15 tables"); // grid.15's rewritten tables
+  const auto report = nlohmann::json::parse(test::read_text_file(h.dir / "grid" / "report.json"));
+  EXPECT_EQ(j["cells"], report["active_triangles"]);
+  EXPECT_EQ(j["ranks"][0]["cells"], report["active_triangles_per_rank"][0]);
+}
+
+TEST(SolveCli, BadOptionsExitWithCode2) {
+  Harbour h;
+  const std::string cli = test::cli_path();
+  std::string out;
+  EXPECT_EQ(
+      run_command(cli + " simulate " + h.mesh + " --days 0.1 --friction sticky:3 -o " + (h.dir / "x").string(), &out),
+      2)
+      << out;
+  EXPECT_NE(out.find("--friction"), std::string::npos) << out;
+  EXPECT_EQ(run_command(cli + " simulate " + (h.dir / "missing.14").string() + " --days 0.1", &out), 2) << out;
+  test::write_file(h.dir / "st.csv", "name,x,y\nA,abc,3\n");
+  EXPECT_EQ(run_command(cli + " simulate " + h.mesh + " --days 0.1 --stations " + (h.dir / "st.csv").string() + " -o " +
+                            (h.dir / "y").string(),
+                        &out),
+            2)
+      << out;
+  EXPECT_NE(out.find("st.csv:2"), std::string::npos) << out;
+}
+
+} // namespace
+} // namespace bsgen
