@@ -47,6 +47,12 @@ void accumulate(BoundaryFitStats& total, const BoundaryFitStats& s) {
 struct TowardsCoast {
   const Coastline* coast = nullptr;
   const double* start_distance = nullptr; ///< per vertex, refreshed before each sweep
+  /// Per vertex, refreshed before each sweep: how far onto land a vertex whose fan is below q_hat may go (its mean
+  /// spoke length). A block squeezed into a channel narrower than itself (a canal, a lagoon inlet: the coarse mesh
+  /// keeps such channels as one row of sliver quads) can only become shapely by spreading over land, which masking
+  /// then cuts away; without this its triangles keep the channel's aspect ratio (Mediterranean N_B = 2000: q 0.13).
+  const double* land_allowance = nullptr;
+  double q_hat = 0.0;
 
   /// Not inside the water and not farther than d0 from the coast. When the closest contour point is inside a segment,
   /// the side of that segment decides inside/outside exactly; at a contour vertex the exact crossing test does.
@@ -66,7 +72,9 @@ struct TowardsCoast {
     const T zero[1] = {T(0)};
     T q0[1];
     dmo::fan_min_mean_ratio(fan, zero, zero, 1, q0);
-    const double d0 = start_distance[fan.vertex];
+    const double d0 = q0[0] < T(q_hat) && land_allowance
+                          ? std::max(start_distance[fan.vertex], land_allowance[fan.vertex])
+                          : start_distance[fan.vertex];
     // DMO takes the first maximum; check candidates from the best down until one is admissible. The others keep
     // their (unchecked) value but cannot win.
     for (;;) {
@@ -137,13 +145,19 @@ AdaptResult adapt_grid(BlockGrid& grid, const Coastline& coast, const ScalarGrid
   step("boundary", [&] {
     if (outer.empty() || coast.empty()) return;
     const DmoSolver outer_solver(rings, outer);
-    std::vector<double> d0(nv, 0.0);
+    std::vector<double> d0(nv, 0.0), allowance(nv, 0.0);
     DmoParams one = options.boundary_dmo;
     one.max_iterations = 1;
-    const TowardsCoast metric{&coast, d0.data()};
+    const TowardsCoast metric{&coast, d0.data(), options.masks ? allowance.data() : nullptr, options.q_hat};
     for (int it = 0; it < options.boundary_dmo.max_iterations; ++it) {
-      for (const int v : outer)
+      for (const int v : outer) {
         d0[v] = coast.nearest(xy[v]).distance;
+        double sum = 0.0;
+        const auto fan = rings.fan(v);
+        for (const int w : fan)
+          sum += distance(xy[v], xy[w]);
+        allowance[v] = fan.empty() ? 0.0 : sum / static_cast<double>(fan.size());
+      }
       const DmoStats st = outer_solver.optimize(std::span<Vec2>(xy), metric, one);
       rep.boundary_before_mask.iterations += 1;
       rep.boundary_before_mask.updates += st.updates;

@@ -137,7 +137,8 @@ RemeshResult remesh_to_faces(HalfedgeMesh& hm, const ScalarGrid& size, int targe
   if (options.scale_mean_to_target) rbar *= std::sqrt(double(res.input_faces) / double(target_faces));
   res.target_mean = rbar;
   std::size_t previous = m.n_faces();
-  int stable = 0;
+  int stable = 0, stagnant = 0;
+  double least_churn = std::numeric_limits<double>::infinity();
   for (int it = 0; it < options.max_iterations; ++it) {
     RemeshIteration rec;
     const double off = std::fabs(double(m.n_faces()) - double(target_faces));
@@ -165,6 +166,20 @@ RemeshResult remesh_to_faces(HalfedgeMesh& hm, const ScalarGrid& size, int targe
     res.target_mean = rbar;
     if (stable >= options.stable_iterations) {
       res.converged = true;
+      break;
+    }
+    const double churn = double(rec.splits + rec.collapses);
+    const bool in_band =
+        std::fabs(double(rec.faces) - double(target_faces)) <= options.steer_tolerance * double(target_faces);
+    // Only heavy churn (over 5 % of the faces changed per iteration) counts: a few operations per iteration on a
+    // small mesh are left to the stable-count rule.
+    if (!in_band || churn <= 0.05 * double(rec.faces)) {
+      stagnant = 0;
+    } else if (churn < 0.9 * least_churn) {
+      least_churn = churn;
+      stagnant = 0;
+    } else if (options.stagnation_iterations > 0 && ++stagnant >= options.stagnation_iterations) {
+      res.stagnated = true;
       break;
     }
   }

@@ -22,6 +22,12 @@ struct RemeshOptions {
   /// stops after 1.
   int stable_iterations = 2;
   int max_iterations = 100; ///< paper: 100
+  /// Also stop after this many consecutive iterations inside the steering dead band whose split + collapse count,
+  /// above 5 % of the faces, did not fall below 90 % of the lowest so far (0: never). On fractal coasts (the
+  /// Mediterranean, N_B = 2000) the loop otherwise churns ~450 splits and ~450 collapses per iteration on 4000 faces
+  /// for all 100 iterations without the count settling; stopping after 12 gave mean quality 0.730 instead of 0.715 and
+  /// 36 instead of 50 non-convex quads, at half the time.
+  int stagnation_iterations = 3;
   /// Minimum mean ratio of the triangles a collapse creates (paper 0.1; CollapseRules). Also bounds the exact-count
   /// collapses.
   double min_mean_ratio = 0.1;
@@ -73,7 +79,8 @@ struct RemeshResult {
   std::size_t input_faces = 0;
   std::size_t faces = 0;
   int iterations = 0;       ///< loop iterations run (without the exact-count pass)
-  bool converged = false;   ///< the loop stopped on the stable face count (false: max_iterations)
+  bool converged = false;   ///< the loop stopped on the stable face count (false: max_iterations or stagnated)
+  bool stagnated = false;   ///< the loop stopped because splits and collapses stopped decreasing (stagnation rule)
   double target_mean = 0.0; ///< r̄ of the last loop iteration (after scaling and steering)
   std::vector<RemeshIteration> per_iteration;
   std::size_t exact_splits = 0, exact_collapses = 0, final_flips = 0;
