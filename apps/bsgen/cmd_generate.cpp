@@ -48,8 +48,9 @@ void print_summary(const std::string& out, const GeneratedGrid& g, const GridRep
       g.index_partition.shared_sides, g.partition.active_imbalance, g.total_seconds);
 }
 
-/// The main app's options and the generate section, defaults included, in CLI11's TOML dialect; the output folder
-/// and --force are left out so the file describes the grid, not where it went.
+/// The generate section, defaults included, in CLI11's TOML dialect; the output folder, --force and the main app's
+/// options (verbosity, threads) are left out so the file describes the grid, not where or how it was run: the output
+/// is byte-identical whatever the thread count, and so is this file.
 std::string effective_config(const CLI::App& app, const CLI::App& gen) {
   std::string text = "# bsgen effective configuration; rerun: bsgen --config config.toml generate -o OUT\n";
   std::istringstream in(app.config_to_str(true, false));
@@ -61,7 +62,8 @@ std::string effective_config(const CLI::App& app, const CLI::App& gen) {
     if (eq == std::string::npos || line.substr(eq + 1) == "\"\"" || line.substr(eq + 1) == "false") continue;
     const std::string key = line.substr(0, eq);
     const bool top = key.find('.') == std::string::npos;
-    if (top ? (key == "quiet" || key == "verbose" || key == "config") : key.rfind(section, 0) != 0) continue;
+    if (top ? (key == "quiet" || key == "verbose" || key == "config" || key == "threads") : key.rfind(section, 0) != 0)
+      continue;
     if (key == section + "output" || key == section + "force") continue;
     text += line + "\n";
   }
