@@ -275,6 +275,8 @@ private:
         std::vector<int> phys;
         for (long long k = 0; k < np; ++k) {
           const int t = to_int(f[phys_at + 1 + k], "physical tag");
+          // Negative tags only carry an orientation; −INT_MIN has no int value.
+          if (t == INT32_MIN) r_.fail("physical tag out of range");
           if (t != 0) phys.push_back(std::abs(t));
         }
         if (dim > 0) {
