@@ -41,8 +41,7 @@ Action add_compare_command(CLI::App& app, const Common& common) {
   cmd->add_option("b", s->b, "stations.csv to compare (B; interpolated linearly onto A's times)")->required();
   cmd->add_option("-o,--output", s->plot, "write a PNG of the time series (one panel per station)");
   cmd->add_flag("--json", s->json, "print one JSON object instead of the table");
-  cmd->add_option("--skip-hours", s->skip_hours, "leave out the spin-up: compare only times ≥ H hours")
-      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--skip-hours", s->skip_hours, "leave out the spin-up: compare only times ≥ H hours");
   cmd->add_option("--labels", s->labels, "legend names of A and B, comma-separated (default: the file paths)");
   cmd->add_option("--max-panels", s->max_panels, "stations drawn in the PNG (the rest are named), 1 … 64")
       ->check(CLI::Range(1, 64));
