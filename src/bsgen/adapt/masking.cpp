@@ -177,7 +177,8 @@ struct Masker {
   int num_bodies = 1;
   int restored_total = 0;
 
-  std::vector<double> dist; ///< Dijkstra scratch (reset through `touched`)
+  std::vector<double> dist;       ///< Dijkstra scratch (reset through `touched`)
+  std::vector<std::uint8_t> mark; ///< bounded-search scratch of stays_connected (all zero between calls)
   std::vector<int> pred, touched;
 
   /// Cheapest chain (Dijkstra; active triangles cost 0, just-masked ones of former component K cost 1 + 4·fraction)
@@ -353,6 +354,50 @@ struct Masker {
     return find_split(tp, active, before, body, comp, num_bodies).key >= 0;
   }
 
+  /// True when masking `dropped` (already inactive) split no component: the active triangles next to the dropped
+  /// ones are still mutually connected. Every remaining triangle of a component that lost triangles reaches one of
+  /// those neighbours, so this is the whole condition. A bounded search decides most cases locally; beyond the bound
+  /// the global component comparison decides (a component count per non-manifold vertex made masking quadratic:
+  /// Mediterranean N_B = 2000, a fifth of the adaptation time).
+  bool stays_connected(const std::vector<int>& dropped) {
+    std::vector<int> seeds;
+    for (int t : dropped)
+      for (int n : tp.nbr[t])
+        if (n >= 0 && active[n]) seeds.push_back(n);
+    std::sort(seeds.begin(), seeds.end());
+    seeds.erase(std::unique(seeds.begin(), seeds.end()), seeds.end());
+    if (seeds.size() <= 1) return true;
+    if (mark.empty()) mark.assign(tp.nt, 0);
+    std::vector<int> visited{seeds[0]}, stack{seeds[0]};
+    mark[seeds[0]] = 1;
+    std::size_t found = 0; // seeds reached
+    const auto is_seed = [&](int t) { return std::binary_search(seeds.begin(), seeds.end(), t); };
+    found += 1;
+    constexpr std::size_t limit = 4096;
+    while (!stack.empty() && found < seeds.size() && visited.size() < limit) {
+      const int t = stack.back();
+      stack.pop_back();
+      for (int n : tp.nbr[t])
+        if (n >= 0 && active[n] && !mark[n]) {
+          mark[n] = 1;
+          visited.push_back(n);
+          stack.push_back(n);
+          if (is_seed(n)) ++found;
+        }
+    }
+    for (int t : visited)
+      mark[t] = 0;
+    if (found == seeds.size()) return true;
+    // Undecided locally (or truly split): the exact comparison against the components before the drop.
+    for (int t : dropped)
+      active[t] = 1;
+    std::vector<int> before;
+    components(tp, active, before);
+    for (int t : dropped)
+      active[t] = 0;
+    return !splits(before);
+  }
+
   void manifold(MaskCounts& counts) {
     for (int pass = 0;; ++pass) {
       const bool may_mask = pass < opt.manifold_passes;
@@ -374,11 +419,9 @@ struct Masker {
                 has_locked = has_locked || locked[t];
               }
           if (!has_locked) {
-            std::vector<int> before;
-            if (opt.keep_straits) components(tp, active, before);
             for (int t : drop)
               active[t] = 0;
-            if (!opt.keep_straits || !splits(before)) {
+            if (!opt.keep_straits || stays_connected(drop)) {
               counts.manifold_masked += static_cast<int>(drop.size());
               continue;
             }
