@@ -825,16 +825,7 @@ TEST_P(ExaStencilsEndToEndSlow, GenerateWritesConsistentFiles) {
     EXPECT_TRUE(fs::is_regular_file(tmp.path() / f)) << f;
 
   // The folder against the grid: counts, neighbour symmetry, shared-node coordinates, masks, forcing.
-  io::ExaStencilsData d;
-  d.name = ctx.name;
-  d.grid = &g.grid;
-  d.rank = g.partition.rank;
-  d.comm_id = g.partition.comm_id;
-  d.ranks = g.partition.ranks;
-  d.mask_code = g.mask_codes;
-  d.side_kind = g.side_kinds;
-  d.emo = g.forcing.amplitude;
-  d.efa = g.forcing.phase_deg;
+  const io::ExaStencilsData d = io::exastencils_data(g, ctx.name);
   std::vector<std::string> written;
   for (const auto& f : files)
     if (f.rfind("exastencils/", 0) == 0) written.push_back((tmp.path() / f).string());
@@ -860,7 +851,9 @@ TEST_P(ExaStencilsEndToEndSlow, GenerateWritesConsistentFiles) {
 
   // grid.14 re-reads as a valid mesh of exactly the active triangles.
   Diagnostics diag14;
-  const io::LoadedMesh back = io::load_mesh((tmp.path() / "grid.14").string(), {.auto_forcing = false}, diag14);
+  io::LoadOptions no_forcing;
+  no_forcing.auto_forcing = false;
+  const io::LoadedMesh back = io::load_mesh((tmp.path() / "grid.14").string(), no_forcing, diag14);
   EXPECT_EQ(back.input.num_triangles(), active);
   std::cout << c.mesh << " N_B=" << c.blocks << " n=" << c.n << " P=" << c.ranks << ": " << files.size() << " files, "
             << active << " active of " << g.mask_codes.size() << ", " << s.cross_rank_lines / 2

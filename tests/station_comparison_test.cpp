@@ -300,7 +300,13 @@ TEST(StationComparison, JsonAndTextCarryTheFigures) {
 // ---- CLI ----
 
 namespace {
-std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+// Built by appending: GCC 12's -Wrestrict misfires on `"'" + std::string&&` (a libstdc++ false positive).
+std::string q(const std::filesystem::path& p) {
+  std::string s = "'";
+  s += p.string();
+  s += '\'';
+  return s;
+}
 } // namespace
 
 TEST(CompareCli, TableJsonPlotAndExitCodes) {

@@ -581,7 +581,7 @@ MaskResult mask_grid(const std::vector<Vec2>& nodes, const std::vector<std::arra
   };
 
   Masker mk{tp, nodes, coast, opt, {}, {}, {}, {}, {}, std::max<int>(1, static_cast<int>(loop_body.size())),
-            0,  {},    {},    {}};
+            0,  {},    {},    {},  {}};
   mk.active.assign(nt, 1);
   mk.locked.assign(nt, 0);
   mk.just.assign(nt, 0);

@@ -50,6 +50,20 @@ VtuData grid_vtu(const GeneratedGrid& g, const GridReport& r) {
   return d;
 }
 
+ExaStencilsData exastencils_data(const GeneratedGrid& g, const std::string& name) {
+  ExaStencilsData e;
+  e.name = name;
+  e.grid = &g.grid;
+  e.rank = g.partition.rank;
+  e.comm_id = g.partition.comm_id;
+  e.ranks = g.partition.ranks;
+  e.mask_code = g.mask_codes;
+  e.side_kind = g.side_kinds;
+  e.emo = g.forcing.amplitude;
+  e.efa = g.forcing.phase_deg;
+  return e;
+}
+
 std::vector<std::string> write_generated_grid(const std::filesystem::path& dir, const GeneratedGrid& g,
                                               const GridReport& r, nlohmann::json report,
                                               const OutputContext& context) {
@@ -70,17 +84,7 @@ std::vector<std::string> write_generated_grid(const std::filesystem::path& dir, 
   files.push_back("grid.nc");
 
   if (exastencils_compatible(g.grid.n)) {
-    ExaStencilsData e;
-    e.name = context.name;
-    e.grid = &g.grid;
-    e.rank = g.partition.rank;
-    e.comm_id = g.partition.comm_id;
-    e.ranks = g.partition.ranks;
-    e.mask_code = g.mask_codes;
-    e.side_kind = g.side_kinds;
-    e.emo = g.forcing.amplitude;
-    e.efa = g.forcing.phase_deg;
-    const auto written = write_exastencils(dir / "exastencils", e);
+    const auto written = write_exastencils(dir / "exastencils", exastencils_data(g, context.name));
     for (const auto& f : written)
       files.push_back(std::filesystem::path(f).lexically_relative(dir).string());
     report["exastencils"] = {{"written", true}, {"folder", "exastencils"}, {"coordinates", "metres"}};

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bsgen/io/exastencils.hpp"
 #include "bsgen/io/fort15.hpp"
 #include "bsgen/io/vtu.hpp"
 #include "bsgen/pipeline/generate.hpp"
@@ -32,6 +33,10 @@ struct OutputContext {
   std::optional<BBox> zoom;         ///< detail box (metres, grid.vtu coordinates) for every picture
   std::string config_toml;          ///< the effective configuration, written as config.toml when not empty
 };
+
+/// The ExaStencils writer's input for a generated grid: its blocks, rank partition, mask codes, fragment side kinds
+/// and open-sea forcing, under `name` (<name>.bsg). Points into `g`, which must outlive the result.
+ExaStencilsData exastencils_data(const GeneratedGrid& g, const std::string& name);
 
 /// Writes into `dir` (created if needed), each file whole or not at all:
 ///  - grid.vtu (above), overview.png (blocks coloured by rank, masked triangles red, the coastline), quality.png

@@ -1,5 +1,7 @@
 #include "bsgen/io/picture.hpp"
 
+#include "bsgen/io/cairo_png.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -33,19 +35,9 @@ constexpr double kMaxDevice = 4.0e6; // Cairo's fixed point needs |device coordi
 // ---------------------------------------------------------------------------------------------------------------
 // Cairo resources and output
 
-struct SurfaceDeleter {
-  void operator()(cairo_surface_t* s) const { cairo_surface_destroy(s); }
-};
-struct ContextDeleter {
-  void operator()(cairo_t* c) const { cairo_destroy(c); }
-};
-using SurfacePtr = std::unique_ptr<cairo_surface_t, SurfaceDeleter>;
-using ContextPtr = std::unique_ptr<cairo_t, ContextDeleter>;
-
-void check_status(cairo_status_t status, const std::string& path, const char* what) {
-  if (status != CAIRO_STATUS_SUCCESS)
-    throw std::runtime_error(path + ": " + what + ": " + cairo_status_to_string(status));
-}
+using cairo::check_status;
+using cairo::ContextPtr;
+using cairo::SurfacePtr;
 
 struct Canvas {
   SurfacePtr surface;
@@ -69,32 +61,7 @@ Canvas make_canvas(int width, int height, const std::string& path) {
   return c;
 }
 
-struct PngSink {
-  AtomicFile* file = nullptr;
-  std::exception_ptr error;
-};
-
-cairo_status_t png_write(void* closure, const unsigned char* data, unsigned int length) {
-  auto* sink = static_cast<PngSink*>(closure);
-  try { // exceptions must not cross Cairo's C frames
-    sink->file->write({reinterpret_cast<const char*>(data), length});
-    return CAIRO_STATUS_SUCCESS;
-  } catch (...) {
-    sink->error = std::current_exception();
-    return CAIRO_STATUS_WRITE_ERROR;
-  }
-}
-
-void write_png(Canvas& c, const std::string& path) {
-  check_status(cairo_status(c.cr.get()), path, "drawing failed");
-  cairo_surface_flush(c.surface.get());
-  AtomicFile file(path);
-  PngSink sink{&file, nullptr};
-  const cairo_status_t st = cairo_surface_write_to_png_stream(c.surface.get(), png_write, &sink);
-  if (sink.error) std::rethrow_exception(sink.error);
-  check_status(st, path, "cannot encode PNG");
-  file.commit();
-}
+void write_png(Canvas& c, const std::string& path) { cairo::write_png_atomically(c.surface.get(), c.cr.get(), path); }
 
 void set_rgb(cairo_t* cr, const Rgb& c) { cairo_set_source_rgb(cr, c[0], c[1], c[2]); }
 

@@ -1,5 +1,7 @@
 #include "bsgen/io/timeseries_plot.hpp"
 
+#include "bsgen/io/cairo_png.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -31,33 +33,7 @@ constexpr Rgb kGrid{0.88, 0.88, 0.88};
 constexpr Rgb kShade{0.93, 0.93, 0.93}; // outside the window that counts
 constexpr int kMaxSeries = 6;
 
-struct SurfaceDeleter {
-  void operator()(cairo_surface_t* s) const { cairo_surface_destroy(s); }
-};
-struct ContextDeleter {
-  void operator()(cairo_t* c) const { cairo_destroy(c); }
-};
-
-void check_status(cairo_status_t status, const std::string& path, const char* what) {
-  if (status != CAIRO_STATUS_SUCCESS)
-    throw std::runtime_error(path + ": " + what + ": " + cairo_status_to_string(status));
-}
-
-struct PngSink {
-  AtomicFile* file = nullptr;
-  std::exception_ptr error;
-};
-
-cairo_status_t png_write(void* closure, const unsigned char* data, unsigned int length) {
-  auto* sink = static_cast<PngSink*>(closure);
-  try { // exceptions must not cross Cairo's C frames
-    sink->file->write({reinterpret_cast<const char*>(data), length});
-    return CAIRO_STATUS_SUCCESS;
-  } catch (...) {
-    sink->error = std::current_exception();
-    return CAIRO_STATUS_WRITE_ERROR;
-  }
-}
+using cairo::check_status;
 
 void set_rgb(cairo_t* cr, const Rgb& c) { cairo_set_source_rgb(cr, c[0], c[1], c[2]); }
 
@@ -224,9 +200,9 @@ std::size_t render_timeseries_png(const std::string& path, const TimeSeriesFigur
   const int H = static_cast<int>(std::ceil(header + rows * cell_h + footer));
   const int Wi = fig.width;
 
-  std::unique_ptr<cairo_surface_t, SurfaceDeleter> surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, Wi, H));
+  cairo::SurfacePtr surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, Wi, H));
   check_status(cairo_surface_status(surface.get()), path, "cannot create image");
-  std::unique_ptr<cairo_t, ContextDeleter> ctx(cairo_create(surface.get()));
+  cairo::ContextPtr ctx(cairo_create(surface.get()));
   cairo_t* cr = ctx.get();
   check_status(cairo_status(cr), path, "cannot create drawing context");
   cairo_set_source_rgb(cr, 1, 1, 1);
@@ -390,14 +366,7 @@ std::size_t render_timeseries_png(const std::string& path, const TimeSeriesFigur
          grid_bottom + 2.6 * font, 0.9 * font, false, 0.0);
   }
 
-  check_status(cairo_status(cr), path, "drawing failed");
-  cairo_surface_flush(surface.get());
-  AtomicFile file(path);
-  PngSink sink{&file, nullptr};
-  const cairo_status_t st = cairo_surface_write_to_png_stream(surface.get(), png_write, &sink);
-  if (sink.error) std::rethrow_exception(sink.error);
-  check_status(st, path, "cannot encode PNG");
-  file.commit();
+  cairo::write_png_atomically(surface.get(), cr, path);
   return shown;
 }
 

@@ -1,0 +1,47 @@
+#include "bsgen/io/cairo_png.hpp"
+
+#include <exception>
+#include <stdexcept>
+#include <string_view>
+
+#include "bsgen/io/atomic_file.hpp"
+
+namespace bsgen::io::cairo {
+
+namespace {
+
+struct PngSink {
+  AtomicFile* file = nullptr;
+  std::exception_ptr error;
+};
+
+cairo_status_t png_write(void* closure, const unsigned char* data, unsigned int length) {
+  auto* sink = static_cast<PngSink*>(closure);
+  try { // exceptions must not cross Cairo's C frames
+    sink->file->write({reinterpret_cast<const char*>(data), length});
+    return CAIRO_STATUS_SUCCESS;
+  } catch (...) {
+    sink->error = std::current_exception();
+    return CAIRO_STATUS_WRITE_ERROR;
+  }
+}
+
+} // namespace
+
+void check_status(cairo_status_t status, const std::string& path, const char* what) {
+  if (status != CAIRO_STATUS_SUCCESS)
+    throw std::runtime_error(path + ": " + what + ": " + cairo_status_to_string(status));
+}
+
+void write_png_atomically(cairo_surface_t* surface, cairo_t* cr, const std::string& path) {
+  check_status(cairo_status(cr), path, "drawing failed");
+  cairo_surface_flush(surface);
+  AtomicFile file(path);
+  PngSink sink{&file, nullptr};
+  const cairo_status_t st = cairo_surface_write_to_png_stream(surface, png_write, &sink);
+  if (sink.error) std::rethrow_exception(sink.error);
+  check_status(st, path, "cannot encode PNG");
+  file.commit();
+}
+
+} // namespace bsgen::io::cairo
