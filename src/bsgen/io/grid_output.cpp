@@ -122,9 +122,9 @@ std::vector<std::string> write_generated_grid(const std::filesystem::path& dir, 
     files.push_back("cfl.png");
   }
   render_grid_png((dir / "overview.png").string(), g.grid, g.adapt.active, g.partition.rank, &g.coast, style,
-                  fmt::format("{}: {} blocks × {} triangles on {} ranks, {} active (μ {:.1f} %)", context.name,
-                              r.blocks, r.elements_per_block, g.partition.ranks, r.active_triangles,
-                              100.0 * r.masked_fraction));
+                  fmt::format("{}: {} blocks × {} triangles on {} rank{}, {} active (μ {:.1f} %)", context.name,
+                              r.blocks, r.elements_per_block, g.partition.ranks, g.partition.ranks == 1 ? "" : "s",
+                              r.active_triangles, 100.0 * r.masked_fraction));
   files.push_back("overview.png");
   if (!context.config_toml.empty()) {
     write_text_atomically(dir / "config.toml", context.config_toml);
