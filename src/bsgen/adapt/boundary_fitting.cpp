@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <set>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "bsgen/metrics/quality.hpp"
 
@@ -206,6 +208,12 @@ BoundaryFitStats map_boundary_to_contour(std::vector<Vec2>& positions, const One
                                          std::span<const std::uint8_t> active, const BoundaryChains& chains,
                                          const Coastline& coast, const BoundaryFitOptions& options) {
   BoundaryFitStats st;
+  // Positions held by boundary vertices. Two vertices that are not neighbours (either side of a narrow spike of the
+  // coast) can have the same closest contour point, a contour vertex: mapping both would pinch the grid boundary
+  // into one node (the sweep found it without masks on fractal coasts), so an occupied point is refused.
+  std::set<std::pair<double, double>> occupied;
+  for (const int v : chains.vertices)
+    occupied.emplace(positions[v].x, positions[v].y);
   int seed = -1;
   for (const int v : chains.vertices) {
     const Vec2 x = positions[v];
@@ -216,7 +224,10 @@ BoundaryFitStats map_boundary_to_contour(std::vector<Vec2>& positions, const One
     bool moved = false;
     for (const double step : {1.0, 0.5, 0.25, 0.125}) {
       const Vec2 y = step == 1.0 ? hit.point : x + step * (hit.point - x);
+      if (occupied.count({y.x, y.y})) continue;
       if (acceptable(before, fan_quality(positions, rings, slots, active, v, y), options.min_quality)) {
+        occupied.erase({x.x, x.y});
+        occupied.emplace(y.x, y.y);
         positions[v] = y;
         ++(step == 1.0 ? st.mapped : st.partial);
         moved = true;
