@@ -49,13 +49,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   // As main.cpp builds it: the shared options on the main app, the config option, the generate subcommand.
   CLI::App app{"bsgen"};
-  app.require_subcommand(1);
   bsgen::cli::Common common;
-  app.add_flag("-q,--quiet", common.quiet, "print errors only");
-  app.add_flag("-v,--verbose", common.verbose, "print every warning and more detail");
-  app.add_option("--threads", common.threads, "worker threads")->check(CLI::PositiveNumber);
-  app.set_config("--config", "", "TOML configuration file");
-  app.allow_config_extras(CLI::config_extras_mode::error);
+  bsgen::cli::add_main_options(app, common);
   const bsgen::cli::Action action = bsgen::cli::add_generate_command(app, common);
   (void)action;
   const std::string file = config_path().string();

@@ -13,6 +13,17 @@ namespace bsgen::cli {
 
 namespace fs = std::filesystem;
 
+void add_main_options(CLI::App& app, Common& common) {
+  app.require_subcommand(1);
+  app.add_flag("-q,--quiet", common.quiet, "print errors only");
+  app.add_flag("-v,--verbose", common.verbose, "print every warning and more detail");
+  app.add_option("--threads", common.threads, "worker threads (default: all cores)")->check(CLI::PositiveNumber);
+  // Main options at the top of the file, a command's under [generate] etc. Unknown keys are errors, not silently
+  // ignored. `generate` writes the effective file to OUT/config.toml.
+  app.set_config("--config", "", "read options from a TOML file (see OUT/config.toml of a generate run)");
+  app.allow_config_extras(CLI::config_extras_mode::error);
+}
+
 void add_load_options(CLI::App* cmd, LoadArgs& args) {
   cmd->add_option("--forcing", args.forcing, "fort.15 to use (default: the .15 beside the mesh with the same stem)");
   auto* g = cmd->add_flag("--geographic", args.geographic,

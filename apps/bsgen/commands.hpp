@@ -24,6 +24,10 @@ struct Common {
 
 using Action = std::function<int()>;
 
+/// The main app's own options, bound to `common`: -q/--quiet, -v/--verbose, --threads, and --config (every option
+/// also settable in a TOML file, unknown keys refused). main.cpp and the config fuzz target build the app with it.
+void add_main_options(CLI::App& app, Common& common);
+
 Action add_example_command(CLI::App& app, const Common& common);
 Action add_info_command(CLI::App& app, const Common& common);
 Action add_convert_command(CLI::App& app, const Common& common);

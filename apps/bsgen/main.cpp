@@ -75,15 +75,8 @@ int main(int argc, char** argv) {
   spdlog::set_pattern("%^%l%$: %v");
 
   CLI::App app{"bsgen: load-balancing-aware block-structured grids for ocean domains (Zint et al., IMR 2022)"};
-  app.require_subcommand(1);
   bsgen::cli::Common common;
-  app.add_flag("-q,--quiet", common.quiet, "print errors only");
-  app.add_flag("-v,--verbose", common.verbose, "print every warning and more detail");
-  app.add_option("--threads", common.threads, "worker threads (default: all cores)")->check(CLI::PositiveNumber);
-  // Every option is also settable in a TOML file: main options at the top, a command's under [generate] etc. Unknown
-  // keys are errors, not silently ignored. `generate` writes the effective file to OUT/config.toml.
-  app.set_config("--config", "", "read options from a TOML file (see OUT/config.toml of a generate run)");
-  app.allow_config_extras(CLI::config_extras_mode::error);
+  bsgen::cli::add_main_options(app, common);
   app.footer("Examples:\n"
              "  bsgen example archipelago -o arch.14\n"
              "  bsgen info bahamas.14\n"
