@@ -228,6 +228,13 @@ TEST(BlockGrid, CheckDetectsBrokenGrids) {
     EXPECT_NE(check_block_grid(g).find("counter-clockwise"), std::string::npos);
   }
   {
+    // Two quads meeting only at a corner that each holds as its own node: nothing is tangled, yet the grid has two
+    // nodes on one point (a pinched boundary).
+    const QuadMesh pinched =
+        make_quads({{0, 0}, {1, 0}, {1, 1}, {0, 1}, {1, 1}, {2, 1}, {2, 2}, {1, 2}}, {{0, 1, 2, 3}, {4, 5, 6, 7}});
+    EXPECT_NE(check_block_grid(refine_blocks(pinched, {.n = 3})).find("share one position"), std::string::npos);
+  }
+  {
     BlockGrid g = good; // a boundary side without a kind
     for (auto& s : g.fragments[0].sides)
       if (s.neighbour < 0) s.kind = BoundaryKind::Interior;

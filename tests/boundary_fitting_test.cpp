@@ -124,6 +124,29 @@ TEST(BoundaryFitting, NeverDegeneratesATriangle) {
   EXPECT_GE(min_quality(c.grid.xy, c.tris), std::min(0.3, q0) - 1e-12);
 }
 
+TEST(BoundaryFitting, SeparatesVerticesThatMetOnOnePoint) {
+  // Two separate triangles; the slide put vertex 2 onto vertex 5 and moved vertex 1 along with it.
+  const std::vector<std::array<int, 3>> tris = {{0, 1, 2}, {3, 4, 5}};
+  const std::vector<Vec2> before = {{0, 0}, {1, 0}, {0, 1}, {-1, 2}, {-0.5, 2}, {-0.5, 2.5}};
+  std::vector<Vec2> xy = before;
+  xy[1] = {2, 0};
+  xy[2] = {-0.5, 2.5};
+  const OneRings rings = build_one_rings(6, tris);
+  const std::vector<std::uint8_t> active(2, 1);
+  const BoundaryChains chains = trace_active_boundary(6, tris, active);
+  ASSERT_EQ(chains.vertices.size(), 6u);
+  // Vertex 2 returns (it moved; 5 did not). The triangle (0, 1, 2) with only 2 returned is a sliver worse than both
+  // states, so vertex 1 returns too.
+  EXPECT_EQ(separate_coincident_vertices(xy, before, rings, chains), 2);
+  EXPECT_EQ(xy, before);
+
+  // A move that meets no other vertex stays.
+  xy = before;
+  xy[2] = {0, 1.5};
+  EXPECT_EQ(separate_coincident_vertices(xy, before, rings, chains), 0);
+  EXPECT_EQ(xy[2], (Vec2{0, 1.5}));
+}
+
 TEST(Fidelity, ExactGridHasZeroDistanceAndSeesTheIsland) {
   // A 4×4 square grid with a 1×1 hole (island) of masked triangles, against the same coast.
   const BlockGrid g = refine_blocks(test::square_quads({0, 0}, 4, 4), {.n = 5});

@@ -121,6 +121,17 @@ TEST(Generate, BahamasN53U32) {
   EXPECT_EQ(u.g.adapt.report.boundary_on_contour, u.g.adapt.report.boundary_vertices);
 }
 
+TEST(Generate, NorthSeaWithoutMasksKeepsBoundaryVerticesApart) {
+  // The sweep's case: without masks, boundary vertices either side of a narrow coast spike met on its tip, once in
+  // the smoothing of the fit step and again in the slide step; the grid then had two nodes on one point.
+  BSGEN_REQUIRE_MESH(path, "north_sea.msh");
+  Diagnostics diag;
+  const auto lm = io::load_mesh(path.string(), {}, diag);
+  const Case c = run(lm.metric, 259, 5, false);
+  expect_valid_grid(c, 259, 5);
+  EXPECT_GT(c.g.adapt.report.slide_returned, 0);
+}
+
 /// The four real cases with masks, and without.
 struct RealCase {
   const char* mesh;

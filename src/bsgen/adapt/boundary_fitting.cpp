@@ -202,32 +202,69 @@ BoundaryFitStats with_distances(BoundaryFitStats st, std::span<const Vec2> posit
   return st;
 }
 
+/// The vertices that can sit on the coast: the chain vertices, and the grid's own boundary vertices (step 1 of the
+/// adaptation moves them towards the coast, masked ones included). Ascending.
+std::vector<int> coast_vertices(const OneRings& rings, const BoundaryChains& chains) {
+  std::vector<int> out = chains.vertices;
+  for (int v = 0; v < rings.n_vertices(); ++v)
+    if (rings.kind[v] == OneRings::Open) out.push_back(v);
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+/// Positions held by coast_vertices. Two vertices that are not neighbours (either side of a narrow spike of the
+/// coast) can have the same closest contour point, a contour vertex, or smooth onto the point the other holds: that
+/// would pinch the grid boundary into one node (the sweep found both on fractal coasts, and a chain vertex meeting a
+/// masked grid-boundary vertex the boundary step had put on the coast), so a move onto a held point is refused.
+class OccupiedPoints {
+public:
+  OccupiedPoints(std::span<const Vec2> pos, const std::vector<int>& vertices) {
+    for (const int v : vertices)
+      held_.emplace(pos[v].x, pos[v].y);
+  }
+  /// Whether a held point other than `from` lies within eps of y.
+  bool taken(Vec2 y, Vec2 from, double eps) const {
+    for (auto it = held_.lower_bound({y.x - eps, -std::numeric_limits<double>::infinity()});
+         it != held_.end() && it->first <= y.x + eps; ++it) {
+      if (it->first == from.x && it->second == from.y) continue;
+      if (distance(y, Vec2{it->first, it->second}) <= eps) return true;
+    }
+    return false;
+  }
+  void move(Vec2 from, Vec2 to) {
+    held_.erase({from.x, from.y});
+    held_.emplace(to.x, to.y);
+  }
+
+private:
+  std::set<std::pair<double, double>> held_;
+};
+
+/// Points closer than this × a vertex's shortest incident edge count as one.
+constexpr double kCoincident = 1e-6;
+
 } // namespace
 
 BoundaryFitStats map_boundary_to_contour(std::vector<Vec2>& positions, const OneRings& rings, const FanTriangles& slots,
                                          std::span<const std::uint8_t> active, const BoundaryChains& chains,
                                          const Coastline& coast, const BoundaryFitOptions& options) {
   BoundaryFitStats st;
-  // Positions held by boundary vertices. Two vertices that are not neighbours (either side of a narrow spike of the
-  // coast) can have the same closest contour point, a contour vertex: mapping both would pinch the grid boundary
-  // into one node (the sweep found it without masks on fractal coasts), so an occupied point is refused.
-  std::set<std::pair<double, double>> occupied;
-  for (const int v : chains.vertices)
-    occupied.emplace(positions[v].x, positions[v].y);
+  OccupiedPoints occupied(positions, coast_vertices(rings, chains));
   int seed = -1;
   for (const int v : chains.vertices) {
     const Vec2 x = positions[v];
     const NearestHit hit = coast.nearest(x, seed);
     seed = hit.segment;
-    if (hit.segment < 0 || on_contour(hit.distance, min_incident_edge(positions, rings, v), options)) continue;
+    const double shortest = min_incident_edge(positions, rings, v);
+    if (hit.segment < 0 || on_contour(hit.distance, shortest, options)) continue;
     const FanQuality before = fan_quality(positions, rings, slots, active, v, x);
     bool moved = false;
     for (const double step : {1.0, 0.5, 0.25, 0.125}) {
       const Vec2 y = step == 1.0 ? hit.point : x + step * (hit.point - x);
-      if (occupied.count({y.x, y.y})) continue;
+      if (occupied.taken(y, x, kCoincident * shortest)) continue;
       if (acceptable(before, fan_quality(positions, rings, slots, active, v, y), options.min_quality)) {
-        occupied.erase({x.x, x.y});
-        occupied.emplace(y.x, y.y);
+        occupied.move(x, y);
         positions[v] = y;
         ++(step == 1.0 ? st.mapped : st.partial);
         moved = true;
@@ -246,10 +283,12 @@ BoundaryFitStats smooth_boundary_on_contour(std::vector<Vec2>& positions, const 
   BoundaryFitStats st;
   if (coast.empty()) return st;
   const ArcLength arc(coast);
+  OccupiedPoints occupied(positions, coast_vertices(rings, chains));
   for (const int v : chains.vertices) {
     const Vec2 x = positions[v];
     const NearestHit hv = coast.nearest(x);
-    if (!on_contour(hv.distance, min_incident_edge(positions, rings, v), options)) continue;
+    const double shortest = min_incident_edge(positions, rings, v);
+    if (!on_contour(hv.distance, shortest, options)) continue;
     const int p = chains.prev[v], n = chains.next[v];
     const NearestHit hp = coast.nearest(positions[p], hv.segment), hn = coast.nearest(positions[n], hv.segment);
     const int loop = coast.segments()[hv.segment].loop;
@@ -266,9 +305,11 @@ BoundaryFitStats smooth_boundary_on_contour(std::vector<Vec2>& positions, const 
     for (const double step : {1.0, 0.5}) {
       // A half step stays on the contour only approximately; project it back.
       const Vec2 y = step == 1.0 ? target : coast.nearest(x + step * (target - x), hv.segment).point;
+      if (occupied.taken(y, x, kCoincident * shortest)) continue;
       const FanQuality after = fan_quality(positions, rings, slots, active, v, y);
       if (acceptable(before, after, options.min_quality) &&
           (after.min_active >= options.min_quality || after.min_active >= before.min_active)) {
+        occupied.move(x, y);
         positions[v] = y;
         ++st.smoothed;
         break;
@@ -276,6 +317,73 @@ BoundaryFitStats smooth_boundary_on_contour(std::vector<Vec2>& positions, const 
     }
   }
   return with_distances(st, positions, rings, chains, coast, options);
+}
+
+int separate_coincident_vertices(std::vector<Vec2>& positions, std::span<const Vec2> before, const OneRings& rings,
+                                 const BoundaryChains& chains) {
+  if (before.size() != positions.size())
+    throw std::invalid_argument("separate_coincident_vertices: before and positions differ in size");
+  const std::vector<int> cv = coast_vertices(rings, chains);
+  std::vector<double> eps(cv.size());
+  double eps_max = 0.0;
+  for (std::size_t i = 0; i < cv.size(); ++i) {
+    eps[i] = kCoincident * mean_incident_edge(before, rings, cv[i]);
+    eps_max = std::max(eps_max, eps[i]);
+  }
+  const auto moved = [&](int v) { return positions[v].x != before[v].x || positions[v].y != before[v].y; };
+  std::vector<int> order(cv.size());
+  int returned = 0;
+  std::vector<int> work;
+  for (;;) {
+    // Coincident pairs by a sweep along x (ties by index, so the order is deterministic).
+    for (std::size_t i = 0; i < order.size(); ++i)
+      order[i] = static_cast<int>(i);
+    std::sort(order.begin(), order.end(), [&](int a, int b) {
+      const Vec2 pa = positions[cv[a]], pb = positions[cv[b]];
+      return pa.x != pb.x ? pa.x < pb.x : (pa.y != pb.y ? pa.y < pb.y : a < b);
+    });
+    work.clear();
+    for (std::size_t i = 0; i < order.size(); ++i) {
+      const int a = order[i];
+      for (std::size_t j = i + 1; j < order.size(); ++j) {
+        const int b = order[j];
+        const Vec2 pa = positions[cv[a]], pb = positions[cv[b]];
+        if (pb.x - pa.x > eps_max) break;
+        if (distance(pa, pb) > std::max(eps[a], eps[b])) continue;
+        const int va = cv[a], vb = cv[b];
+        const int back = moved(va) && moved(vb) ? std::max(va, vb) : (moved(vb) ? vb : (moved(va) ? va : -1));
+        if (back >= 0) work.push_back(back);
+      }
+    }
+    if (work.empty()) return returned;
+    std::sort(work.begin(), work.end());
+    work.erase(std::unique(work.begin(), work.end()), work.end());
+    // Return the vertices; then every fan triangle of a returned vertex must be no worse than in both states.
+    std::vector<Vec2> after(positions.begin(), positions.end());
+    while (!work.empty()) {
+      std::vector<int> next;
+      for (const int v : work) {
+        if (!moved(v)) continue;
+        positions[v] = before[v];
+        ++returned;
+      }
+      for (const int v : work) {
+        const int first = rings.offsets[v], last = rings.offsets[v + 1];
+        for (int k = first; k + 1 < last; ++k) {
+          const int a = rings.ring[k], b = rings.ring[k + 1];
+          const double q = mean_ratio(positions[v], positions[a], positions[b]);
+          const double q_before = mean_ratio(before[v], before[a], before[b]);
+          const double q_after = mean_ratio(after[v], after[a], after[b]);
+          if (q >= std::min(q_before, q_after)) continue;
+          for (const int w : {a, b})
+            if (moved(w)) next.push_back(w);
+        }
+      }
+      std::sort(next.begin(), next.end());
+      next.erase(std::unique(next.begin(), next.end()), next.end());
+      work.swap(next);
+    }
+  }
 }
 
 } // namespace bsgen

@@ -14,7 +14,8 @@
 // Acceptance rule for every move of vertex v (the paper: "producing non-degenerate triangles is more important than
 // placing boundary vertices perfectly"): every triangle of v's FULL fan, masked ones included, keeps a positive
 // orientation (so the whole grid stays untangled), and the minimum mean ratio of v's ACTIVE triangles does not fall
-// below min(min_quality, its value before the move).
+// below min(min_quality, its value before the move). No move ends on (within 1e-6 × the shortest incident edge of)
+// a point another chain or grid-boundary vertex holds: two vertices on one point pinch the grid into a duplicate node.
 //
 // Everything is sequential in vertex index order (Gauss–Seidel), so the result is deterministic; the boundary is a
 // small part of the grid.
@@ -85,6 +86,19 @@ BoundaryFitStats smooth_boundary_on_contour(std::vector<Vec2>& positions, const 
                                             const FanTriangles& slots, std::span<const std::uint8_t> active,
                                             const BoundaryChains& chains, const Coastline& coast,
                                             const BoundaryFitOptions& options = {});
+
+/// Undoes moves that put two chain vertices on one point. A DMO pass with a projection onto the contour (the slide
+/// step) moves vertices of one colour at once, so two non-adjacent vertices either side of a coast spike can both
+/// land on its tip: no triangle degenerates, yet the grid has a duplicate node. Among the chain vertices and the
+/// grid's boundary vertices (which may sit on the coast too), two closer than 1e-6 × the shorter mean incident edge
+/// count as coincident; of such a pair, the one that moved (the higher index when both
+/// did) returns to its `before` position. A triangle of a returned vertex that is then worse (mean ratio) than in
+/// both `before` and `positions` returns its other moved vertices too, until none is; so no triangle ends worse than
+/// in the two states, and the worst case is `before` itself. Sequential and in index order: deterministic.
+/// Preconditions: `before` and `positions` hold the same vertices, differ only on chain vertices, and neither is
+/// tangled; coincidences already in `before` are left (check_block_grid reports them). Returns the vertices returned.
+int separate_coincident_vertices(std::vector<Vec2>& positions, std::span<const Vec2> before, const OneRings& rings,
+                                 const BoundaryChains& chains);
 
 /// Distances of the chain vertices to the contour (fills on_contour, max_distance, max_relative only).
 BoundaryFitStats boundary_distance_stats(std::span<const Vec2> positions, const OneRings& rings,

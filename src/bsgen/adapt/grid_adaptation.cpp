@@ -218,7 +218,9 @@ AdaptResult adapt_grid(BlockGrid& grid, const Coastline& coast, const ScalarGrid
     step("slide", [&] {
       const DmoSolver slide_solver(rings, chains.vertices);
       const ActiveFanDensity<decltype(h)> metric{{rings.ring.data(), slot_active.data()}, h, options.slide_q_hat};
+      const std::vector<Vec2> before = xy;
       rep.slide = slide_solver.optimize(std::span<Vec2>(xy), metric, options.slide_dmo, ContourProjection{&coast});
+      rep.slide_returned = separate_coincident_vertices(xy, before, rings, chains);
     });
   }
 

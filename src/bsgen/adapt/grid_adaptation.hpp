@@ -89,6 +89,7 @@ struct AdaptReport {
   DmoStats boundary_before_mask;
   BoundaryFitStats fit; ///< after the last round (mapped/partial/rejected/smoothed summed over rounds)
   DmoStats slide;
+  int slide_returned = 0; ///< slid vertices put back because they met another on one coast point
   DmoStats density_final;
   DmoStats masked;
   int boundary_vertices = 0;          ///< of the active region

@@ -196,6 +196,21 @@ std::string check_block_grid(const BlockGrid& grid) {
       return "triangle " + std::to_string(t) + " (fragment " + std::to_string(t / grid.triangles_per_fragment()) +
              ") is not counter-clockwise";
   }
+  {
+    // Distinct positions: two nodes on one point tangle nothing, yet solvers and mesh readers refuse the grid.
+    std::vector<int> order(static_cast<std::size_t>(nn));
+    for (int v = 0; v < nn; ++v)
+      order[v] = v;
+    std::sort(order.begin(), order.end(), [&](int a, int b) {
+      const Vec2 pa = grid.xy[a], pb = grid.xy[b];
+      return pa.x != pb.x ? pa.x < pb.x : (pa.y != pb.y ? pa.y < pb.y : a < b);
+    });
+    for (std::size_t k = 0; k + 1 < order.size(); ++k) {
+      const Vec2 pa = grid.xy[order[k]], pb = grid.xy[order[k + 1]];
+      if (pa.x == pb.x && pa.y == pb.y)
+        return "nodes " + std::to_string(order[k]) + " and " + std::to_string(order[k + 1]) + " share one position";
+    }
+  }
   return {};
 }
 

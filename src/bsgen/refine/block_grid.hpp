@@ -103,7 +103,8 @@ void index_nodes(BlockGrid& grid);
 /// back) with the stored `reversed` flag matching the actual node order, and the shared side's nodes identical on both
 /// sides; nodes shared by fragments only along such sides or at corners (a node referenced by two fragments lies on
 /// the skeleton of both, an interior node by exactly one); boundary sides with a kind other than Interior; on_skeleton
-/// and the node → fragment index consistent; every triangle counter-clockwise with positive area (orient2d > 0).
+/// and the node → fragment index consistent; every triangle counter-clockwise with positive area (orient2d > 0); no
+/// two nodes at the same position.
 /// Returns an empty string when all hold, else a description of the first problem. Never throws.
 std::string check_block_grid(const BlockGrid& grid);
 

@@ -101,7 +101,8 @@ nlohmann::json report_json(const GridReport& r, const GeneratedGrid& g) {
                    {"mapped", a.fit.mapped},
                    {"partial", a.fit.partial},
                    {"rejected", a.fit.rejected},
-                   {"smoothed", a.fit.smoothed}};
+                   {"smoothed", a.fit.smoothed},
+                   {"slide_returned", a.slide_returned}};
   auto dmo_json = [](const DmoStats& d) {
     return nlohmann::json{
         {"iterations", d.iterations}, {"updates", d.updates}, {"moves", d.moves}, {"converged", d.converged}};
