@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <sstream>
+
 #include <fstream>
 #include <string>
 
@@ -149,6 +151,19 @@ TEST(SolveCli, HarbourGridFolderUsesItsRankPartition) {
   EXPECT_EQ(csv_lines(h.dir / "g1" / "stations.csv"), csv_lines(h.dir / "g2" / "stations.csv"));
   const auto j = nlohmann::json::parse(test::read_text_file(h.dir / "g2" / "simulate.json"));
   EXPECT_EQ(j["partition"], "grid");
+  EXPECT_EQ(j["kernel"], "lattice"); // the default on a grid folder
+  // The general kernel on the same grid: the same series to round-off.
+  ASSERT_EQ(
+      run_command(cli + " simulate " + grid + " --days 0.25 --kernel general -o " + (h.dir / "gg").string(), &out), 0)
+      << out;
+  const auto a = csv_lines(h.dir / "g1" / "stations.csv"), b = csv_lines(h.dir / "gg" / "stations.csv");
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 1; k < a.size(); ++k) {
+    std::istringstream sa(a[k]), sb(b[k]);
+    std::string x, y;
+    while (std::getline(sa, x, ',') && std::getline(sb, y, ','))
+      EXPECT_NEAR(std::stod(x), std::stod(y), 1e-9) << "line " << k;
+  }
   EXPECT_EQ(j["tide_source"], "fort.15 tables"); // grid.15's rewritten tables
   const auto report = nlohmann::json::parse(test::read_text_file(h.dir / "grid" / "report.json"));
   EXPECT_EQ(j["cells"], report["active_triangles"]);
@@ -172,6 +187,11 @@ TEST(SolveCli, BadOptionsExitWithCode2) {
             2)
       << out;
   EXPECT_NE(out.find("st.csv:2"), std::string::npos) << out;
+  // The lattice kernel needs a grid folder's block lattice.
+  EXPECT_EQ(
+      run_command(cli + " simulate " + h.mesh + " --days 0.1 --kernel lattice -o " + (h.dir / "z").string(), &out), 2)
+      << out;
+  EXPECT_NE(out.find("grid folder"), std::string::npos) << out;
 }
 
 } // namespace

@@ -13,7 +13,7 @@ namespace bsgen::cli {
 
 Action add_simulate_command(CLI::App& app, const Common& common) {
   struct State {
-    std::string mesh, out = "sim", forcing, stations, friction, scheme = "rk2";
+    std::string mesh, out = "sim", forcing, stations, friction, scheme = "rk2", kernel = "auto";
     double days = 0.0, interval = 300.0, cfl = 0.9, dt = 0.0, ramp_days = -1.0;
     bool linear = false, nonlinear = false, no_coriolis = false;
   };
@@ -37,6 +37,10 @@ Action add_simulate_command(CLI::App& app, const Common& common) {
   cmd->add_option("--ramp-days", s->ramp_days, "tanh ramp duration in days (default: fort.15 DRAMP when NRAMP > 0)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--no-coriolis", s->no_coriolis, "leave out the Coriolis force");
+  cmd->add_option("--kernel", s->kernel,
+                  "lattice (neighbours by index arithmetic inside the blocks of a grid folder), general (edge "
+                  "table), or auto (default: lattice where it applies)")
+      ->check(CLI::IsMember({"auto", "general", "lattice"}));
   return [s, &common] {
     MpiSession mpi(nullptr, nullptr);
     const bool root = mpi.rank() == 0;
@@ -54,6 +58,7 @@ Action add_simulate_command(CLI::App& app, const Common& common) {
     o.dt = s->dt;
     o.coriolis = !s->no_coriolis;
     if (s->ramp_days >= 0.0) o.ramp_days = s->ramp_days;
+    o.kernel = s->kernel;
     const SimulationInput input = load_simulation_input(s->mesh, s->forcing, diag);
     const SimulationResult r = run_simulation(input, o, mpi.rank(), mpi.size(), mpi.active(), diag);
     if (!root) return 0;
@@ -65,9 +70,9 @@ Action add_simulate_command(CLI::App& app, const Common& common) {
                             {"interval_s", s->interval}};
     write_simulation_outputs(s->out, r, extra);
     if (!common.quiet) {
-      std::cout << fmt::format("simulated {} days on {} cells: {} steps, {:.2f} s ({} process{}, partition {})\n",
-                               s->days, r.cells, r.steps, r.seconds, r.ranks.size(), r.ranks.size() == 1 ? "" : "es",
-                               r.partition);
+      std::cout << fmt::format(
+          "simulated {} days on {} cells: {} steps, {:.2f} s ({} process{}, partition {}, {} kernel)\n", s->days,
+          r.cells, r.steps, r.seconds, r.ranks.size(), r.ranks.size() == 1 ? "" : "es", r.partition, r.kernel);
       for (const auto& f : r.ranks)
         std::cout << fmt::format("  rank {:3d}: {:8d} cells, {:6d} halo, {:9.3f} ms/step\n", f.rank, f.cells, f.halo,
                                  r.steps > 0 ? 1e3 * f.seconds / r.steps : 0.0);

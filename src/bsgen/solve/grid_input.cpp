@@ -122,6 +122,11 @@ SimulationInput load_simulation_input(const std::string& path, const std::string
                            std::to_string(grid_node_of.size()) + ") do not match grid.14 (" +
                            std::to_string(m.num_triangles()) + " triangles, " + std::to_string(m.num_nodes()) +
                            " nodes)");
+    // The block lattice: grid faces are fragment-major in BlockGrid order (io/ugrid.hpp).
+    int fragments = 0, n = 0;
+    if (nc_get_att_int(nc.id, NC_GLOBAL, "fragments", &fragments) == NC_NOERR &&
+        nc_get_att_int(nc.id, NC_GLOBAL, "fragment_nodes_per_side", &n) == NC_NOERR)
+      in.lattice = lattice_layout(fragments, n, faces, mask, nn);
     if (has_rank) {
       in.grid_ranks = *std::max_element(in.ranks.begin(), in.ranks.end()) + 1;
     } else {

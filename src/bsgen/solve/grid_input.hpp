@@ -6,7 +6,7 @@
 //  - grid.nc: mesh2d_mask and mesh2d_rank of every grid triangle. grid.14 lists the active triangles in increasing
 //    grid-triangle order and its nodes in increasing grid-node order (io/adcirc_output.hpp), so the k-th grid.14
 //    triangle is the k-th face with mask 0 and its rank is read there — no geometric matching needed; the node and
-//    triangle counts are checked;
+//    triangle counts are checked. Its attributes fragments and fragment_nodes_per_side give the block lattice;
 //  - forcing: the fort.15 given (default grid.15). When it has EMO/EFA tables they are used (grid.15 holds them for
 //    the grid's open nodes); DG-style files keep their per-node forcing in a fort.17, which generate does not
 //    rewrite, so the values come from grid.vtu's point arrays tide_amplitude_<name> / tide_phase_<name> (the
@@ -17,6 +17,7 @@
 
 #include "bsgen/core/error.hpp"
 #include "bsgen/io/load_mesh.hpp"
+#include "bsgen/solve/lattice.hpp"
 #include "bsgen/solve/tidal_forcing.hpp"
 
 namespace bsgen {
@@ -26,6 +27,7 @@ struct SimulationInput {
   bool is_grid = false;
   std::vector<int> ranks;  ///< grid folder: rank per grid.14 triangle (empty when grid.nc has none)
   int grid_ranks = 0;      ///< number of ranks of the grid's partition (0: none)
+  LatticeLayout lattice;   ///< grid folder with grid.nc: where its faces are among the mesh's cells; else empty
   NodeTide tide;           ///< per node of mesh.input (same numbering as mesh.metric)
   std::string tide_source; ///< "fort.15 tables", "fort.17", "grid.vtu", or "none"
 };

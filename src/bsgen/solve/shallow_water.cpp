@@ -5,6 +5,8 @@
 #include <stdexcept>
 
 #include "bsgen/core/error.hpp"
+#include "bsgen/solve/lattice.hpp"
+#include "bsgen/solve/sw_physics.hpp"
 
 namespace bsgen {
 
@@ -12,15 +14,11 @@ namespace {
 
 constexpr double kOmega = 7.2921159e-5; // earth's rotation (rad/s)
 
-struct Cell {
-  double eta, qx, qy, d;
-};
-
 } // namespace
 
 ShallowWaterSolver::ShallowWaterSolver(const SwMesh& mesh, const EdgeTide& tide, const SolverOptions& options,
-                                       const Distribution* dist)
-    : mesh_(mesh), tide_(tide), opt_(options), own_dist_(mesh), dist_(dist ? dist : &own_dist_) {
+                                       const Distribution* dist, const LatticeKernel* lattice)
+    : mesh_(mesh), tide_(tide), opt_(options), own_dist_(mesh), dist_(dist ? dist : &own_dist_), lattice_(lattice) {
   if (!(opt_.cfl > 0.0 && opt_.cfl <= 1.0)) throw OptionError("--cfl must lie in (0, 1]");
   if (opt_.rk_stages != 1 && opt_.rk_stages != 2) throw OptionError("time stepping: 1 (Euler) or 2 (SSP-RK2) stages");
   if (!(opt_.g > 0.0)) throw OptionError("gravity must be positive");
@@ -43,6 +41,7 @@ ShallowWaterSolver::ShallowWaterSolver(const SwMesh& mesh, const EdgeTide& tide,
     for (std::size_t c = 0; c < n; ++c)
       if (depth_[c] < 0.0) u_.eta[c] = -depth_[c];
   u1_ = u_;
+  u2_ = u_;
   flux_.assign(5 * mesh.edges.size(), 0.0);
   speed_.assign(n, 0.0);
   int slots = 0;
@@ -50,6 +49,12 @@ ShallowWaterSolver::ShallowWaterSolver(const SwMesh& mesh, const EdgeTide& tide,
     slots = std::max(slots, s + 1);
   tide_eta_.assign(slots, 0.0);
   parallel_ = dist_->owned_cells().size() >= 20000;
+  // The owned cells and their neighbours (the halo), for the CFL step.
+  for (int e : dist_->local_edges())
+    for (int c : {mesh.edges[e].left, mesh.edges[e].right})
+      if (c >= 0) near_.push_back(c);
+  std::sort(near_.begin(), near_.end());
+  near_.erase(std::unique(near_.begin(), near_.end()), near_.end());
 }
 
 void ShallowWaterSolver::set_state(const SwState& s) {
@@ -65,18 +70,20 @@ double ShallowWaterSolver::column(int cell) const {
 double ShallowWaterSolver::stable_dt() {
   dist_->exchange({&u_.eta, &u_.qx, &u_.qy});
   const double g = opt_.g;
-  for (int e : dist_->local_edges()) {
-    const SwEdge& ed = mesh_.edges[e];
-    for (int c : {ed.left, ed.right}) {
-      if (c < 0) continue;
-      const double h = opt_.linear ? depth_[c] : std::max(0.0, u_.eta[c] + depth_[c]);
-      const double hv = opt_.linear ? depth_[c] : h;
-      const double vel = hv > opt_.dry_depth ? std::hypot(u_.qx[c], u_.qy[c]) / hv : 0.0;
-      speed_[c] = vel + std::sqrt(g * h);
-    }
+  const long nn = static_cast<long>(near_.size());
+#pragma omp parallel for schedule(static) if (parallel_)
+  for (long i = 0; i < nn; ++i) {
+    const int c = near_[i];
+    const double h = opt_.linear ? depth_[c] : std::max(0.0, u_.eta[c] + depth_[c]);
+    const double q2 = u_.qx[c] * u_.qx[c] + u_.qy[c] * u_.qy[c];
+    speed_[c] = (h > opt_.dry_depth ? std::sqrt(q2) / h : 0.0) + std::sqrt(g * h);
   }
+  const auto& owned = dist_->owned_cells();
+  const long no = static_cast<long>(owned.size());
   double dt = INFINITY;
-  for (int c : dist_->owned_cells()) {
+#pragma omp parallel for schedule(static) reduction(min : dt) if (parallel_)
+  for (long i = 0; i < no; ++i) {
+    const int c = owned[i];
     double lam = speed_[c];
     for (int k = 0; k < 3; ++k) {
       const int nb = mesh_.neighbour(c, mesh_.cell_edges[c][k]);
@@ -89,82 +96,39 @@ double ShallowWaterSolver::stable_dt() {
   return opt_.cfl * dt;
 }
 
+void ShallowWaterSolver::edge_flux(const SwState& s, int e, double* f) const {
+  const SwEdge& ed = mesh_.edges[e];
+  const double nx = ed.normal.x, ny = ed.normal.y;
+  const int l = ed.left;
+  const sw::CellState L{s.eta[l], s.qx[l], s.qy[l], depth_[l]};
+  sw::CellState R;
+  if (ed.right >= 0) {
+    const int r = ed.right;
+    R = {s.eta[r], s.qx[r], s.qy[r], depth_[r]};
+  } else {
+    const int slot = tide_.slot_of_edge()[e];
+    R = sw::ghost_state(L, nx, ny, ed.kind, slot >= 0 ? tide_eta_[slot] : 0.0);
+  }
+  sw::riemann_flux(L, R, nx, ny, opt_, f);
+}
+
 void ShallowWaterSolver::edge_fluxes(const SwState& s, double t) {
   tide_.elevations(t, tide_eta_);
-  const double g = opt_.g;
-  const double dry = opt_.dry_depth;
-  const auto& slot = tide_.slot_of_edge();
   const auto& edges = dist_->local_edges();
   const long ne = static_cast<long>(edges.size());
 #pragma omp parallel for schedule(static) if (parallel_)
-  for (long i = 0; i < ne; ++i) {
-    const int e = edges[i];
-    const SwEdge& ed = mesh_.edges[e];
-    const double nx = ed.normal.x, ny = ed.normal.y;
-    const int l = ed.left;
-    Cell L{s.eta[l], s.qx[l], s.qy[l], depth_[l]};
-    Cell R;
-    if (ed.right >= 0) {
-      const int r = ed.right;
-      R = {s.eta[r], s.qx[r], s.qy[r], depth_[r]};
-    } else {
-      R = L;
-      switch (ed.kind) {
-      case BoundaryKind::OpenSea: R.eta = slot[e] >= 0 ? tide_eta_[slot[e]] : 0.0; break;
-      case BoundaryKind::Radiation: break;
-      default: { // wall: mirror the normal discharge
-        const double qn = L.qx * nx + L.qy * ny;
-        R.qx = L.qx - 2.0 * qn * nx;
-        R.qy = L.qy - 2.0 * qn * ny;
-      }
-      }
-    }
-    double* f = &flux_[5 * static_cast<std::size_t>(e)];
-    if (opt_.linear) {
-      const double c = std::sqrt(g * 0.5 * (L.d + R.d));
-      const double qnl = L.qx * nx + L.qy * ny, qnr = R.qx * nx + R.qy * ny;
-      const double eta_s = 0.5 * (L.eta + R.eta) - (qnr - qnl) / (2.0 * c);
-      const double qn_s = 0.5 * (qnl + qnr) - 0.5 * c * (R.eta - L.eta);
-      f[0] = qn_s;
-      f[1] = 0.0;
-      f[2] = 0.0;
-      f[3] = g * L.d * eta_s;
-      f[4] = g * R.d * eta_s;
-      continue;
-    }
-    // Hydrostatic reconstruction (Audusse et al. 2004): bottom z = −d.
-    const double hl = std::max(0.0, L.eta + L.d), hr = std::max(0.0, R.eta + R.d);
-    const double zs = std::max(-L.d, -R.d);
-    const double hls = std::max(0.0, hl - L.d - zs), hrs = std::max(0.0, hr - R.d - zs);
-    const double ul = hl > dry ? L.qx / hl : 0.0, vl = hl > dry ? L.qy / hl : 0.0;
-    const double ur = hr > dry ? R.qx / hr : 0.0, vr = hr > dry ? R.qy / hr : 0.0;
-    const double unl = ul * nx + vl * ny, unr = ur * nx + vr * ny;
-    const double cl = std::sqrt(g * hls), cr = std::sqrt(g * hrs);
-    const double sl = std::min(unl - cl, unr - cr), sr = std::max(unl + cl, unr + cr);
-    const double pl = 0.5 * g * hls * hls, pr = 0.5 * g * hrs * hrs;
-    const double fl[3] = {hls * unl, hls * ul * unl + pl * nx, hls * vl * unl + pl * ny};
-    const double fr[3] = {hrs * unr, hrs * ur * unr + pr * nx, hrs * vr * unr + pr * ny};
-    if (sl >= 0.0) {
-      f[0] = fl[0], f[1] = fl[1], f[2] = fl[2];
-    } else if (sr <= 0.0) {
-      f[0] = fr[0], f[1] = fr[1], f[2] = fr[2];
-    } else {
-      const double ql[3] = {hls, hls * ul, hls * vl}, qr[3] = {hrs, hrs * ur, hrs * vr};
-      const double inv = 1.0 / (sr - sl);
-      for (int k = 0; k < 3; ++k)
-        f[k] = (sr * fl[k] - sl * fr[k] + sl * sr * (qr[k] - ql[k])) * inv;
-    }
-    f[3] = 0.5 * g * (hl * hl - hls * hls);
-    f[4] = 0.5 * g * (hr * hr - hrs * hrs);
-  }
+  for (long i = 0; i < ne; ++i)
+    edge_flux(s, edges[i], &flux_[5 * static_cast<std::size_t>(edges[i])]);
 }
 
 void ShallowWaterSolver::euler_stage(const SwState& in, double t, double dt, SwState& out) {
+  if (lattice_) {
+    lattice_stage(in, t, dt, out);
+    return;
+  }
   edge_fluxes(in, t);
   const auto& cells = dist_->owned_cells();
   const long nc = static_cast<long>(cells.size());
-  const double g = opt_.g;
-  (void)g;
 #pragma omp parallel for schedule(static) if (parallel_)
   for (long i = 0; i < nc; ++i) {
     const int c = cells[i];
@@ -184,43 +148,92 @@ void ShallowWaterSolver::euler_stage(const SwState& in, double t, double dt, SwS
         r2 -= len * (f[2] + f[4] * ed.normal.y);
       }
     }
-    const double s = dt / mesh_.area[c];
-    double eta = in.eta[c] - s * r0;
-    double qx = in.qx[c] - s * r1, qy = in.qy[c] - s * r2;
-    // Coriolis (explicit, from the stage's input state).
-    const double fc = coriolis_[c];
-    if (fc != 0.0) {
-      qx += dt * fc * in.qy[c];
-      qy -= dt * fc * in.qx[c];
+    sw::update_cell(opt_, depth_[c], coriolis_[c], in.eta[c], in.qx[c], in.qy[c], r0, r1, r2, dt / mesh_.area[c], dt,
+                    out.eta[c], out.qx[c], out.qy[c]);
+  }
+}
+
+void ShallowWaterSolver::lattice_stage(const SwState& in, double t, double dt, SwState& out) {
+  tide_.elevations(t, tide_eta_);
+  const LatticeKernel& lk = *lattice_;
+  const int n = lk.n(), m = n - 1;
+  const std::size_t faces = static_cast<std::size_t>(2 * m * m),
+                    slots = static_cast<std::size_t>(lk.slots_per_fragment());
+  const long nf = static_cast<long>(lk.fragments().size());
+  // One fragment at a time: its fluxes (by index arithmetic, and the special slots from their solver edges) into a
+  // buffer that stays in cache, then its cells. A fragment reads only `in`, so fragments are independent: dealt out
+  // dynamically (masks make their work differ), the result does not depend on the thread count.
+#pragma omp parallel if (parallel_)
+  {
+    std::vector<double> buffer(5 * slots);
+    double* flux = buffer.data();
+#pragma omp for schedule(dynamic)
+    for (long k = 0; k < nf; ++k) {
+      const int fr = lk.fragments()[k];
+      const int* fc = lk.face_cell().data() + faces * fr;
+      const double* geo = lk.geometry().data() + 3 * slots * fr;
+      const std::uint8_t* interior = lk.interior().data() + slots * fr;
+      // The flux of local slot g from its L-side cell a to its U-side cell b.
+      const auto lattice_flux = [&](int g, int a, int b) {
+        const sw::CellState A{in.eta[a], in.qx[a], in.qy[a], depth_[a]}, B{in.eta[b], in.qx[b], in.qy[b], depth_[b]};
+        sw::riemann_flux(A, B, geo[3 * g], geo[3 * g + 1], opt_, flux + 5 * g);
+      };
+      // H(i, j) between L(i, j) and U(i−1, j); V(i, j) between L(i, j) and U(i, j−1); D(i, j) between L and U of (i,
+      // j).
+      for (int i = 1; i < m; ++i)
+        for (int j = 0; j < m; ++j)
+          if (const int g = lk.h(i, j); interior[g])
+            lattice_flux(g, fc[2 * (i * m + j)], fc[2 * ((i - 1) * m + j) + 1]);
+      for (int i = 0; i < m; ++i)
+        for (int j = 1; j < m; ++j)
+          if (const int g = lk.v(i, j); interior[g]) lattice_flux(g, fc[2 * (i * m + j)], fc[2 * (i * m + j - 1) + 1]);
+      for (int i = 0; i < m; ++i)
+        for (int j = 0; j < m; ++j)
+          if (const int g = lk.d(i, j); interior[g]) lattice_flux(g, fc[2 * (i * m + j)], fc[2 * (i * m + j) + 1]);
+      for (const LatticeKernel::Special& sp : lk.special()[k]) {
+        double f[5];
+        edge_flux(in, sp.edge, f);
+        double* o = flux + 5 * static_cast<std::size_t>(sp.slot - static_cast<long>(slots) * fr);
+        if (sp.flip) {
+          o[0] = -f[0], o[1] = -f[1], o[2] = -f[2], o[3] = f[4], o[4] = f[3];
+        } else {
+          o[0] = f[0], o[1] = f[1], o[2] = f[2], o[3] = f[3], o[4] = f[4];
+        }
+      }
+      // The L side of a slot adds its flux, the U side subtracts it.
+      const auto add = [&](int g, bool lower, double& r0, double& r1, double& r2) {
+        const double* f = flux + 5 * g;
+        const double nx = geo[3 * g], ny = geo[3 * g + 1], len = geo[3 * g + 2];
+        if (lower) {
+          r0 += len * f[0];
+          r1 += len * (f[1] + f[3] * nx);
+          r2 += len * (f[2] + f[3] * ny);
+        } else {
+          r0 -= len * f[0];
+          r1 -= len * (f[1] + f[4] * nx);
+          r2 -= len * (f[2] + f[4] * ny);
+        }
+      };
+      for (int i = 0; i < m; ++i)
+        for (int j = 0; j < m; ++j) {
+          if (const int c = fc[2 * (i * m + j)]; c >= 0) {
+            double r0 = 0.0, r1 = 0.0, r2 = 0.0;
+            add(lk.h(i, j), true, r0, r1, r2);
+            add(lk.d(i, j), true, r0, r1, r2);
+            add(lk.v(i, j), true, r0, r1, r2);
+            sw::update_cell(opt_, depth_[c], coriolis_[c], in.eta[c], in.qx[c], in.qy[c], r0, r1, r2,
+                            dt / mesh_.area[c], dt, out.eta[c], out.qx[c], out.qy[c]);
+          }
+          if (const int c = fc[2 * (i * m + j) + 1]; c >= 0) {
+            double r0 = 0.0, r1 = 0.0, r2 = 0.0;
+            add(lk.d(i, j), false, r0, r1, r2);
+            add(lk.h(i + 1, j), false, r0, r1, r2);
+            add(lk.v(i, j + 1), false, r0, r1, r2);
+            sw::update_cell(opt_, depth_[c], coriolis_[c], in.eta[c], in.qx[c], in.qy[c], r0, r1, r2,
+                            dt / mesh_.area[c], dt, out.eta[c], out.qx[c], out.qy[c]);
+          }
+        }
     }
-    double h = opt_.linear ? depth_[c] : eta + depth_[c];
-    if (!opt_.linear && h <= opt_.dry_depth) {
-      if (h < 0.0) eta = -depth_[c];
-      out.eta[c] = eta;
-      out.qx[c] = 0.0;
-      out.qy[c] = 0.0;
-      continue;
-    }
-    // Semi-implicit friction with the stage's input velocity.
-    double tau = 0.0;
-    const double hf = std::max(h, opt_.min_depth);
-    switch (opt_.friction) {
-    case FrictionLaw::None: break;
-    case FrictionLaw::Linear: tau = opt_.tau; break;
-    case FrictionLaw::Quadratic:
-    case FrictionLaw::Hybrid: {
-      const double hin = opt_.linear ? depth_[c] : std::max(in.eta[c] + depth_[c], opt_.dry_depth);
-      const double speed = std::hypot(in.qx[c], in.qy[c]) / std::max(hin, opt_.min_depth);
-      double cf = opt_.cf;
-      if (opt_.friction == FrictionLaw::Hybrid)
-        cf *= std::pow(1.0 + std::pow(opt_.hbreak / hf, opt_.ftheta), opt_.fgamma / opt_.ftheta);
-      tau = cf * speed / hf;
-    }
-    }
-    const double damp = 1.0 / (1.0 + dt * tau);
-    out.eta[c] = eta;
-    out.qx[c] = qx * damp;
-    out.qy[c] = qy * damp;
   }
 }
 
@@ -237,16 +250,16 @@ void ShallowWaterSolver::step(double dt) {
   } else {
     euler_stage(u_, time_, dt, u1_);
     dist_->exchange({&u1_.eta, &u1_.qx, &u1_.qy});
-    // Second stage writes in place into u1_ only for owned cells, after all its fluxes are computed.
-    euler_stage(u1_, time_ + dt, dt, u1_);
+    // Into its own buffer: the lattice kernel updates a fragment's cells while others still read theirs.
+    euler_stage(u1_, time_ + dt, dt, u2_);
     const auto& cells = dist_->owned_cells();
     const long nc = static_cast<long>(cells.size());
 #pragma omp parallel for schedule(static) if (parallel_)
     for (long i = 0; i < nc; ++i) {
       const int c = cells[i];
-      u_.eta[c] = 0.5 * (u_.eta[c] + u1_.eta[c]);
-      u_.qx[c] = 0.5 * (u_.qx[c] + u1_.qx[c]);
-      u_.qy[c] = 0.5 * (u_.qy[c] + u1_.qy[c]);
+      u_.eta[c] = 0.5 * (u_.eta[c] + u2_.eta[c]);
+      u_.qx[c] = 0.5 * (u_.qx[c] + u2_.qx[c]);
+      u_.qy[c] = 0.5 * (u_.qy[c] + u2_.qy[c]);
       if (!opt_.linear && u_.eta[c] + depth_[c] <= opt_.dry_depth) u_.qx[c] = u_.qy[c] = 0.0;
     }
   }

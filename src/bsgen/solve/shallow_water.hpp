@@ -28,6 +28,8 @@
 
 namespace bsgen {
 
+class LatticeKernel;
+
 enum class FrictionLaw { None, Linear, Quadratic, Hybrid };
 
 struct SolverOptions {
@@ -53,11 +55,13 @@ struct SwState {
 class ShallowWaterSolver {
 public:
   /// Cold start: η = 0 where the cell is wet at the datum, else η = −d (dry); q = 0. `tide` gives the open-boundary
-  /// elevation. `dist` (may be null: serial) splits the cells; mesh, tide and dist must outlive the solver.
+  /// elevation. `dist` (may be null: serial) splits the cells. `lattice` (may be null: the general kernel): the
+  /// block lattice of a generated grid over `mesh` for the same `dist`, whose kernel then computes every stage (same
+  /// scheme, results equal to round-off). mesh, tide, dist and lattice must outlive the solver.
   /// Throws OptionError for cfl ∉ (0, 1], rk_stages ∉ {1, 2}, g ≤ 0, negative friction coefficients, or linear mode
   /// with variable_coriolis but no latitudes.
   ShallowWaterSolver(const SwMesh& mesh, const EdgeTide& tide, const SolverOptions& options,
-                     const Distribution* dist = nullptr);
+                     const Distribution* dist = nullptr, const LatticeKernel* lattice = nullptr);
 
   /// The CFL time step for the current state (global minimum over all processes).
   double stable_dt();
@@ -80,17 +84,23 @@ private:
   SolverOptions opt_;
   Distribution own_dist_;
   const Distribution* dist_;
-  SwState u_, u1_;
+  SwState u_, u1_, u2_;          ///< state, and the two RK stages
   std::vector<double> depth_;    ///< per cell: the depth used (linear mode: ≥ min_depth)
   std::vector<double> coriolis_; ///< per cell f
   std::vector<double> flux_;     ///< per edge 5 values: mass, fx, fy, pL, pR
   std::vector<double> tide_eta_; ///< per open slot, at the stage time
   std::vector<double> speed_;    ///< per cell, for the CFL step
+  std::vector<int> near_;        ///< owned cells and their neighbours, ascending
   double time_ = 0.0;
   bool parallel_ = false; ///< OpenMP loops only for large meshes (thread start-up dominates below)
 
+  const LatticeKernel* lattice_ = nullptr;
+
   void euler_stage(const SwState& in, double t, double dt, SwState& out);
+  void lattice_stage(const SwState& in, double t, double dt, SwState& out);
   void edge_fluxes(const SwState& s, double t);
+  /// The flux of solver edge e (5 values, as flux_) for state s; tide_eta_ must hold the stage's tide.
+  void edge_flux(const SwState& s, int e, double* f) const;
 };
 
 } // namespace bsgen

@@ -3,10 +3,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <optional>
 
 #include <fmt/format.h>
 
 #include "bsgen/io/atomic_file.hpp"
+#include "bsgen/solve/lattice.hpp"
 
 namespace bsgen {
 
@@ -138,7 +140,20 @@ SimulationResult run_simulation(const SimulationInput& input, const SimulationOp
   if (tide.missing_edges() > 0)
     diag.warn(fmt::format("{} open-sea edges have no tidal values (held at η = 0)", tide.missing_edges()));
 
-  ShallowWaterSolver solver(mesh, tide, res.solver, &dist);
+  // Kernel.
+  if (o.kernel != "auto" && o.kernel != "general" && o.kernel != "lattice")
+    throw OptionError("--kernel: expected auto, general or lattice, got '" + o.kernel + "'");
+  std::string why_not;
+  if (input.lattice.empty())
+    why_not = "the input is not a grid folder with grid.nc (the block lattice)";
+  else if (res.partition == "metis")
+    why_not = "the cells are split by METIS, not by whole fragments";
+  std::optional<LatticeKernel> lattice;
+  if (o.kernel == "lattice" && !why_not.empty()) throw OptionError("--kernel lattice: " + why_not);
+  if (o.kernel != "general" && why_not.empty()) lattice.emplace(mesh, input.lattice, dist);
+  res.kernel = lattice ? "lattice" : "general";
+
+  ShallowWaterSolver solver(mesh, tide, res.solver, &dist, lattice ? &*lattice : nullptr);
   const double t_end = o.days * 86400.0;
   std::vector<double> row(res.stations.size());
   const auto sample = [&] {
@@ -176,6 +191,7 @@ void write_simulation_outputs(const std::filesystem::path& dir, const Simulation
   j["cells"] = r.cells;
   j["steps"] = r.steps;
   j["partition"] = r.partition;
+  j["kernel"] = r.kernel;
   j["processes"] = r.ranks.size();
   nlohmann::json ranks = nlohmann::json::array();
   double max_s = 0.0, mean_cells = 0.0;

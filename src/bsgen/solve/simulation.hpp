@@ -27,6 +27,9 @@ struct SimulationOptions {
   double dt = 0.0; ///< fixed step; 0 = CFL
   bool coriolis = true;
   std::optional<double> ramp_days; ///< unset: fort.15 NRAMP/DRAMP
+  /// "lattice": the block-lattice kernel (a grid folder with grid.nc, whole fragments per process); "general": the
+  /// edge-table kernel; "auto": lattice where it applies, else general.
+  std::string kernel = "auto";
 };
 
 /// The solver options a fort.15 asks for (NOLIFA/NOLICA, NOLIBF + TAU/CF/hybrid, NCOR/CORI, G, H0), with the
@@ -49,6 +52,7 @@ struct SimulationResult {
   double seconds = 0.0; ///< wall time of the time loop (rank 0)
   std::vector<RankFigures> ranks;
   std::string partition; ///< "grid", "grid (merged)", "metis", "serial"
+  std::string kernel;    ///< "general" or "lattice"
   SolverOptions solver;
   std::size_t cells = 0;
 };
@@ -56,7 +60,8 @@ struct SimulationResult {
 /// Runs the simulation on the processes of `session_rank`/`session_size` (use_mpi: MPI initialised; every process
 /// calls this with the same arguments). Cells are distributed by input.ranks when its rank count equals the process
 /// count (or is a multiple: consecutive ranks merged), else by METIS. Results are identical for any process count.
-/// Throws OptionError (days ≤ 0, interval ≤ 0, no station, bad options), InputError (station file).
+/// Throws OptionError (days ≤ 0, interval ≤ 0, no station, bad options, kernel "lattice" where it cannot run),
+/// InputError (station file, a lattice that does not match the mesh).
 SimulationResult run_simulation(const SimulationInput& input, const SimulationOptions& options, int session_rank,
                                 int session_size, bool use_mpi, Diagnostics& diag);
 

@@ -1,0 +1,120 @@
+#pragma once
+// The per-edge and per-cell arithmetic of the shallow-water solver (shallow_water.hpp describes the scheme), shared
+// by its two kernels: the general one over an edge table and the lattice one over the blocks of a grid. One
+// definition, so both kernels compute the same fluxes and sources.
+
+#include <algorithm>
+#include <cmath>
+
+#include "bsgen/mesh/boundary.hpp"
+#include "bsgen/solve/shallow_water.hpp"
+
+namespace bsgen::sw {
+
+struct CellState {
+  double eta, qx, qy, d;
+};
+
+/// The ghost state outside a boundary edge of `in` with unit outward normal n: OpenSea holds η = tide with the
+/// interior discharge, Radiation copies, every other kind is a wall (normal discharge mirrored).
+inline CellState ghost_state(const CellState& in, double nx, double ny, BoundaryKind kind, double tide_eta) {
+  CellState g = in;
+  switch (kind) {
+  case BoundaryKind::OpenSea: g.eta = tide_eta; break;
+  case BoundaryKind::Radiation: break;
+  default: {
+    const double qn = in.qx * nx + in.qy * ny;
+    g.qx = in.qx - 2.0 * qn * nx;
+    g.qy = in.qy - 2.0 * qn * ny;
+  }
+  }
+  return g;
+}
+
+/// Numerical flux from L to R across an edge with unit normal n (out of L): f[0..2] mass and momentum flux,
+/// f[3], f[4] the pressure terms (times n) of the L and R side.
+inline void riemann_flux(const CellState& L, const CellState& R, double nx, double ny, const SolverOptions& o,
+                         double* f) {
+  const double g = o.g;
+  if (o.linear) {
+    const double c = std::sqrt(g * 0.5 * (L.d + R.d));
+    const double qnl = L.qx * nx + L.qy * ny, qnr = R.qx * nx + R.qy * ny;
+    const double eta_s = 0.5 * (L.eta + R.eta) - (qnr - qnl) / (2.0 * c);
+    const double qn_s = 0.5 * (qnl + qnr) - 0.5 * c * (R.eta - L.eta);
+    f[0] = qn_s;
+    f[1] = 0.0;
+    f[2] = 0.0;
+    f[3] = g * L.d * eta_s;
+    f[4] = g * R.d * eta_s;
+    return;
+  }
+  // Hydrostatic reconstruction (Audusse et al. 2004): bottom z = −d.
+  const double dry = o.dry_depth;
+  const double hl = std::max(0.0, L.eta + L.d), hr = std::max(0.0, R.eta + R.d);
+  const double zs = std::max(-L.d, -R.d);
+  const double hls = std::max(0.0, hl - L.d - zs), hrs = std::max(0.0, hr - R.d - zs);
+  const double il = hl > dry ? 1.0 / hl : 0.0, ir = hr > dry ? 1.0 / hr : 0.0;
+  const double ul = L.qx * il, vl = L.qy * il, ur = R.qx * ir, vr = R.qy * ir;
+  const double unl = ul * nx + vl * ny, unr = ur * nx + vr * ny;
+  const double cl = std::sqrt(g * hls), cr = std::sqrt(g * hrs);
+  const double sl = std::min(unl - cl, unr - cr), sr = std::max(unl + cl, unr + cr);
+  const double pl = 0.5 * g * hls * hls, pr = 0.5 * g * hrs * hrs;
+  const double fl[3] = {hls * unl, hls * ul * unl + pl * nx, hls * vl * unl + pl * ny};
+  const double fr[3] = {hrs * unr, hrs * ur * unr + pr * nx, hrs * vr * unr + pr * ny};
+  if (sl >= 0.0) {
+    f[0] = fl[0], f[1] = fl[1], f[2] = fl[2];
+  } else if (sr <= 0.0) {
+    f[0] = fr[0], f[1] = fr[1], f[2] = fr[2];
+  } else {
+    const double ql[3] = {hls, hls * ul, hls * vl}, qr[3] = {hrs, hrs * ur, hrs * vr};
+    const double inv = 1.0 / (sr - sl);
+    for (int k = 0; k < 3; ++k)
+      f[k] = (sr * fl[k] - sl * fr[k] + sl * sr * (qr[k] - ql[k])) * inv;
+  }
+  f[3] = 0.5 * g * (hl * hl - hls * hls);
+  f[4] = 0.5 * g * (hr * hr - hrs * hrs);
+}
+
+/// The new state of a cell from its input state, the sum r of its edge fluxes (times length), s = dt / area, with
+/// Coriolis f, then the dry-cell rule and semi-implicit friction.
+inline void update_cell(const SolverOptions& o, double depth, double f_coriolis, double eta_in, double qx_in,
+                        double qy_in, double r0, double r1, double r2, double s, double dt, double& eta_out,
+                        double& qx_out, double& qy_out) {
+  double eta = eta_in - s * r0;
+  double qx = qx_in - s * r1, qy = qy_in - s * r2;
+  // Coriolis (explicit, from the stage's input state).
+  if (f_coriolis != 0.0) {
+    qx += dt * f_coriolis * qy_in;
+    qy -= dt * f_coriolis * qx_in;
+  }
+  const double h = o.linear ? depth : eta + depth;
+  if (!o.linear && h <= o.dry_depth) {
+    if (h < 0.0) eta = -depth;
+    eta_out = eta;
+    qx_out = 0.0;
+    qy_out = 0.0;
+    return;
+  }
+  // Semi-implicit friction with the stage's input velocity.
+  double tau = 0.0;
+  const double hf = std::max(h, o.min_depth);
+  switch (o.friction) {
+  case FrictionLaw::None: break;
+  case FrictionLaw::Linear: tau = o.tau; break;
+  case FrictionLaw::Quadratic:
+  case FrictionLaw::Hybrid: {
+    const double hin = o.linear ? depth : std::max(eta_in + depth, o.dry_depth);
+    // sqrt, not hypot: no overflow is possible at these magnitudes, and hypot costs a fifth of a step.
+    const double speed = std::sqrt(qx_in * qx_in + qy_in * qy_in) / std::max(hin, o.min_depth);
+    double cf = o.cf;
+    if (o.friction == FrictionLaw::Hybrid) cf *= std::pow(1.0 + std::pow(o.hbreak / hf, o.ftheta), o.fgamma / o.ftheta);
+    tau = cf * speed / hf;
+  }
+  }
+  const double damp = 1.0 / (1.0 + dt * tau);
+  eta_out = eta;
+  qx_out = qx * damp;
+  qy_out = qy * damp;
+}
+
+} // namespace bsgen::sw
