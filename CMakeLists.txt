@@ -14,6 +14,8 @@ endif()
 option(BSGEN_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(BSGEN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(BSGEN_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(BSGEN_UNITY "Unity build of the library and the CLI (CI's sanitizer build: compiles in a fraction of the time)"
+       OFF)
 option(BSGEN_FUZZ "libFuzzer targets in fuzz/ (clang; instruments the whole build with ASan/UBSan)" OFF)
 if(BSGEN_FUZZ)
   add_subdirectory(fuzz)
@@ -56,6 +58,20 @@ target_link_libraries(bsgen_lib PUBLIC OpenMeshCore fmt::fmt nlohmann_json::nloh
                                         PkgConfig::NETCDF MPI::MPI_CXX)
 target_include_directories(bsgen_lib PRIVATE ${METIS_INCLUDE_DIR})
 target_compile_definitions(bsgen_lib PUBLIC _USE_MATH_DEFINES)
+if(BSGEN_UNITY)
+  # One translation unit per stage folder (names private to a file only need to differ within its folder); CGAL's
+  # files stay alone: merged, they would take most of the memory and none of the savings.
+  set_target_properties(bsgen_lib PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
+  # Merged with the mesh folder, OpenMesh's VectorT copies draw a false -Wmaybe-uninitialized at -O1.
+  target_compile_options(bsgen_lib PRIVATE -Wno-maybe-uninitialized)
+  foreach(src ${BSGEN_SOURCES})
+    get_filename_component(dir ${src} DIRECTORY)
+    get_filename_component(stage ${dir} NAME)
+    set_source_files_properties(${src} PROPERTIES UNITY_GROUP ${stage})
+  endforeach()
+  set_source_files_properties(src/bsgen/geometry/predicates.cpp src/bsgen/examples/cgal_mesher.cpp
+                              PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+endif()
 
 # The CLI: thin; <build>/bsgen.
 # The subcommands (apps/bsgen/cmd_*.cpp) form a small library so fuzz targets and tests can drive the real option
@@ -65,6 +81,9 @@ list(REMOVE_ITEM BSGEN_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/apps/bsgen/main.c
 add_library(bsgen_cli STATIC ${BSGEN_CLI_SOURCES})
 target_include_directories(bsgen_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/apps/bsgen)
 target_link_libraries(bsgen_cli PUBLIC bsgen_lib spdlog::spdlog CLI11::CLI11)
+if(BSGEN_UNITY)
+  set_target_properties(bsgen_cli PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 16)
+endif()
 add_executable(bsgen apps/bsgen/main.cpp)
 target_link_libraries(bsgen PRIVATE bsgen_cli)
 set_target_properties(bsgen PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -10,8 +10,6 @@ namespace bsgen {
 namespace {
 
 // Exact sign of orient2d (geometry/predicates.hpp).
-inline int orient(Vec2 a, Vec2 b, Vec2 c) { return orient2d_sign(a, b, c); }
-
 inline bool in_box(Vec2 p, Vec2 a, Vec2 b) {
   return p.x >= std::fmin(a.x, b.x) && p.x <= std::fmax(a.x, b.x) && p.y >= std::fmin(a.y, b.y) &&
          p.y <= std::fmax(a.y, b.y);
@@ -21,11 +19,11 @@ inline bool in_box(Vec2 p, Vec2 a, Vec2 b) {
 // Symbolic rule for vertices on the line rp: they count as lying on its left, applied identically to both segments
 // sharing the vertex, so a coast passing through the line counts once and a coast touching it counts 0 or 2 times.
 inline bool crosses(Vec2 r, Vec2 p, Vec2 a, Vec2 b, int op) {
-  const bool la = orient(r, p, a) >= 0, lb = orient(r, p, b) >= 0;
+  const bool la = orient2d_sign(r, p, a) >= 0, lb = orient2d_sign(r, p, b) >= 0;
   if (la == lb) return false;
   // [a, b] meets the line rp; the meeting point is between r and p iff r and p are strictly on opposite sides of ab
   // (neither is on the line ab: r by the reference choice, p because op == 0 here would put p on [a, b]).
-  const int orr = orient(a, b, r);
+  const int orr = orient2d_sign(a, b, r);
   return orr != 0 && op != 0 && orr != op;
 }
 
@@ -35,7 +33,7 @@ int cell_parity(const std::vector<CoastSegment>& segs, const CoastGrid& g, int c
   int parity = 0;
   for (int k = g.start[c]; k < g.start[c + 1]; ++k) {
     const auto& s = segs[g.items[k]];
-    const int op = orient(s.a, s.b, p);
+    const int op = orient2d_sign(s.a, s.b, p);
     if (op == 0 && in_box(p, s.a, s.b)) return -1;
     if (crosses(r, p, s.a, s.b, op)) parity ^= 1;
   }
@@ -44,7 +42,7 @@ int cell_parity(const std::vector<CoastSegment>& segs, const CoastGrid& g, int c
 
 } // namespace
 
-bool on_segment_exact(Vec2 p, Vec2 a, Vec2 b) { return orient(a, b, p) == 0 && in_box(p, a, b); }
+bool on_segment_exact(Vec2 p, Vec2 a, Vec2 b) { return orient2d_sign(a, b, p) == 0 && in_box(p, a, b); }
 
 namespace detail {
 
@@ -95,7 +93,7 @@ void compute_grid_references(const std::vector<CoastSegment>& segs, CoastGrid& g
           ++b;
         }
         const auto& s = segs[id];
-        if (crosses(r, p, s.a, s.b, orient(s.a, s.b, p))) parity ^= 1;
+        if (crosses(r, p, s.a, s.b, orient2d_sign(s.a, s.b, p))) parity ^= 1;
       }
       g.ref_inside[c1] = static_cast<std::uint8_t>(g.ref_inside[c0] ^ parity);
     }

@@ -9,7 +9,6 @@ namespace bsgen {
 
 namespace {
 // Exact sign of orient2d (geometry/predicates.hpp).
-inline int orient(Vec2 a, Vec2 b, Vec2 c) { return orient2d_sign(a, b, c); }
 } // namespace
 
 int TriangleLocator::cell_index(double v, double o, double c, int n) const {
@@ -23,7 +22,7 @@ TriangleLocator::TriangleLocator(const OceanMesh& mesh) : xy_(mesh.xy), tris_(me
   BBox box;
   for (int t = 0; t < nt; ++t) {
     const auto& tr = tris_[t];
-    sign_[t] = static_cast<signed char>(orient(xy_[tr[0]], xy_[tr[1]], xy_[tr[2]]));
+    sign_[t] = static_cast<signed char>(orient2d_sign(xy_[tr[0]], xy_[tr[1]], xy_[tr[2]]));
     if (sign_[t] != 0)
       for (int v : tr)
         box.add(xy_[v]);
@@ -70,7 +69,7 @@ bool TriangleLocator::contains(int t, Vec2 p) const {
   const auto& tr = tris_[t];
   const int s = sign_[t];
   const Vec2 a = xy_[tr[0]], b = xy_[tr[1]], c = xy_[tr[2]];
-  return orient(a, b, p) * s >= 0 && orient(b, c, p) * s >= 0 && orient(c, a, p) * s >= 0;
+  return orient2d_sign(a, b, p) * s >= 0 && orient2d_sign(b, c, p) * s >= 0 && orient2d_sign(c, a, p) * s >= 0;
 }
 
 int TriangleLocator::locate(Vec2 p) const {

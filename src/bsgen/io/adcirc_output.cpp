@@ -9,15 +9,13 @@
 #include "bsgen/geometry/projection.hpp"
 #include "bsgen/io/atomic_file.hpp"
 #include "bsgen/io/fort14.hpp"
+#include "bsgen/mesh/edge_key.hpp"
 #include "bsgen/mesh/topology.hpp"
 
 namespace bsgen::io {
 namespace {
 
 /// Directed edge key: the active boundary is oriented, and looking up (a, b) rather than {a, b} catches a mismatch.
-std::uint64_t directed_key(int a, int b) {
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
-}
 
 /// The kind written for an edge of kind k on a loop: walls follow the loop, kinds without an IBTYPE of their own
 /// become Land.

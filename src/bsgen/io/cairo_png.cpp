@@ -44,4 +44,17 @@ void write_png_atomically(cairo_surface_t* surface, cairo_t* cr, const std::stri
   file.commit();
 }
 
+double text(cairo_t* cr, const std::string& s, double x, double y, double size, bool bold, double align, bool draw) {
+  cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL,
+                         bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr, size);
+  cairo_text_extents_t ext;
+  cairo_text_extents(cr, s.c_str(), &ext);
+  if (draw) {
+    cairo_move_to(cr, x - align * ext.x_advance, y);
+    cairo_show_text(cr, s.c_str());
+  }
+  return ext.x_advance;
+}
+
 } // namespace bsgen::io::cairo

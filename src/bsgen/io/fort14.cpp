@@ -16,6 +16,7 @@
 
 #include "bsgen/io/atomic_file.hpp"
 #include "bsgen/io/text_reader.hpp"
+#include "bsgen/mesh/edge_key.hpp"
 #include "bsgen/mesh/validate.hpp"
 
 namespace bsgen::io {
@@ -25,11 +26,6 @@ namespace {
 constexpr long long kMaxCount = INT_MAX / 4;
 // Cap on reservations so that an absurd count in a small file cannot exhaust memory before the EOF error.
 constexpr std::size_t kMaxReserve = 1 << 20;
-
-std::uint64_t undirected_key(int a, int b) {
-  if (a > b) std::swap(a, b);
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
-}
 
 std::optional<long long> try_int(std::string_view f) {
   long long v = 0;

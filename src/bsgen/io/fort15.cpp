@@ -15,7 +15,7 @@ namespace bsgen::io {
 
 namespace {
 
-std::string_view trim(std::string_view s) {
+std::string_view trim_blanks(std::string_view s) {
   const auto is_ws = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; };
   while (!s.empty() && is_ws(s.front()))
     s.remove_prefix(1);
@@ -26,13 +26,13 @@ std::string_view trim(std::string_view s) {
 
 std::string_view strip_comment(std::string_view s) {
   if (auto c = s.find('!'); c != std::string_view::npos) s = s.substr(0, c);
-  return trim(s);
+  return trim_blanks(s);
 }
 
 std::string comment_of(std::string_view s) {
   auto c = s.find('!');
   if (c == std::string_view::npos) return {};
-  return std::string(trim(s.substr(c + 1)));
+  return std::string(trim_blanks(s.substr(c + 1)));
 }
 
 bool is_int(std::string_view t) {
@@ -86,10 +86,10 @@ struct Peeked {
   std::vector<std::string_view> fields;
 };
 
-class Parser {
+class Fort15Parser {
 public:
-  Parser(const std::string& name, const std::vector<std::string>& lines, const std::string& text, Fort15Variant v,
-         int neta)
+  Fort15Parser(const std::string& name, const std::vector<std::string>& lines, const std::string& text, Fort15Variant v,
+               int neta)
       : name_(name), reader_(name, text), neta_(neta) {
     f_.lines = lines;
     f_.variant = v;
@@ -525,7 +525,7 @@ Fort15 read_fort15_text(const std::string& name, const std::string& text, Diagno
   const std::vector<std::string> lines = split_lines(text);
   const auto [variant, certain] = detect(lines);
   auto attempt = [&](Fort15Variant v, Diagnostics& d) {
-    Parser p(name, lines, text, v, neta);
+    Fort15Parser p(name, lines, text, v, neta);
     Fort15 f = p.run();
     d.warnings.insert(d.warnings.end(), p.diag.warnings.begin(), p.diag.warnings.end());
     return f;

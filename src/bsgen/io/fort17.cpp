@@ -11,9 +11,10 @@ namespace bsgen::io {
 
 namespace {
 
-class Parser {
+class Fort17Parser {
 public:
-  Parser(TextReader& r, std::size_t total_lines, Diagnostics& diag) : r_(r), diag_(diag), total_lines_(total_lines) {}
+  Fort17Parser(TextReader& r, std::size_t total_lines, Diagnostics& diag)
+      : r_(r), diag_(diag), total_lines_(total_lines) {}
 
   Fort17 run() {
     edges();
@@ -189,7 +190,7 @@ private:
 Fort17 read_fort17_text(const std::string& name, const std::string& text, Diagnostics& diag) {
   const std::size_t lines = static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')) + 1;
   TextReader r(name, text);
-  return Parser(r, lines, diag).run();
+  return Fort17Parser(r, lines, diag).run();
 }
 
 Fort17 read_fort17(const std::string& path, Diagnostics& diag) {

@@ -14,6 +14,7 @@
 
 #include "bsgen/io/atomic_file.hpp"
 #include "bsgen/io/text_reader.hpp"
+#include "bsgen/mesh/edge_key.hpp"
 #include "bsgen/mesh/topology.hpp"
 #include "bsgen/mesh/validate.hpp"
 
@@ -125,9 +126,9 @@ std::string lower(std::string s) {
   return s;
 }
 
-class Parser {
+class GmshParser {
 public:
-  Parser(TextReader& r, Parsed& p, Diagnostics& diag) : r_(r), p_(p), diag_(diag) {}
+  GmshParser(TextReader& r, Parsed& p, Diagnostics& diag) : r_(r), p_(p), diag_(diag) {}
 
   void run() {
     for (;;) {
@@ -540,10 +541,6 @@ double signed_area(const OceanMesh& mesh, const std::vector<int>& loop) {
   return 0.5 * a;
 }
 
-std::uint64_t directed_key(int a, int b) {
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
-}
-
 // Makes every segment run with the domain on its left (as ADCIRC lists boundaries), then marks holes as islands.
 void orient_segments(OceanMesh& mesh, const GmshReadOptions& opt) {
   std::unordered_set<std::uint64_t> directed;
@@ -579,7 +576,7 @@ OceanMesh read_impl(TextReader& r, const GmshReadOptions& opt, Diagnostics& diag
   if (!std::isfinite(opt.default_depth)) throw OptionError("gmsh default depth must be a finite number");
   if (!std::isfinite(opt.z_depth_scale)) throw OptionError("gmsh z depth scale must be a finite number");
   Parsed p;
-  Parser(r, p, diag).run();
+  GmshParser(r, p, diag).run();
   const std::string& file = r.file();
   if (p.tris.empty()) throw InputError(file, r.line_number(), "the file contains no triangles");
   if (p.repeated_tris > 0)

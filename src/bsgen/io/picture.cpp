@@ -37,7 +37,9 @@ constexpr double kMaxDevice = 4.0e6; // Cairo's fixed point needs |device coordi
 
 using cairo::check_status;
 using cairo::ContextPtr;
+using cairo::set_rgb;
 using cairo::SurfacePtr;
+using cairo::text;
 
 struct Canvas {
   SurfacePtr surface;
@@ -62,8 +64,6 @@ Canvas make_canvas(int width, int height, const std::string& path) {
 }
 
 void write_png(Canvas& c, const std::string& path) { cairo::write_png_atomically(c.surface.get(), c.cr.get(), path); }
-
-void set_rgb(cairo_t* cr, const Rgb& c) { cairo_set_source_rgb(cr, c[0], c[1], c[2]); }
 
 // ---------------------------------------------------------------------------------------------------------------
 // Geometry of the view
@@ -154,17 +154,6 @@ double auto_plot_height(const BBox& world, double w) {
 
 // ---------------------------------------------------------------------------------------------------------------
 // Text, scale bar, colour bar
-
-void text(cairo_t* cr, const std::string& s, double x, double y, double size, bool bold,
-          double align /*0 l, .5, 1 r*/) {
-  cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL,
-                         bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_font_size(cr, size);
-  cairo_text_extents_t ext;
-  cairo_text_extents(cr, s.c_str(), &ext);
-  cairo_move_to(cr, x - align * ext.x_advance, y);
-  cairo_show_text(cr, s.c_str());
-}
 
 std::string format_number(double v) {
   char buf[32];

@@ -34,23 +34,8 @@ constexpr Rgb kShade{0.93, 0.93, 0.93}; // outside the window that counts
 constexpr int kMaxSeries = 6;
 
 using cairo::check_status;
-
-void set_rgb(cairo_t* cr, const Rgb& c) { cairo_set_source_rgb(cr, c[0], c[1], c[2]); }
-
-/// Width of `s` at the font size, and (when draw) drawn with its baseline at y, aligned 0 left, 0.5 centre, 1 right.
-double text(cairo_t* cr, const std::string& s, double x, double y, double size, bool bold, double align,
-            bool draw = true) {
-  cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL,
-                         bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_font_size(cr, size);
-  cairo_text_extents_t ext;
-  cairo_text_extents(cr, s.c_str(), &ext);
-  if (draw) {
-    cairo_move_to(cr, x - align * ext.x_advance, y);
-    cairo_show_text(cr, s.c_str());
-  }
-  return ext.x_advance;
-}
+using cairo::set_rgb;
+using cairo::text;
 
 /// The smallest 1, 2 or 5 × 10^k at least `x` (> 0).
 double nice_step(double x) {

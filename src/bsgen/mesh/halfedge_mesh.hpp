@@ -48,4 +48,13 @@ HalfedgeMesh to_halfedge(const OceanMesh& mesh);
 /// Derived segment per run of equal boundary kind (segments_from_edges). Does not modify `hm`.
 OceanMesh to_ocean_mesh(const HalfedgeMesh& hm);
 
+/// A boundary halfedge leaving v (the one whose face is missing), or an invalid handle when v is interior.
+inline OpenMesh::HalfedgeHandle boundary_out(const TriHalfedge& m, OpenMesh::VertexHandle v) {
+  const OpenMesh::HalfedgeHandle h = m.halfedge_handle(v); // OpenMesh keeps a boundary halfedge here when there is one
+  if (h.is_valid() && m.is_boundary(h)) return h;
+  for (auto hh : m.voh_range(v))
+    if (m.is_boundary(hh)) return hh;
+  return OpenMesh::HalfedgeHandle();
+}
+
 } // namespace bsgen

@@ -6,15 +6,12 @@
 #include <string>
 #include <unordered_map>
 
+#include "bsgen/mesh/edge_key.hpp"
 #include "bsgen/metrics/quad_quality.hpp"
 
 namespace bsgen {
 
 namespace {
-
-std::uint64_t directed_key(int a, int b) {
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
-}
 
 void check_indices(const QuadMesh& mesh) {
   const int n = static_cast<int>(mesh.xy.size());

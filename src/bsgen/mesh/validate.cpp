@@ -1,5 +1,6 @@
 #include "bsgen/mesh/validate.hpp"
 
+#include "bsgen/mesh/edge_key.hpp"
 #include "bsgen/mesh/topology.hpp"
 
 #include <algorithm>
@@ -40,11 +41,6 @@ struct UnionFind {
     if (a != b) parent[std::max(a, b)] = std::min(a, b);
   }
 };
-
-std::uint64_t undirected_key(int a, int b) {
-  if (a > b) std::swap(a, b);
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
-}
 
 } // namespace
 

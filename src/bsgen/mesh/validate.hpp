@@ -13,9 +13,9 @@ namespace bsgen {
 /// Line numbers (1-based) of the entities of a mesh in its source file, so that validation errors can name them.
 /// Any vector may be empty (then errors name no line).
 struct SourceLines {
-  std::vector<std::size_t> node;                  ///< line of node i
-  std::vector<std::size_t> element;               ///< line of triangle i
-  std::vector<std::vector<std::size_t>> segment;  ///< line of node j of segment s
+  std::vector<std::size_t> node;                 ///< line of node i
+  std::vector<std::size_t> element;              ///< line of triangle i
+  std::vector<std::vector<std::size_t>> segment; ///< line of node j of segment s
 };
 
 /// Validates `mesh` as read from `file` and repairs what can be repaired safely.

@@ -29,15 +29,12 @@ requires(!std::is_arithmetic_v<Value> && !std::is_pointer_v<Value>) struct Defau
 #include <lemon/smart_graph.h>
 #pragma GCC diagnostic pop
 
+#include "bsgen/mesh/edge_key.hpp"
 #include "bsgen/mesh/topology.hpp"
 
 namespace bsgen {
 
 namespace {
-
-std::uint64_t directed_key(int a, int b) {
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
-}
 
 struct DualEdge {
   int s = -1, t = -1;

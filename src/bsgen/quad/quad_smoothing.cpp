@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "bsgen/core/error.hpp"
+#include "bsgen/geometry/segment_intersection.hpp"
 
 namespace bsgen {
 
@@ -227,18 +228,7 @@ private:
 
 std::uint64_t key(int a, int b) { return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b); }
 
-bool on_segment(Vec2 a, Vec2 b, Vec2 p) {
-  return std::min(a.x, b.x) <= p.x && p.x <= std::max(a.x, b.x) && std::min(a.y, b.y) <= p.y &&
-         p.y <= std::max(a.y, b.y);
-}
-
 /// Segments ab and cd intersect, touching included (a diagonal through another hexagon node is rejected).
-bool segments_touch(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
-  const double o1 = orient2d(a, b, c), o2 = orient2d(a, b, d), o3 = orient2d(c, d, a), o4 = orient2d(c, d, b);
-  if (((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0)) && ((o3 > 0 && o4 < 0) || (o3 < 0 && o4 > 0))) return true;
-  return (o1 == 0 && on_segment(a, b, c)) || (o2 == 0 && on_segment(a, b, d)) || (o3 == 0 && on_segment(c, d, a)) ||
-         (o4 == 0 && on_segment(c, d, b));
-}
 
 /// Segment from polygon corner p (neighbours prev, next, CCW polygon) towards b starts strictly inside the polygon.
 bool starts_inside(Vec2 prev, Vec2 p, Vec2 next, Vec2 b) {

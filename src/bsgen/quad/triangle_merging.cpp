@@ -7,15 +7,14 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "bsgen/geometry/segment_intersection.hpp"
+#include "bsgen/mesh/edge_key.hpp"
 #include "bsgen/metrics/quad_quality.hpp"
 
 namespace bsgen {
 
 namespace {
 
-std::uint64_t directed_key(int a, int b) {
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
-}
 std::uint64_t pair_key(int f, int g) { return f < g ? directed_key(f, g) : directed_key(g, f); }
 
 int face_size(const HybridFace& f) { return f[3] < 0 ? 3 : 4; }
@@ -292,17 +291,6 @@ private:
 };
 
 // ---- non-convex repair -------------------------------------------------------------------------------------------
-
-bool segments_touch(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
-  auto on_segment = [](Vec2 p, Vec2 q, Vec2 r) { // r on segment pq, given collinear
-    return std::min(p.x, q.x) <= r.x && r.x <= std::max(p.x, q.x) && std::min(p.y, q.y) <= r.y &&
-           r.y <= std::max(p.y, q.y);
-  };
-  const double o1 = orient2d(a, b, c), o2 = orient2d(a, b, d), o3 = orient2d(c, d, a), o4 = orient2d(c, d, b);
-  if (((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0)) && ((o3 > 0 && o4 < 0) || (o3 < 0 && o4 > 0))) return true;
-  return (o1 == 0 && on_segment(a, b, c)) || (o2 == 0 && on_segment(a, b, d)) || (o3 == 0 && on_segment(c, d, a)) ||
-         (o4 == 0 && on_segment(c, d, b));
-}
 
 /// O'Rourke's in-cone test: the segment from polygon vertex i towards point b starts inside the (CCW) polygon.
 bool in_cone(Vec2 prev, Vec2 a, Vec2 next, Vec2 b) {

@@ -20,13 +20,6 @@ constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 // The outgoing boundary halfedge of a boundary vertex (OpenMesh keeps it as halfedge_handle(v) after its own edits,
 // but we search so that the rule does not depend on that).
-HalfedgeHandle boundary_out(const TriHalfedge& m, VertexHandle v) {
-  HalfedgeHandle h = m.halfedge_handle(v);
-  if (h.is_valid() && m.is_boundary(h)) return h;
-  for (auto hh : m.voh_range(v))
-    if (m.is_boundary(hh)) return hh;
-  return HalfedgeHandle();
-}
 
 double turn(Vec2 a, Vec2 b, Vec2 c) {
   const Vec2 u = b - a;

@@ -21,12 +21,6 @@ using OpenMesh::VertexHandle;
 
 namespace {
 
-HalfedgeHandle boundary_out(const TriHalfedge& m, VertexHandle v) {
-  for (auto hh : m.voh_range(v))
-    if (m.is_boundary(hh)) return hh;
-  return HalfedgeHandle();
-}
-
 // One candidate operation in the heap. Lazy invalidation: an entry is live only while its version equals the
 // current version of its edge (collapse) or vertex (virtual contraction).
 struct Entry {

@@ -13,7 +13,9 @@ namespace bsgen {
 using OpenMesh::HalfedgeHandle;
 using OpenMesh::VertexHandle;
 
-namespace {
+// Named, not anonymous: BoundaryIndex::Impl holds these, and a unity build (BSGEN_UNITY) would see a class with
+// members of internal-linkage types.
+namespace virtual_contraction_detail {
 
 struct Cloud {
   std::vector<Vec2> pts;
@@ -24,11 +26,12 @@ struct Cloud {
 
 using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Cloud>, Cloud, 2, std::uint32_t>;
 
-HalfedgeHandle boundary_out(const TriHalfedge& m, VertexHandle v) {
-  for (auto hh : m.voh_range(v))
-    if (m.is_boundary(hh)) return hh;
-  return HalfedgeHandle();
-}
+} // namespace virtual_contraction_detail
+
+namespace {
+
+using virtual_contraction_detail::Cloud;
+using virtual_contraction_detail::Tree;
 
 bool is_wall(BoundaryKind k) { return k == BoundaryKind::Land || k == BoundaryKind::Island; }
 

@@ -8,7 +8,7 @@ namespace bsgen {
 
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
+constexpr double kRadPerDegree = M_PI / 180.0;
 
 NodeTide empty_tide(const OceanMesh& mesh, const io::Fort15& f15) {
   NodeTide t;
@@ -61,7 +61,7 @@ NodeTide node_tide_from_files(const OceanMesh& mesh, const io::Fort15* f15, cons
           throw InputError(f15_path, 0, "fort.17 sea edge names node " + std::to_string(n + 1) + " outside the mesh");
         ++count[n];
         for (std::size_t c = 0; c < nc; ++c)
-          sum[c][n] += std::polar(f17->constituents[c].emo.at(i), f17->constituents[c].efa.at(i) * kDeg);
+          sum[c][n] += std::polar(f17->constituents[c].emo.at(i), f17->constituents[c].efa.at(i) * kRadPerDegree);
       }
     }
     for (std::size_t n = 0; n < mesh.num_nodes(); ++n) {
@@ -70,7 +70,7 @@ NodeTide node_tide_from_files(const OceanMesh& mesh, const io::Fort15* f15, cons
       for (std::size_t c = 0; c < nc; ++c) {
         const std::complex<double> z = sum[c][n] / static_cast<double>(count[n]);
         t.amplitude[c][n] = std::abs(z);
-        t.phase_deg[c][n] = std::arg(z) / kDeg;
+        t.phase_deg[c][n] = std::arg(z) / kRadPerDegree;
       }
     }
     return t;
@@ -114,7 +114,7 @@ EdgeTide::EdgeTide(const SwMesh& mesh, const NodeTide& tide, double t_start_s, d
       int n = 0;
       for (int node : {edge.node_a, edge.node_b}) {
         if (!tide.has_value[node]) continue;
-        const double a = tide.amplitude[c][node], p = tide.phase_deg[c][node] * kDeg;
+        const double a = tide.amplitude[c][node], p = tide.phase_deg[c][node] * kRadPerDegree;
         sc += a * std::cos(p);
         ss += a * std::sin(p);
         ++n;
@@ -132,7 +132,7 @@ double EdgeTide::elevation(int slot, double t) const {
   const double tm = t + t_start_ - t_ref_;
   for (std::size_t c = 0; c < constituents_.size(); ++c) {
     const auto& k = constituents_[c];
-    const double arg = k.frequency * tm + k.equilibrium_arg_deg * kDeg;
+    const double arg = k.frequency * tm + k.equilibrium_arg_deg * kRadPerDegree;
     // A cos(arg − φ) = A cos φ cos arg + A sin φ sin arg.
     eta += k.nodal_factor * (cos_[c][slot] * std::cos(arg) + sin_[c][slot] * std::sin(arg));
   }
@@ -147,7 +147,7 @@ void EdgeTide::elevations(double t, std::vector<double>& out) const {
   const double tm = t + t_start_ - t_ref_, r = ramp(t);
   for (std::size_t c = 0; c < constituents_.size(); ++c) {
     const auto& k = constituents_[c];
-    const double arg = k.frequency * tm + k.equilibrium_arg_deg * kDeg;
+    const double arg = k.frequency * tm + k.equilibrium_arg_deg * kRadPerDegree;
     const double ca = r * k.nodal_factor * std::cos(arg), sa = r * k.nodal_factor * std::sin(arg);
     for (std::size_t i = 0; i < slots; ++i)
       out[i] += cos_[c][i] * ca + sin_[c][i] * sa;
