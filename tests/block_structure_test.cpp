@@ -128,7 +128,8 @@ TEST(BlockStructure, LargeIslandSurvivesAtTheCoarseLevel) {
   EXPECT_GE(islands, 1); // Galveston Island and the other large ones are about a block wide at N_B = 999
 }
 
-TEST(BlockStructure, ArchipelagoRandomSweep) {
+// Slow under the sanitizers (40 s): the Release pass runs it.
+TEST(BlockStructureSlow, ArchipelagoRandomSweep) {
   std::mt19937 rng(20261213);
   for (int k = 0; k < 6; ++k) {
     const unsigned seed = 1 + rng() % 40;

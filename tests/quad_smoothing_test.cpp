@@ -287,5 +287,6 @@ TEST(QuadSmoothing, RealBahamas53) { real_case("bahamas.14", 53); }
 // Gulf's single non-convex quad has its reflex corner on a concave coast node that no move or re-split fixes.
 TEST(QuadSmoothing, RealGulfOfMexico300) { real_case("gulf_of_mexico.14", 300, false); }
 TEST(QuadSmoothing, RealWnatEast300) { real_case("wnat_east.14", 300); }
-TEST(QuadSmoothing, RealWnatEast1000) { real_case("wnat_east.14", 1000); }
+// Slow under the sanitizers (40 s): the Release pass runs it; the other real cases run in both.
+TEST(QuadSmoothingSlow, RealWnatEast1000) { real_case("wnat_east.14", 1000); }
 TEST(QuadSmoothing, RealNorthSea250) { real_case("north_sea.msh", 250); }

@@ -297,7 +297,8 @@ void compare_on_real_mesh(const BlockGrid& grid, int P, const std::string& what)
 
 } // namespace
 
-TEST(RankPartitionReal, BahamasAndGulfOfMexicoBeatIndexOrder) {
+// Slow under the sanitizers (20 s): the Release pass runs it.
+TEST(RankPartitionRealSlow, BahamasAndGulfOfMexicoBeatIndexOrder) {
   BSGEN_REQUIRE_MESH(bahamas, "bahamas.14");
   compare_on_real_mesh(real_block_grid(bahamas, 84), 4, "Bahamas N_B=84 P=4");
   BSGEN_REQUIRE_MESH(gulf, "gulf_of_mexico.14");

@@ -357,7 +357,8 @@ TEST(RemeshStage, Bahamas) {
   }
 }
 
-TEST(RemeshStage, GulfOfMexico) {
+// The larger real meshes are Slow (20–30 s each under the sanitizers, which keep RemeshStage.Bahamas).
+TEST(RemeshStageSlow, GulfOfMexico) {
   BSGEN_REQUIRE_MESH(path, "gulf_of_mexico.14");
   const OceanMesh input = load_metric(path.string(), CppProjection{-94.5, 29.0});
   for (int blocks : {300, 999}) {
@@ -369,14 +370,14 @@ TEST(RemeshStage, GulfOfMexico) {
   }
 }
 
-TEST(RemeshStage, WesternNorthAtlantic) {
+TEST(RemeshStageSlow, WesternNorthAtlantic) {
   BSGEN_REQUIRE_MESH(path, "wnat_east.14");
   const OceanMesh input = load_metric(path.string());
   const StageOutcome o = simplify_and_remesh(input, 1000);
   expect_sound(o, 1000, 0.4); // measured min 0.500
 }
 
-TEST(RemeshStage, ArchipelagoRandomBlockCounts) {
+TEST(RemeshStageSlow, ArchipelagoRandomBlockCounts) {
   ExampleOptions eo;
   eo.name = "archipelago";
   const OceanMesh input = make_example(eo);
