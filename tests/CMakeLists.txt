@@ -4,6 +4,10 @@ include(GoogleTest)
 file(GLOB BSGEN_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(bsgen_tests ${BSGEN_TEST_SOURCES} test_support.cpp)
 target_link_libraries(bsgen_tests PRIVATE bsgen_lib GTest::gtest GTest::gtest_main)
+if(BSGEN_UNITY)
+  # GoogleTest's headers dominate each test's compile time: eight test files per translation unit.
+  set_target_properties(bsgen_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+endif()
 target_include_directories(bsgen_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(bsgen_tests PRIVATE BSGEN_DEFAULT_MESH_DIR="${BSGEN_MESH_DIR}"
                                                BSGEN_CLI_PATH="$<TARGET_FILE:bsgen>")

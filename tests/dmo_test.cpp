@@ -45,14 +45,14 @@ TestMesh grid(int n, double h = 1.0, double amp = 0.0, unsigned seed = 1) {
   return m;
 }
 
-double mean_ratio(Vec2 a, Vec2 b, Vec2 c) {
+double reference_mean_ratio(Vec2 a, Vec2 b, Vec2 c) {
   return 2.0 * std::sqrt(3.0) * orient2d(a, b, c) / (norm2(b - a) + norm2(c - b) + norm2(a - c));
 }
 
 double min_mean_ratio(const std::vector<Vec2>& p, const std::vector<std::array<int, 3>>& t) {
   double q = INFINITY;
   for (const auto& f : t)
-    q = std::min(q, mean_ratio(p[f[0]], p[f[1]], p[f[2]]));
+    q = std::min(q, reference_mean_ratio(p[f[0]], p[f[1]], p[f[2]]));
   return q;
 }
 

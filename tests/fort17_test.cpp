@@ -66,7 +66,7 @@ Mini14 read_mini14(const std::filesystem::path& p) {
 
 std::array<int, 2> key(int a, int b) { return {std::min(a, b), std::max(a, b)}; }
 
-template <class F> void expect_error(F&& f, std::size_t line, const std::string& part) {
+template <class F> void expect_fort17_error(F&& f, std::size_t line, const std::string& part) {
   try {
     f();
     ADD_FAILURE() << "no InputError (expected line " << line << ": " << part << ")";
@@ -158,33 +158,33 @@ TEST(Fort17Square, RadiationAndRiverKinds) {
 TEST(Fort17Errors, BadInputsNameTheLine) {
   Diagnostics d;
   auto rd = [&](const std::string& text) { read_fort17_text("bad.17", text, d); };
-  expect_error([&] { rd(with(3, "2 3 x 1 2")); }, 3, "expected an integer");
-  expect_error([&] { rd(with(20, "0.6 nan")); }, 20, "not a finite number");
-  expect_error([&] { rd(with(1, "6")); }, 7, "edge line"); // the first element line is read as a sixth edge
-  expect_error([&] { rd(with(3, "1 3 1 1 2")); }, 3, "edge id 1 listed twice");
-  expect_error([&] { rd(with(8, "2 4 5 3")); }, 8, "does not border it");
-  expect_error([&] { rd(with(10, "1 3")); }, 10, "interior list names boundary edge 3");
-  expect_error([&] { rd(with(13, "2 3")); }, 17, "edge 3 listed twice");
-  expect_error([&] { rd(with(11, "7 ! land")); }, 11, "exceeds");
-  expect_error([&] { rd(with(3, "2 3 1 1 99")); }, 3, "out of range");
+  expect_fort17_error([&] { rd(with(3, "2 3 x 1 2")); }, 3, "expected an integer");
+  expect_fort17_error([&] { rd(with(20, "0.6 nan")); }, 20, "not a finite number");
+  expect_fort17_error([&] { rd(with(1, "6")); }, 7, "edge line"); // the first element line is read as a sixth edge
+  expect_fort17_error([&] { rd(with(3, "1 3 1 1 2")); }, 3, "edge id 1 listed twice");
+  expect_fort17_error([&] { rd(with(8, "2 4 5 3")); }, 8, "does not border it");
+  expect_fort17_error([&] { rd(with(10, "1 3")); }, 10, "interior list names boundary edge 3");
+  expect_fort17_error([&] { rd(with(13, "2 3")); }, 17, "edge 3 listed twice");
+  expect_fort17_error([&] { rd(with(11, "7 ! land")); }, 11, "exceeds");
+  expect_fort17_error([&] { rd(with(3, "2 3 1 1 99")); }, 3, "out of range");
   // Truncated: the last constituent lacks its second value.
   auto l = test::split_lines(kSquare);
   l.pop_back();
-  expect_error([&] { rd(test::join_lines(l)); }, 21, "has 1 of 2 open-sea values");
+  expect_fort17_error([&] { rd(test::join_lines(l)); }, 21, "has 1 of 2 open-sea values");
   // Truncated inside the element list.
   l = {l.begin(), l.begin() + 7};
-  expect_error([&] { rd(test::join_lines(l)); }, 7, "unexpected end of file");
+  expect_fort17_error([&] { rd(test::join_lines(l)); }, 7, "unexpected end of file");
   // Forcing values with no sea edges.
   l = test::split_lines(kSquare);
   l.at(16 - 1) = "0 ! sea";
   l.erase(l.begin() + 16, l.begin() + 18);
-  expect_error([&] { rd(test::join_lines(l)); }, 17, "no open-sea edges");
+  expect_fort17_error([&] { rd(test::join_lines(l)); }, 17, "no open-sea edges");
   // A land entry naming the interior edge (the interior list emptied first).
   l = test::split_lines(kSquare);
   l.at(9 - 1) = "0 ! interior";
   l.erase(l.begin() + 9);
   l.at(11 - 1) = "1 2";
-  expect_error([&] { rd(test::join_lines(l)); }, 11, "land list names interior edge 2");
+  expect_fort17_error([&] { rd(test::join_lines(l)); }, 11, "land list names interior edge 2");
   EXPECT_THROW(read_fort17("/nonexistent/fort.17", d), InputError);
 }
 

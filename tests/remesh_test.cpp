@@ -32,16 +32,6 @@ namespace {
 using OpenMesh::EdgeHandle;
 using OpenMesh::VertexHandle;
 
-OceanMesh load_metric(const std::string& path, std::optional<CppProjection> centre = std::nullopt) {
-  Diagnostics diag;
-  OceanMesh om = io::read_fort14(path, diag);
-  if (looks_geographic(om)) {
-    om.crs.kind = CoordinateKind::Geographic;
-    om = project_to_metres(om, centre);
-  }
-  return om;
-}
-
 std::size_t edges_of_kind(const HalfedgeMesh& hm, BoundaryKind k) {
   std::size_t n = 0;
   for (auto e : hm.mesh.edges())
@@ -349,7 +339,7 @@ void expect_sound(const StageOutcome& o, int blocks, double min_q) {
 
 TEST(RemeshStage, Bahamas) {
   BSGEN_REQUIRE_MESH(path, "bahamas.14");
-  const OceanMesh input = load_metric(path.string());
+  const OceanMesh input = test::load_metric(path.string());
   for (int blocks : {50, 53, 100, 250, 2000}) {
     SCOPED_TRACE(blocks);
     const StageOutcome o = simplify_and_remesh(input, blocks);
@@ -360,7 +350,7 @@ TEST(RemeshStage, Bahamas) {
 // The larger real meshes are Slow (20–30 s each under the sanitizers, which keep RemeshStage.Bahamas).
 TEST(RemeshStageSlow, GulfOfMexico) {
   BSGEN_REQUIRE_MESH(path, "gulf_of_mexico.14");
-  const OceanMesh input = load_metric(path.string(), CppProjection{-94.5, 29.0});
+  const OceanMesh input = test::load_metric(path.string(), CppProjection{-94.5, 29.0});
   for (int blocks : {300, 999}) {
     SCOPED_TRACE(blocks);
     const StageOutcome o = simplify_and_remesh(input, blocks);
@@ -372,7 +362,7 @@ TEST(RemeshStageSlow, GulfOfMexico) {
 
 TEST(RemeshStageSlow, WesternNorthAtlantic) {
   BSGEN_REQUIRE_MESH(path, "wnat_east.14");
-  const OceanMesh input = load_metric(path.string());
+  const OceanMesh input = test::load_metric(path.string());
   const StageOutcome o = simplify_and_remesh(input, 1000);
   expect_sound(o, 1000, 0.4); // measured min 0.500
 }

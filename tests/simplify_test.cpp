@@ -23,16 +23,6 @@
 namespace bsgen {
 namespace {
 
-OceanMesh load_metric(const std::string& path, std::optional<CppProjection> centre = std::nullopt) {
-  Diagnostics diag;
-  OceanMesh om = io::read_fort14(path, diag);
-  if (looks_geographic(om)) {
-    om.crs.kind = CoordinateKind::Geographic;
-    om = project_to_metres(om, centre);
-  }
-  return om;
-}
-
 // Point-in-mesh queries on the simplified mesh through a uniform grid of triangle bounding boxes.
 class CoverIndex {
 public:
@@ -153,7 +143,7 @@ void expect_sound(const Outcome& o, int blocks) {
 
 TEST(Simplify, BahamasBlockCounts) {
   BSGEN_REQUIRE_MESH(path, "bahamas.14");
-  const OceanMesh input = load_metric(path.string());
+  const OceanMesh input = test::load_metric(path.string());
   const auto in_features = test::boundary_feature_points(input);
   ASSERT_EQ(holes(input), 1u);
   for (int blocks : {50, 53, 100, 250}) {
@@ -173,7 +163,7 @@ TEST(Simplify, BahamasBlockCounts) {
 
 TEST(Simplify, GulfOfMexico) {
   BSGEN_REQUIRE_MESH(path, "gulf_of_mexico.14");
-  const OceanMesh input = load_metric(path.string(), CppProjection{-94.5, 29.0});
+  const OceanMesh input = test::load_metric(path.string(), CppProjection{-94.5, 29.0});
   const Outcome o = simplify_and_check(input, 300);
   expect_sound(o, 300);
   EXPECT_GT(open_sea_edges(o.coarse), 0u);
@@ -188,7 +178,7 @@ TEST(Simplify, GulfOfMexico) {
 
 TEST(Simplify, WesternNorthAtlantic) {
   BSGEN_REQUIRE_MESH(path, "wnat_east.14");
-  const OceanMesh input = load_metric(path.string());
+  const OceanMesh input = test::load_metric(path.string());
   const Outcome o = simplify_and_check(input, 1000);
   expect_sound(o, 1000);
   EXPECT_GT(open_sea_edges(o.coarse), 0u);
@@ -229,7 +219,7 @@ TEST(Simplify, ArchipelagoIslands) {
 
 TEST(Simplify, VirtualContractionsOffStillSound) {
   BSGEN_REQUIRE_MESH(path, "bahamas.14");
-  const OceanMesh input = load_metric(path.string());
+  const OceanMesh input = test::load_metric(path.string());
   SimplifyOptions opt;
   opt.virtual_contractions = false;
   const Outcome o = simplify_and_check(input, 53, opt);

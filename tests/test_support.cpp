@@ -6,6 +6,7 @@
 #include <random>
 #include <sstream>
 
+#include "bsgen/io/fort14.hpp"
 #include "bsgen/simplify/collapse_rules.hpp"
 #include <sys/wait.h>
 
@@ -148,4 +149,14 @@ QuadMesh square_quads(Vec2 origin, int nx, int ny, double h) {
   }
   return m;
 }
+OceanMesh load_metric(const std::string& path, std::optional<CppProjection> centre) {
+  Diagnostics diag;
+  OceanMesh om = io::read_fort14(path, diag);
+  if (looks_geographic(om)) {
+    om.crs.kind = CoordinateKind::Geographic;
+    om = project_to_metres(om, centre);
+  }
+  return om;
+}
+
 } // namespace bsgen::test
