@@ -7,6 +7,9 @@ target_link_libraries(bsgen_tests PRIVATE bsgen_lib GTest::gtest GTest::gtest_ma
 if(BSGEN_UNITY)
   # GoogleTest's headers dominate each test's compile time: eight test files per translation unit.
   set_target_properties(bsgen_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+  # Merged, the tests inline enough of libstdc++ for GCC 12's known false positives in std::string (-Wrestrict) and
+  # std::regex (-Wmaybe-uninitialized at -O1) to fire; both are in system headers.
+  target_compile_options(bsgen_tests PRIVATE -Wno-restrict -Wno-maybe-uninitialized)
 endif()
 target_include_directories(bsgen_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(bsgen_tests PRIVATE BSGEN_DEFAULT_MESH_DIR="${BSGEN_MESH_DIR}"
