@@ -90,7 +90,7 @@ BoundaryFitStats smooth_boundary_on_contour(std::vector<Vec2>& positions, const 
 /// Undoes moves that put two chain vertices on one point. A DMO pass with a projection onto the contour (the slide
 /// step) moves vertices of one colour at once, so two non-adjacent vertices either side of a coast spike can both
 /// land on its tip: no triangle degenerates, yet the grid has a duplicate node. Among the chain vertices and the
-/// grid's boundary vertices (which may sit on the coast too), two closer than 1e-6 × the shorter mean incident edge
+/// grid's boundary vertices (which may sit on the coast too), two closer than 1e-6 × the longer mean incident edge
 /// count as coincident; of such a pair, the one that moved (the higher index when both
 /// did) returns to its `before` position. A triangle of a returned vertex that is then worse (mean ratio) than in
 /// both `before` and `positions` returns its other moved vertices too, until none is; so no triangle ends worse than

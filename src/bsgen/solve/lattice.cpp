@@ -118,7 +118,7 @@ LatticeKernel::LatticeKernel(const SwMesh& mesh, const LatticeLayout& layout, co
       if (lc >= 0 && uc >= 0)
         interior_[g] = 1;
       else
-        special.push_back({static_cast<int>(g), e, flip});
+        special.push_back({slot, e, flip});
     };
     for (int i = 0; i < n_; ++i)
       for (int j = 0; j < m; ++j)

@@ -42,7 +42,7 @@ class LatticeKernel {
 public:
   /// Edge families per fragment, in slot order: H (n·(n−1)), V ((n−1)·n), D ((n−1)²).
   struct Special {
-    int slot;  ///< global slot (fragment · slots_per_fragment + local)
+    int slot;  ///< local slot in its fragment
     int edge;  ///< solver edge
     bool flip; ///< the solver edge runs from the lattice's U side to its L side
   };

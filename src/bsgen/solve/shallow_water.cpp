@@ -193,7 +193,7 @@ void ShallowWaterSolver::lattice_stage(const SwState& in, double t, double dt, S
       for (const LatticeKernel::Special& sp : lk.special()[k]) {
         double f[5];
         edge_flux(in, sp.edge, f);
-        double* o = flux + 5 * static_cast<std::size_t>(sp.slot - static_cast<long>(slots) * fr);
+        double* o = flux + 5 * static_cast<std::size_t>(sp.slot);
         if (sp.flip) {
           o[0] = -f[0], o[1] = -f[1], o[2] = -f[2], o[3] = f[4], o[4] = f[3];
         } else {
