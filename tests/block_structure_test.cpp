@@ -65,20 +65,22 @@ void expect_valid_blocks(const OceanMesh& input, const BlockStructure& bs, int b
 
 /// §3.1: the simplified mesh covers the input domain — every input node is inside it or within a small fraction of
 /// the nearest coarse boundary edge's length of its boundary (nearly straight boundary vertices, with turn angles
-/// below the 3° convexity threshold, are collapsed to the midpoint and may cut off a thin sliver).
+/// below the 3° convexity threshold, are collapsed to the midpoint and may cut off a thin sliver). The exception are
+/// the dead-end channels closed before simplifying: only nodes of their triangles (3 per triangle at most) may lie
+/// farther out.
 void expect_covers(const OceanMesh& input, const BlockStructure& bs) {
   const TriangleLocator loc(bs.simplified);
   const Coastline coast = build_coastline(bs.simplified);
-  std::size_t outside = 0;
-  double worst = 0.0;
+  std::size_t outside = 0, far_out = 0;
   for (Vec2 p : input.xy) {
     if (loc.locate(p) >= 0) continue;
     ++outside;
     const NearestHit hit = coast.nearest(p);
     const CoastSegment& seg = coast.segments()[hit.segment];
-    worst = std::max(worst, hit.distance / distance(seg.a, seg.b));
+    far_out += hit.distance / distance(seg.a, seg.b) >= 0.03;
   }
-  EXPECT_LT(worst, 0.03) << outside << " input nodes outside the simplified mesh";
+  EXPECT_LE(far_out, 3 * bs.simplify.channel_triangles) << outside << " input nodes outside the simplified mesh, "
+                                                        << bs.simplify.channel_triangles << " channel triangles closed";
 }
 
 io::LoadedMesh load(const std::filesystem::path& path) {

@@ -47,7 +47,7 @@ int fort14_neta(const std::filesystem::path& p) {
 }
 
 /// Expects an InputError whose location is `line` and whose message contains `part`.
-template <class F> void expect_error(F&& f, std::size_t line, const std::string& part) {
+template <class F> void expect_fort15_error(F&& f, std::size_t line, const std::string& part) {
   try {
     f();
     ADD_FAILURE() << "no InputError (expected line " << line << ": " << part << ")";
@@ -242,10 +242,11 @@ TEST(Fort15Plain, TableLengthMustMatchNeta) {
   const auto lines = test::split_lines(kPlain);
   Diagnostics d;
   // NETA = 4: the M2 table ends at the K1 name line.
-  expect_error([&] { read_fort15_text("plain.15", kPlain, d, 4); }, line_of(lines, "0.1 200.0") - 1,
-               "ends after 3 lines, expected 4");
+  expect_fort15_error([&] { read_fort15_text("plain.15", kPlain, d, 4); }, line_of(lines, "0.1 200.0") - 1,
+                      "ends after 3 lines, expected 4");
   // NETA = 2: the third row is one too many.
-  expect_error([&] { read_fort15_text("plain.15", kPlain, d, 2); }, line_of(lines, "0.7 12.0"), "more than 2 lines");
+  expect_fort15_error([&] { read_fort15_text("plain.15", kPlain, d, 2); }, line_of(lines, "0.7 12.0"),
+                      "more than 2 lines");
 }
 
 TEST(Fort15Plain, InferredTablesMustAgree) {
@@ -253,8 +254,8 @@ TEST(Fort15Plain, InferredTablesMustAgree) {
   const std::size_t k1_last = line_of(lines, "0.3 202.0");
   lines.erase(lines.begin() + static_cast<long>(k1_last) - 1); // K1 table now has 2 rows
   Diagnostics d;
-  expect_error([&] { read_fort15_text("plain.15", test::join_lines(lines), d); }, k1_last,
-               "ends after 2 lines, expected 3");
+  expect_fort15_error([&] { read_fort15_text("plain.15", test::join_lines(lines), d); }, k1_last,
+                      "ends after 2 lines, expected 3");
 }
 
 TEST(Fort15Errors, NonNumericNanTruncatedAndCounts) {
@@ -265,27 +266,27 @@ TEST(Fort15Errors, NonNumericNanTruncatedAndCounts) {
     l[line_of(l, key) - 1] = value;
     return test::join_lines(l);
   };
-  expect_error([&] { read_fort15_text("p.15", with("! DTDP", "two ! DTDP"), d); }, line_of(lines, "! DTDP"),
-               "expected a number");
-  expect_error([&] { read_fort15_text("p.15", with("! G", "nan ! G"), d); }, line_of(lines, "! G"), "G");
-  expect_error([&] { read_fort15_text("p.15", with("! ICS", "x ! ICS"), d); }, line_of(lines, "! ICS"),
-               "expected an integer");
+  expect_fort15_error([&] { read_fort15_text("p.15", with("! DTDP", "two ! DTDP"), d); }, line_of(lines, "! DTDP"),
+                      "expected a number");
+  expect_fort15_error([&] { read_fort15_text("p.15", with("! G", "nan ! G"), d); }, line_of(lines, "! G"), "G");
+  expect_fort15_error([&] { read_fort15_text("p.15", with("! ICS", "x ! ICS"), d); }, line_of(lines, "! ICS"),
+                      "expected an integer");
   // NBFR larger than the list: the first table name is taken as a third constituent, then its first row fails as
   // "AMIG FF FACE".
-  expect_error([&] { read_fort15_text("p.15", with("! NBFR", "3 ! NBFR"), d); }, line_of(lines, "0.5 10.0"),
-               "AMIG FF FACE");
+  expect_fort15_error([&] { read_fort15_text("p.15", with("! NBFR", "3 ! NBFR"), d); }, line_of(lines, "0.5 10.0"),
+                      "AMIG FF FACE");
   // NSTAE larger than the station list.
-  expect_error([&] { read_fort15_text("p.15", with("! NSTAE", "3 ! NSTAE"), d); }, line_of(lines, "! NOUTV"),
-               "NSTAE = 3 but only 2");
+  expect_fort15_error([&] { read_fort15_text("p.15", with("! NSTAE", "3 ! NSTAE"), d); }, line_of(lines, "! NOUTV"),
+                      "NSTAE = 3 but only 2");
   // NSTAE smaller than the station list.
-  expect_error([&] { read_fort15_text("p.15", with("! NSTAE", "1 ! NSTAE"), d); }, line_of(lines, "Buoy B"),
-               "more station lines");
-  expect_error([&] { read_fort15_text("p.15", with("! NTIF", "-1 ! NTIF"), d); }, line_of(lines, "! NTIF"),
-               "negative count");
+  expect_fort15_error([&] { read_fort15_text("p.15", with("! NSTAE", "1 ! NSTAE"), d); }, line_of(lines, "Buoy B"),
+                      "more station lines");
+  expect_fort15_error([&] { read_fort15_text("p.15", with("! NTIF", "-1 ! NTIF"), d); }, line_of(lines, "! NTIF"),
+                      "negative count");
   // Truncated in the middle of the station list.
   const std::size_t cut = line_of(lines, "Pier A");
   std::vector<std::string> head(lines.begin(), lines.begin() + static_cast<long>(cut));
-  expect_error([&] { read_fort15_text("p.15", test::join_lines(head), d); }, cut, "unexpected end of file");
+  expect_fort15_error([&] { read_fort15_text("p.15", test::join_lines(head), d); }, cut, "unexpected end of file");
   EXPECT_THROW(read_fort15("/nonexistent/fort.15", d), InputError);
 }
 
@@ -383,8 +384,8 @@ TEST(Fort15Shared, BahamasWithTablesAppended) {
   EXPECT_EQ(f.forcing_table_lines.end, at + tables.size());
   EXPECT_EQ(f.elevation_stations.size(), 4u);
   // With the wrong NETA the table length is reported at the first line that does not fit.
-  expect_error([&] { read_fort15_text("bahamas+tables.15", test::join_lines(lines), d, 40); }, at + 41,
-               "ends after 39 lines, expected 40");
+  expect_fort15_error([&] { read_fort15_text("bahamas+tables.15", test::join_lines(lines), d, 40); }, at + 41,
+                      "ends after 39 lines, expected 40");
 }
 
 TEST(Fort15Shared, GulfOfMexico) {
@@ -473,15 +474,15 @@ TEST(Fort15Errors, SharedFileDamaged) {
     l[line_of(l, key) - 1] = value;
     return test::join_lines(l);
   };
-  expect_error([&] { read_fort15_text("b.15", with("! DT -", " 5.0x ! DT - TIME STEP"), d); }, line_of(lines, "! DT -"),
-               "DT");
-  expect_error([&] { read_fort15_text("b.15", with("SLAM0", " 282.5 nan ! SLAM0,SFEA0"), d); }, line_of(lines, "SLAM0"),
-               "SFEA0");
+  expect_fort15_error([&] { read_fort15_text("b.15", with("! DT -", " 5.0x ! DT - TIME STEP"), d); },
+                      line_of(lines, "! DT -"), "DT");
+  expect_fort15_error([&] { read_fort15_text("b.15", with("SLAM0", " 282.5 nan ! SLAM0,SFEA0"), d); },
+                      line_of(lines, "SLAM0"), "SFEA0");
   // NBFR 6 with 5 constituents: a number is found where the sixth name should be.
-  expect_error([&] { read_fort15_text("b.15", with("NBFR", " 6 ! NBFR"), d); }, line_of(lines, "NOUTE"),
-               "expected a constituent name");
-  expect_error([&] { read_fort15_text("b.15", with("ELEVATION RECORDING", " 5 ! NSTAE"), d); }, line_of(lines, "NOUTV"),
-               "NSTAE = 5 but only 4");
+  expect_fort15_error([&] { read_fort15_text("b.15", with("NBFR", " 6 ! NBFR"), d); }, line_of(lines, "NOUTE"),
+                      "expected a constituent name");
+  expect_fort15_error([&] { read_fort15_text("b.15", with("ELEVATION RECORDING", " 5 ! NSTAE"), d); },
+                      line_of(lines, "NOUTV"), "NSTAE = 5 but only 4");
   std::vector<std::string> head(lines.begin(), lines.begin() + 30);
-  expect_error([&] { read_fort15_text("b.15", test::join_lines(head), d); }, 30, "unexpected end of file");
+  expect_fort15_error([&] { read_fort15_text("b.15", test::join_lines(head), d); }, 30, "unexpected end of file");
 }

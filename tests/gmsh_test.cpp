@@ -147,7 +147,7 @@ std::string edit(std::string text, const std::string& from, const std::string& t
 }
 
 // Expects read_gmsh to throw InputError at `line` with `fragment` in the message.
-void expect_error(const std::string& text, std::size_t line, const std::string& fragment) {
+void expect_gmsh_error(const std::string& text, std::size_t line, const std::string& fragment) {
   try {
     read_text(text);
     ADD_FAILURE() << "no error; expected line " << line << ": " << fragment;
@@ -329,32 +329,33 @@ TEST(GmshRead, RepeatedTrianglesAndHigherOrder) {
 TEST(GmshRead, Errors) {
   // kSquare22 lines: 1 $MeshFormat, 2 version, 10 $Nodes, 11 count, 12..15 nodes, 16 $EndNodes, 17 $Elements,
   // 18 count, 19..25 elements, 26 $EndElements.
-  expect_error(edit(kSquare22, "2.2 0 8", "2.2 1 8"), 2, "binary .msh is not supported; save as ASCII");
-  expect_error(edit(kSquare41, "4.1 0 8", "4.1 1 8"), 2, "binary .msh is not supported");
-  expect_error(edit(kSquare41, "4.1 0 8", "4 0 8"), 2, "not supported; save as version 4.1 or 2.2");
-  expect_error(edit(kSquare22, "$EndNodes\n", ""), 16, "expected $EndNodes");
-  expect_error(edit(kSquare22, "$EndElements\n", ""), 25, "missing $EndElements");
-  expect_error(edit(kSquare22, "7 2 2 3 1 1 3 4", "7 2 2 3 1 1 3 9"), 25, "unknown node tag 9");
-  expect_error(kSquare22.substr(0, kSquare22.find("3 1 1 0")), 13, "unexpected end of file");
-  expect_error(edit(kSquare22, "2 1 0 0", "2 abc 0 0"), 13, "expected a number");
-  expect_error(edit(kSquare22, "3 1 1 0", "3 1 nan 0"), 14, "not a finite number");
-  expect_error(edit(kSquare22, "4\n1 0 0 0", "5\n1 0 0 0"), 16, "section ended early");
-  expect_error(edit(kSquare22, "4 0 1 0", "1 0 1 0"), 15, "duplicate node tag 1");
-  expect_error(edit(kSquare22, "7 2 2 3 1 1 3 4", "7 3 2 3 1 1 2 3 4"), 25, "quadrangles are not supported as input");
-  expect_error(edit(kSquare22, "7 2 2 3 1 1 3 4", "7 2 2 3 1 1 3"), 25, "needs 3 nodes, found 2");
-  expect_error(edit(kSquare22, "$MeshFormat", "$Mesh"), 1, "must start with $MeshFormat");
+  expect_gmsh_error(edit(kSquare22, "2.2 0 8", "2.2 1 8"), 2, "binary .msh is not supported; save as ASCII");
+  expect_gmsh_error(edit(kSquare41, "4.1 0 8", "4.1 1 8"), 2, "binary .msh is not supported");
+  expect_gmsh_error(edit(kSquare41, "4.1 0 8", "4 0 8"), 2, "not supported; save as version 4.1 or 2.2");
+  expect_gmsh_error(edit(kSquare22, "$EndNodes\n", ""), 16, "expected $EndNodes");
+  expect_gmsh_error(edit(kSquare22, "$EndElements\n", ""), 25, "missing $EndElements");
+  expect_gmsh_error(edit(kSquare22, "7 2 2 3 1 1 3 4", "7 2 2 3 1 1 3 9"), 25, "unknown node tag 9");
+  expect_gmsh_error(kSquare22.substr(0, kSquare22.find("3 1 1 0")), 13, "unexpected end of file");
+  expect_gmsh_error(edit(kSquare22, "2 1 0 0", "2 abc 0 0"), 13, "expected a number");
+  expect_gmsh_error(edit(kSquare22, "3 1 1 0", "3 1 nan 0"), 14, "not a finite number");
+  expect_gmsh_error(edit(kSquare22, "4\n1 0 0 0", "5\n1 0 0 0"), 16, "section ended early");
+  expect_gmsh_error(edit(kSquare22, "4 0 1 0", "1 0 1 0"), 15, "duplicate node tag 1");
+  expect_gmsh_error(edit(kSquare22, "7 2 2 3 1 1 3 4", "7 3 2 3 1 1 2 3 4"), 25,
+                    "quadrangles are not supported as input");
+  expect_gmsh_error(edit(kSquare22, "7 2 2 3 1 1 3 4", "7 2 2 3 1 1 3"), 25, "needs 3 nodes, found 2");
+  expect_gmsh_error(edit(kSquare22, "$MeshFormat", "$Mesh"), 1, "must start with $MeshFormat");
   // kSquare41: 18 node header, 29 last coordinates, 41 triangle block header.
-  expect_error(edit(kSquare41, "3 4 10 40", "3 5 10 40"), 29, "node blocks hold 4 nodes, the header announces 5");
-  expect_error(edit(kSquare41, "4 7 1 7", "4 6 1 7"), 41, "hold more than the 6 elements");
-  expect_error(edit(kSquare41, "1 1 0 0.5", "1 1 0"), 26, "expected 4 fields");
-  expect_error(edit(kSquare41, "$PhysicalNames", "$PartitionedEntities\n$EndPartitionedEntities\n$PhysicalNames"), 4,
-               "partitioned");
+  expect_gmsh_error(edit(kSquare41, "3 4 10 40", "3 5 10 40"), 29, "node blocks hold 4 nodes, the header announces 5");
+  expect_gmsh_error(edit(kSquare41, "4 7 1 7", "4 6 1 7"), 41, "hold more than the 6 elements");
+  expect_gmsh_error(edit(kSquare41, "1 1 0 0.5", "1 1 0"), 26, "expected 4 fields");
+  expect_gmsh_error(edit(kSquare41, "$PhysicalNames", "$PartitionedEntities\n$EndPartitionedEntities\n$PhysicalNames"),
+                    4, "partitioned");
 }
 
 TEST(GmshRead, NoTrianglesIsAnError) {
   const std::string text = "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n1\n1 0 0 0\n$EndNodes\n$Elements\n0\n"
                            "$EndElements\n";
-  expect_error(text, 10, "no triangles");
+  expect_gmsh_error(text, 10, "no triangles");
 }
 
 TEST(GmshRead, EveryTruncationIsACleanError) {

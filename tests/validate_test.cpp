@@ -46,7 +46,7 @@ struct Fixture {
   }
 };
 
-void expect_error(Fixture& f, std::size_t line, const std::string& word) {
+void expect_validation_error(Fixture& f, std::size_t line, const std::string& word) {
   Diagnostics diag;
   try {
     bsgen::validate_mesh(f.mesh, "m.14", f.lines, diag);
@@ -105,37 +105,37 @@ TEST(ValidateMesh, RemovesUnusedNodesAndRenumbers) {
 TEST(ValidateMesh, NonFiniteValues) {
   Fixture f;
   f.mesh.xy[2].y = std::numeric_limits<double>::quiet_NaN();
-  expect_error(f, 12, "finite");
+  expect_validation_error(f, 12, "finite");
   Fixture g;
   g.mesh.depth[3] = std::numeric_limits<double>::infinity();
-  expect_error(g, 13, "finite");
+  expect_validation_error(g, 13, "finite");
 }
 
 TEST(ValidateMesh, IndexOutOfRange) {
   Fixture f;
   f.mesh.triangles[1] = {0, 2, 4};
-  expect_error(f, 21, "out of range");
+  expect_validation_error(f, 21, "out of range");
   Fixture g;
   g.mesh.triangles[0] = {-1, 1, 2};
-  expect_error(g, 20, "out of range");
+  expect_validation_error(g, 20, "out of range");
 }
 
 TEST(ValidateMesh, RepeatedNodeInTriangle) {
   Fixture f;
   f.mesh.triangles[1] = {0, 2, 2};
-  expect_error(f, 21, "repeats a node");
+  expect_validation_error(f, 21, "repeats a node");
 }
 
 TEST(ValidateMesh, DegenerateTriangle) {
   Fixture f;
   f.add_node({2, 2}, 14); // collinear with 0 and 2
   f.add_triangle({0, 2, 4}, 22);
-  expect_error(f, 22, "degenerate");
+  expect_validation_error(f, 22, "degenerate");
   // Relatively negligible area: a sliver whose height is 1e-14 of its length.
   Fixture g;
   g.add_node({0.5, -1e-14}, 14);
   g.add_triangle({0, 4, 1}, 22);
-  expect_error(g, 22, "degenerate");
+  expect_validation_error(g, 22, "degenerate");
 }
 
 TEST(ValidateMesh, DuplicateCoordinates) {
@@ -143,7 +143,7 @@ TEST(ValidateMesh, DuplicateCoordinates) {
   f.add_node({2, 0}, 14);
   f.add_node({1, 0}, 15); // same as node 1
   f.add_triangle({1, 4, 5}, 22);
-  expect_error(f, 15, "duplicate node coordinates");
+  expect_validation_error(f, 15, "duplicate node coordinates");
   // Unused duplicates are not an error: they are removed.
   Fixture g;
   g.add_node({1, 0}, 14);
@@ -157,7 +157,7 @@ TEST(ValidateMesh, NonManifoldEdge) {
   // A third triangle on edge 0–2, folded over the others.
   f.add_node({2, -1}, 14);
   f.add_triangle({0, 4, 2}, 22);
-  expect_error(f, 22, "non-manifold edge");
+  expect_validation_error(f, 22, "non-manifold edge");
 }
 
 TEST(ValidateMesh, OverlappingTriangles) {
@@ -165,7 +165,7 @@ TEST(ValidateMesh, OverlappingTriangles) {
   // Triangle 0 1 4 with node 4 inside triangle 0 1 2: both use 0 → 1.
   f.add_node({0.7, 0.3}, 14);
   f.add_triangle({0, 1, 4}, 22);
-  expect_error(f, 22, "overlapping");
+  expect_validation_error(f, 22, "overlapping");
 }
 
 TEST(ValidateMesh, BowTieVertex) {
@@ -174,13 +174,13 @@ TEST(ValidateMesh, BowTieVertex) {
   f.add_node({2, 1}, 14);
   f.add_node({2, 2}, 15);
   f.add_triangle({2, 4, 5}, 22);
-  expect_error(f, 12, "bow-tie");
+  expect_validation_error(f, 12, "bow-tie");
 }
 
 TEST(ValidateMesh, SegmentNamesMissingNode) {
   Fixture f;
   f.mesh.segments[0].nodes[2] = 7;
-  expect_error(f, 32, "missing node");
+  expect_validation_error(f, 32, "missing node");
 }
 
 TEST(ValidateMesh, SegmentNamesNodeInNoTriangle) {
@@ -188,37 +188,37 @@ TEST(ValidateMesh, SegmentNamesNodeInNoTriangle) {
   f.add_node({5, 5}, 14);
   f.mesh.segments[0].nodes.push_back(4);
   f.lines.segment[0].push_back(34);
-  expect_error(f, 34, "in no triangle");
+  expect_validation_error(f, 34, "in no triangle");
 }
 
 TEST(ValidateMesh, SegmentNamesNonBoundaryEdge) {
   Fixture f;
   f.mesh.segments[0].nodes = {1, 2, 0}; // 2 → 0 is the interior diagonal
   f.lines.segment[0] = {30, 31, 32};
-  expect_error(f, 32, "boundary edge");
+  expect_validation_error(f, 32, "boundary edge");
   // A closed segment also needs its closing edge.
   Fixture g;
   g.mesh.segments[0].nodes = {1, 2, 3};
   g.mesh.segments[0].closed = true;
   g.lines.segment[0] = {30, 31, 32};
-  expect_error(g, 30, "boundary edge");
+  expect_validation_error(g, 30, "boundary edge");
 }
 
 TEST(ValidateMesh, EmptyMeshAndMismatchedDepths) {
   Fixture f;
   f.mesh.triangles.clear();
   f.lines.element.clear();
-  expect_error(f, 0, "no triangles");
+  expect_validation_error(f, 0, "no triangles");
   Fixture g;
   g.mesh.depth.pop_back();
-  expect_error(g, 0, "depths");
+  expect_validation_error(g, 0, "depths");
 }
 
 TEST(ValidateMesh, ErrorsWithoutLineInformation) {
   Fixture f;
   f.lines = {};
   f.mesh.triangles[1] = {0, 2, 2};
-  expect_error(f, 0, "repeats a node");
+  expect_validation_error(f, 0, "repeats a node");
 }
 
 TEST(ValidateMesh, LargeGridIsAcceptedWithExactCounts) {

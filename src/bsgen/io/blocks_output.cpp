@@ -85,6 +85,8 @@ nlohmann::json block_structure_json(const BlockStructure& bs) {
   j["simplified"]["collapses"] = bs.simplify.collapses;
   j["simplified"]["virtual_contractions"] = bs.simplify.virtual_contractions;
   j["simplified"]["islands_removed"] = bs.simplify.islands_removed;
+  j["simplified"]["channel_triangles_removed"] = bs.simplify.channel_triangles;
+  j["simplified"]["channel_area_removed_km2"] = bs.simplify.channel_area * 1e-6;
   j["remeshed"] = tri_summary(bs.remeshed);
   j["remeshed"]["iterations"] = bs.remesh.iterations;
   j["remeshed"]["converged"] = bs.remesh.converged;

@@ -22,6 +22,15 @@ inline constexpr int kBoundaryKindCount = 8;
 
 std::string_view to_string(BoundaryKind kind);
 
+/// Land and Island: the no-flow walls that stages may bridge, merge or cut (open sea, rivers and barriers carry
+/// forcing or structure and stay as they are).
+constexpr bool is_wall(BoundaryKind k) { return k == BoundaryKind::Land || k == BoundaryKind::Island; }
+
+/// The kind of a wall that replaces walls a and b: Land if either is Land (a coast stays a coast), else Island.
+constexpr BoundaryKind merged_wall_kind(BoundaryKind a, BoundaryKind b) {
+  return a == BoundaryKind::Land || b == BoundaryKind::Land ? BoundaryKind::Land : BoundaryKind::Island;
+}
+
 /// Classifies an ADCIRC land-boundary IBTYPE (NBOU segments). Unknown codes map to Other.
 BoundaryKind kind_from_ibtype(int ibtype);
 

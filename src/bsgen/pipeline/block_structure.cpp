@@ -29,26 +29,14 @@ void Options::validate() const {
   }
 }
 
-BlockStructure build_block_structure(const OceanMesh& metric_mesh, const Options& options, Progress* progress,
-                                     const MeshFields* given_fields) {
-  options.validate();
-  if (metric_mesh.crs.kind == CoordinateKind::Geographic)
-    throw OptionError("build_block_structure needs metric coordinates: project lon/lat input first");
+namespace {
+
+/// §3.1–3.3 from the input to the smoothed quads, into `out` (fields already there).
+void build_quads(BlockStructure& out, const OceanMesh& metric_mesh, const Options& options, const SimplifyOptions& so,
+                 Progress* progress) {
   const int target = 2 * options.blocks;
-  BlockStructure out;
-
-  if (given_fields) {
-    out.fields = *given_fields;
-  } else {
-    StageClock clock(progress, out.timings, "fields");
-    out.fields = build_fields(metric_mesh, options.fields);
-    clock.done(fmt::format("{} x {} grid nodes", out.fields.size.nx(), out.fields.size.ny()));
-  }
   const MeshFields& fields = out.fields;
-
   StageClock simplify_clock(progress, out.timings, "simplify");
-  SimplifyOptions so = options.simplify;
-  so.target_faces = static_cast<std::size_t>(target);
   SimplifyResult simplified = simplify_to_faces(metric_mesh, fields.size, so);
   out.simplify = simplified.stats;
   out.simplified = to_ocean_mesh(simplified.mesh);
@@ -93,6 +81,41 @@ BlockStructure build_block_structure(const OceanMesh& metric_mesh, const Options
                               "{} non-convex",
                               out.quads.quads.size(), q0.min_blossom, q0.mean_blossom, q0.nonconvex, q.min_blossom,
                               q.mean_blossom, q.nonconvex));
+}
+
+} // namespace
+
+BlockStructure build_block_structure(const OceanMesh& metric_mesh, const Options& options, Progress* progress,
+                                     const MeshFields* given_fields) {
+  options.validate();
+  if (metric_mesh.crs.kind == CoordinateKind::Geographic)
+    throw OptionError("build_block_structure needs metric coordinates: project lon/lat input first");
+  const int target = 2 * options.blocks;
+  BlockStructure out;
+
+  if (given_fields) {
+    out.fields = *given_fields;
+  } else {
+    StageClock clock(progress, out.timings, "fields");
+    out.fields = build_fields(metric_mesh, options.fields);
+    clock.done(fmt::format("{} x {} grid nodes", out.fields.size.nx(), out.fields.size.ny()));
+  }
+  SimplifyOptions so = options.simplify;
+  so.target_faces = static_cast<std::size_t>(target);
+  so.block_edge_elements = options.refine.n - 1;
+  const std::size_t stages_before = out.timings.size();
+  try {
+    build_quads(out, metric_mesh, options, so, progress);
+  } catch (const QuadConversionError&) {
+    // Closing channels changes the coarse mesh, and the triangle walk of the quad conversion is a heuristic that can
+    // find no partner on some meshes (a looser mouth rule once made it fail near Venice): then the paper's path from
+    // the unchanged input.
+    if (out.simplify.channel_triangles == 0) throw;
+    so.close_channels_elements = 0.0;
+    out.timings.erase(out.timings.begin() + static_cast<std::ptrdiff_t>(stages_before), out.timings.end());
+    build_quads(out, metric_mesh, options, so, progress);
+    out.channels_reopened = true;
+  }
   return out;
 }
 

@@ -18,6 +18,9 @@ struct BlockStructure {
   OceanMesh remeshed;   ///< after §3.2: exactly 2·N_B triangles (plus one per odd component after the parity split)
   QuadMesh quads;       ///< exactly N_B quads
   SimplifyStats simplify;
+  /// The quad conversion could not pair the triangles of the mesh with its dead-end channels closed, so the block
+  /// structure was built again from the unchanged input (simplify.channel_triangles is then 0).
+  bool channels_reopened = false;
   RemeshResult remesh;
   BlossomQuadReport blossom;          ///< blossom.quality: before smoothing
   QuadSmoothingReport quad_smoothing; ///< .after: the final quads (= .before when disabled)

@@ -254,7 +254,7 @@ private:
   void merge_one(int t, MergeStats& stats) {
     std::unordered_set<std::uint64_t> blocked;
     // Each failure blocks one more dual edge, so this terminates; the cap bounds the work on hopeless input.
-    constexpr int kMaxAttempts = 64;
+    constexpr int kMaxAttempts = 1024;
     for (int attempt = 0; attempt < kMaxAttempts; ++attempt) {
       const auto path = find_path(t, blocked);
       if (path.empty()) break;
@@ -277,7 +277,8 @@ private:
     }
     throw QuadConversionError("triangle merging: triangle " + std::to_string(t) + " (nodes " +
                               std::to_string(faces_[t][0]) + ", " + std::to_string(faces_[t][1]) + ", " +
-                              std::to_string(faces_[t][2]) +
+                              std::to_string(faces_[t][2]) + ", near x " + std::to_string(p(faces_[t][0]).x) + " y " +
+                              std::to_string(p(faces_[t][0]).y) +
                               ") has no partner triangle it can be walked to (odd component or blocked paths)");
   }
 

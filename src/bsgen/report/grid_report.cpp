@@ -139,6 +139,13 @@ nlohmann::json report_json(const GridReport& r, const GeneratedGrid& g) {
                   {"manifold_unmasked", m.manifold_unmasked},
                   {"zigzag", m.zigzag},
                   {"strait_restored", m.strait_restored}};
+  const SimplifyStats& sim = g.blocks.simplify;
+  j["simplification"] = {{"collapses", sim.collapses},
+                         {"bridges", sim.virtual_contractions},
+                         {"islands_closed", sim.islands_removed},
+                         {"channel_triangles_removed", sim.channel_triangles},
+                         {"channel_area_removed_km2", sim.channel_area * 1e-6},
+                         {"channels_reopened", g.blocks.channels_reopened}};
   j["refinement"] = {{"rotated", g.refinement.rotated_blocks},
                      {"repaired", g.refinement.repaired_blocks},
                      {"nonconvex", g.refinement.nonconvex_blocks}};

@@ -58,10 +58,7 @@ bool link_condition_ok(const HalfedgeMesh& hm, HalfedgeHandle h) {
   return true;
 }
 
-bool same_boundary_class(BoundaryKind a, BoundaryKind b) {
-  auto wall = [](BoundaryKind k) { return k == BoundaryKind::Land || k == BoundaryKind::Island; };
-  return a == b || (wall(a) && wall(b));
-}
+bool same_boundary_class(BoundaryKind a, BoundaryKind b) { return a == b || (is_wall(a) && is_wall(b)); }
 
 bool is_feature_vertex(const HalfedgeMesh& hm, VertexHandle v) {
   const auto& m = hm.mesh;

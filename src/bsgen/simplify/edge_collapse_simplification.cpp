@@ -10,6 +10,7 @@
 
 #include "bsgen/core/error.hpp"
 #include "bsgen/metrics/quality.hpp"
+#include "bsgen/simplify/channel_closing.hpp"
 #include "bsgen/simplify/collapse_rules.hpp"
 #include "bsgen/simplify/virtual_contraction.hpp"
 
@@ -379,7 +380,27 @@ SimplifyResult simplify_to_faces(const OceanMesh& metric_mesh, const ScalarGrid&
     throw OptionError("simplification needs metric coordinates (project the mesh first)");
   SimplifyResult r;
   r.mesh = to_halfedge(metric_mesh);
+  ChannelClosingStats closed;
+  if (options.close_channels_elements > 0.0 && options.block_edge_elements > 0 && options.target_faces > 0 &&
+      !size.empty()) {
+    // c² = Σ area / (√3/4 · h²) / (2·N_B): the scale that makes 2·N_B equilateral triangles of edge c·h fill the
+    // domain.
+    double equilateral = 0.0;
+    for (const auto& t : metric_mesh.triangles) {
+      const Vec2 a = metric_mesh.xy[t[0]], b = metric_mesh.xy[t[1]], c = metric_mesh.xy[t[2]];
+      const double h = size.value((a + b + c) / 3.0);
+      if (h > 0.0) equilateral += 0.5 * std::fabs(orient2d(a, b, c)) / (0.25 * std::sqrt(3.0) * h * h);
+    }
+    const double scale = std::sqrt(equilateral / double(options.target_faces));
+    const double factor = options.close_channels_elements * scale / options.block_edge_elements;
+    ChannelClosingOptions co;
+    co.max_width = [&size, factor](Vec2 p) { return factor * size.value(p); };
+    co.merge_distance = [&size, scale](Vec2 p) { return 3.0 * scale * size.value(p); };
+    closed = close_dead_end_channels(r.mesh, build_coastline(metric_mesh), co);
+  }
   r.stats = simplify_mesh(r.mesh, size, options);
+  r.stats.channel_triangles = closed.triangles_removed;
+  r.stats.channel_area = closed.area_removed;
   return r;
 }
 

@@ -39,6 +39,14 @@ struct SimplifyOptions {
   double virtual_max_relative_distance = 1.0;
   /// Boundary neighbours queried from the kd-tree per vertex for virtual contractions.
   int virtual_candidates = 6;
+  /// Dead-end channels narrower than this many block-grid elements are removed before simplifying
+  /// (channel_closing.hpp; not in the paper): a canal much narrower than a block would otherwise become a chain of
+  /// sliver blocks. 0 disables. Needs block_edge_elements.
+  double close_channels_elements = 1.0;
+  /// Set by the pipeline: elements per block edge (n − 1 for n nodes). With target_faces = 2·N_B it gives the local
+  /// element size c·h(x)/(n − 1), c chosen so that 2·N_B equilateral triangles of edge c·h cover the domain.
+  /// 0 (unknown) disables channel closing.
+  int block_edge_elements = 0;
 };
 
 struct SimplifyStats {
@@ -49,6 +57,8 @@ struct SimplifyStats {
   std::size_t boundary_collapses = 0;   ///< of which along the boundary
   std::size_t virtual_contractions = 0; ///< bridges executed
   std::size_t islands_removed = 0;      ///< 3-edge holes closed with a triangle
+  std::size_t channel_triangles = 0;    ///< input triangles of dead-end channels removed before simplifying
+  double channel_area = 0.0;            ///< their area (square metres)
   std::size_t index_rebuilds = 0;       ///< kd-tree rebuilds
   std::size_t poor_closures = 0;        ///< closing triangles below min_mean_ratio that no edge flip could repair
   std::size_t below_quality = 0;        ///< triangles of the result below min_mean_ratio
@@ -68,8 +78,9 @@ struct SimplifyResult {
 /// Precondition: a manifold mesh with CCW triangles (the OceanMesh invariants).
 SimplifyStats simplify_mesh(HalfedgeMesh& hm, const ScalarGrid& size, const SimplifyOptions& options);
 
-/// Converts `metric_mesh` (metric coordinates; project lon/lat first) to half-edge form and simplifies it.
-/// Same errors as simplify_mesh, plus OptionError for a Geographic mesh.
+/// Converts `metric_mesh` (metric coordinates; project lon/lat first) to half-edge form, closes its sub-element
+/// dead-end channels (close_channels_elements, block_edge_elements) and simplifies it. Same errors as simplify_mesh,
+/// plus OptionError for a Geographic mesh.
 SimplifyResult simplify_to_faces(const OceanMesh& metric_mesh, const ScalarGrid& size, const SimplifyOptions& options);
 
 /// Sanity figures of a (garbage-collected or not) half-edge mesh, for tests and the CLI.

@@ -33,8 +33,6 @@ namespace {
 using virtual_contraction_detail::Cloud;
 using virtual_contraction_detail::Tree;
 
-bool is_wall(BoundaryKind k) { return k == BoundaryKind::Land || k == BoundaryKind::Island; }
-
 // Closed segment test (touching counts): conservative for the "quad lies outside" check.
 bool segments_meet(Vec2 p1, Vec2 p2, Vec2 q1, Vec2 q2) {
   const double o1 = orient2d(p1, p2, q1), o2 = orient2d(p1, p2, q2);
@@ -202,8 +200,7 @@ bool apply_bridge(HalfedgeMesh& hm, const BridgePlan& plan) {
   if (!plan.valid || !h01.is_valid() || !h23.is_valid() || !m.is_boundary(h01) || !m.is_boundary(h23)) return false;
   const BoundaryKind k01 = m.property(hm.kind, m.edge_handle(h01));
   const BoundaryKind k23 = m.property(hm.kind, m.edge_handle(h23));
-  const BoundaryKind fresh =
-      (k01 == BoundaryKind::Land || k23 == BoundaryKind::Land) ? BoundaryKind::Land : BoundaryKind::Island;
+  const BoundaryKind fresh = merged_wall_kind(k01, k23);
   OpenMesh::FaceHandle f1, f2;
   if (plan.diagonal02) {
     f1 = m.add_face(q[0], q[1], q[2]);
