@@ -125,6 +125,12 @@ Action add_generate_command(CLI::App& app, const Common& common) {
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0))
       ->group(adv);
+  gen->add_option("--close-channels", o.simplify.close_channels_elements,
+                  "close dead-end channels narrower than this many block-grid elements before simplifying (0 = keep "
+                  "them, as the paper)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 100.0))
+      ->group(adv);
   gen->add_option("--remesh-max-iterations", o.remesh.max_iterations, "isotropic remeshing iterations at most")
       ->capture_default_str()
       ->check(CLI::PositiveNumber)
