@@ -25,6 +25,11 @@ Action add_blocks_command(CLI::App& app, const Common& common) {
   blk->add_option("-o,--output", s->out,
                   "output folder (simplified.vtu, remeshed.vtu, quads.vtu, quads.msh, "
                   "blocks.json)");
+  blk->add_option("--close-channels", s->options.simplify.close_channels_elements,
+                  "close dead-end channels narrower than this many elements of the default block grid (U = 128) "
+                  "before simplifying (0 = keep them, as the paper)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 100.0));
   add_load_options(blk, s->load);
   return [s, &common] {
     s->options.validate();
