@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "bsgen/core/error.hpp"
+#include "bsgen/core/union_find.hpp"
 #include "bsgen/fields/signed_distance.hpp"
 #include "bsgen/metrics/quality.hpp"
 
@@ -114,14 +115,7 @@ int components(const Topo& tp, const std::vector<std::uint8_t>& active, std::vec
 /// in order of their smallest triangle.
 std::vector<std::vector<int>> fans_at(const Topo& tp, int v, const std::vector<std::uint8_t>& active, bool want) {
   const auto inc = tp.tris_of(v);
-  std::vector<int> parent(inc.size());
-  for (std::size_t i = 0; i < inc.size(); ++i)
-    parent[i] = static_cast<int>(i);
-  auto find = [&](int i) {
-    while (parent[i] != i)
-      i = parent[i] = parent[parent[i]];
-    return i;
-  };
+  UnionFind fans(inc.size());
   auto local = [&](int t) { return static_cast<int>(std::find(inc.begin(), inc.end(), t) - inc.begin()); };
   for (std::size_t i = 0; i < inc.size(); ++i) {
     const int t = inc[i];
@@ -130,15 +124,12 @@ std::vector<std::vector<int>> fans_at(const Topo& tp, int v, const std::vector<s
     for (int k = 0; k < 3; ++k) {
       if (tv[k] != v && tv[(k + 1) % 3] != v) continue; // the edge opposite v
       const int n = tp.nbr[t][k];
-      if (n >= 0 && (active[n] != 0) == want) {
-        const int a = find(static_cast<int>(i)), b = find(local(n));
-        parent[std::max(a, b)] = std::min(a, b);
-      }
+      if (n >= 0 && (active[n] != 0) == want) fans.unite(static_cast<int>(i), local(n));
     }
   }
   std::map<int, std::vector<int>> groups; // keyed by root = smallest local index of the group
   for (std::size_t i = 0; i < inc.size(); ++i)
-    if ((active[inc[i]] != 0) == want) groups[find(static_cast<int>(i))].push_back(inc[i]);
+    if ((active[inc[i]] != 0) == want) groups[fans.find(static_cast<int>(i))].push_back(inc[i]);
   std::vector<std::vector<int>> out;
   for (auto& [root, g] : groups) {
     std::sort(g.begin(), g.end());

@@ -1,12 +1,12 @@
 #include "bsgen/mesh/validate.hpp"
 
+#include "bsgen/core/union_find.hpp"
 #include "bsgen/mesh/edge_key.hpp"
 #include "bsgen/mesh/topology.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <numeric>
 #include <string>
 
 namespace bsgen {
@@ -24,23 +24,6 @@ std::string where(std::size_t line, std::size_t index, const char* what) {
   if (line > 0) return std::string(what) + " on line " + std::to_string(line);
   return std::string(what) + " #" + std::to_string(index + 1);
 }
-
-struct UnionFind {
-  std::vector<int> parent;
-  explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-  int find(int x) {
-    while (parent[x] != x) {
-      parent[x] = parent[parent[x]];
-      x = parent[x];
-    }
-    return x;
-  }
-  void unite(int a, int b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);
-  }
-};
 
 } // namespace
 

@@ -32,12 +32,12 @@ void Options::validate() const {
 namespace {
 
 /// §3.1–3.3 from the input to the smoothed quads, into `out` (fields already there).
-void build_quads(BlockStructure& out, const OceanMesh& metric_mesh, const Options& options, const SimplifyOptions& so,
-                 Progress* progress) {
+void build_quads(BlockStructure& out, const OceanMesh& metric_mesh, const Coastline* coast, const Options& options,
+                 const SimplifyOptions& so, Progress* progress) {
   const int target = 2 * options.blocks;
   const MeshFields& fields = out.fields;
   StageClock simplify_clock(progress, out.timings, "simplify");
-  SimplifyResult simplified = simplify_to_faces(metric_mesh, fields.size, so);
+  SimplifyResult simplified = simplify_to_faces(metric_mesh, fields.size, so, coast);
   out.simplify = simplified.stats;
   out.simplified = to_ocean_mesh(simplified.mesh);
   simplify_clock.done(fmt::format("{} → {} triangles", metric_mesh.num_triangles(), out.simplified.num_triangles()));
@@ -86,7 +86,7 @@ void build_quads(BlockStructure& out, const OceanMesh& metric_mesh, const Option
 } // namespace
 
 BlockStructure build_block_structure(const OceanMesh& metric_mesh, const Options& options, Progress* progress,
-                                     const MeshFields* given_fields) {
+                                     const MeshFields* given_fields, const Coastline* given_coast) {
   options.validate();
   if (metric_mesh.crs.kind == CoordinateKind::Geographic)
     throw OptionError("build_block_structure needs metric coordinates: project lon/lat input first");
@@ -105,7 +105,7 @@ BlockStructure build_block_structure(const OceanMesh& metric_mesh, const Options
   so.block_edge_elements = options.refine.n - 1;
   const std::size_t stages_before = out.timings.size();
   try {
-    build_quads(out, metric_mesh, options, so, progress);
+    build_quads(out, metric_mesh, given_coast, options, so, progress);
   } catch (const QuadConversionError&) {
     // Closing channels changes the coarse mesh, and the triangle walk of the quad conversion is a heuristic that can
     // find no partner on some meshes (a looser mouth rule once made it fail near Venice): then the paper's path from
@@ -113,7 +113,7 @@ BlockStructure build_block_structure(const OceanMesh& metric_mesh, const Options
     if (out.simplify.channel_triangles == 0) throw;
     so.close_channels_elements = 0.0;
     out.timings.erase(out.timings.begin() + static_cast<std::ptrdiff_t>(stages_before), out.timings.end());
-    build_quads(out, metric_mesh, options, so, progress);
+    build_quads(out, metric_mesh, given_coast, options, so, progress);
     out.channels_reopened = true;
   }
   return out;

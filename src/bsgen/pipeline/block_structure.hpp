@@ -5,6 +5,7 @@
 
 #include "bsgen/core/progress.hpp"
 #include "bsgen/core/stage_clock.hpp"
+#include "bsgen/fields/coastline.hpp"
 #include "bsgen/fields/size_field.hpp"
 #include "bsgen/mesh/ocean_mesh.hpp"
 #include "bsgen/mesh/quad_mesh.hpp"
@@ -29,11 +30,12 @@ struct BlockStructure {
 };
 
 /// Runs §3 on `metric_mesh` (metric coordinates, OceanMesh invariants). The background fields are built from the mesh
-/// (stage "fields") unless `fields` is given.
+/// (stage "fields") unless `fields` is given; the coastline that channel closing measures widths against is built from
+/// it unless `coast` (the same mesh's) is given.
 /// Postcondition: quads.quads.size() == options.blocks, every quad CCW and simple.
 /// Throws OptionError when options are impossible (blocks < 1, or a block count the domain's topology cannot reach,
 /// with the reason and the nearest feasible value) and std::runtime_error if a stage fails its own postcondition.
 BlockStructure build_block_structure(const OceanMesh& metric_mesh, const Options& options, Progress* progress = nullptr,
-                                     const MeshFields* fields = nullptr);
+                                     const MeshFields* fields = nullptr, const Coastline* coast = nullptr);
 
 } // namespace bsgen

@@ -15,14 +15,13 @@ GeneratedGrid generate_grid(const OceanMesh& metric_mesh, const Options& options
   const auto t0 = std::chrono::steady_clock::now();
   options.validate();
   GeneratedGrid out;
-  out.blocks = build_block_structure(metric_mesh, options, progress);
-  out.timings = out.blocks.timings;
-
   {
     StageClock clock(progress, out.timings, "coastline");
     out.coast = build_coastline(metric_mesh);
     clock.done(fmt::format("{} segments, {} loops", out.coast.size(), out.coast.loops().size()));
   }
+  out.blocks = build_block_structure(metric_mesh, options, progress, nullptr, &out.coast);
+  out.timings.insert(out.timings.end(), out.blocks.timings.begin(), out.blocks.timings.end());
   {
     StageClock clock(progress, out.timings, "refine");
     out.grid = refine_blocks(out.blocks.quads, options.refine, &out.refinement);

@@ -6,12 +6,12 @@
 #include <cstdint>
 #include <deque>
 #include <limits>
-#include <numeric>
 #include <vector>
 
 #include <nanoflann.hpp>
 
 #include "bsgen/core/error.hpp"
+#include "bsgen/core/union_find.hpp"
 
 namespace bsgen {
 
@@ -26,12 +26,6 @@ struct Samples {
 };
 using SampleTree =
     nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Samples>, Samples, 2, std::uint32_t>;
-
-int find_root(std::vector<int>& parent, int x) {
-  while (parent[x] != x)
-    x = parent[x] = parent[parent[x]];
-  return x;
-}
 
 } // namespace
 
@@ -72,13 +66,15 @@ ChannelClosingStats close_dead_end_channels(HalfedgeMesh& hm, const Coastline& c
       deep.depth.push_back(vd[v.idx()].distance);
     }
   std::vector<std::uint8_t> narrow(nf, 0);
-  for (int f = 0; f < nf; ++f)
-    if (live(OpenMesh::FaceHandle(f)) && radius[f] > 0.0) narrow[f] = fd[f].distance < radius[f];
-  for (int f = 0; f < nf; ++f)
-    if (live(OpenMesh::FaceHandle(f)) && radius[f] > 0.0 && fd[f].distance >= radius[f]) {
+  for (int f = 0; f < nf; ++f) {
+    if (!live(OpenMesh::FaceHandle(f)) || !(radius[f] > 0.0)) continue;
+    if (fd[f].distance < radius[f]) {
+      narrow[f] = 1;
+    } else {
       deep.pts.push_back(centroid[f]);
       deep.depth.push_back(fd[f].distance);
     }
+  }
   if (deep.pts.empty()) return st;
   SampleTree tree(2, deep, nanoflann::KDTreeSingleIndexAdaptorParams(16));
   tree.buildIndex();
@@ -110,7 +106,7 @@ ChannelClosingStats close_dead_end_channels(HalfedgeMesh& hm, const Coastline& c
     return n;
   };
   std::vector<int> component(nf, -1);
-  std::vector<int> parent(nv);
+  UnionFind chains(nv); // over the interface vertices of the component at hand
   std::vector<OpenMesh::FaceHandle> faces;
   std::deque<OpenMesh::FaceHandle> queue;
   for (int seed = 0; seed < nf; ++seed) {
@@ -137,22 +133,18 @@ ChannelClosingStats close_dead_end_channels(HalfedgeMesh& hm, const Coastline& c
     if (!walls_only || interface.empty()) continue;
     // Interface chains: edges joined through shared vertices.
     for (const auto e : interface)
-      for (int s = 0; s < 2; ++s) {
-        const int v = m.to_vertex_handle(m.halfedge_handle(e, s)).idx();
-        parent[v] = v;
-      }
-    for (const auto e : interface) {
-      const int a = find_root(parent, m.to_vertex_handle(m.halfedge_handle(e, 0)).idx());
-      const int b = find_root(parent, m.to_vertex_handle(m.halfedge_handle(e, 1)).idx());
-      if (a != b) parent[std::max(a, b)] = std::min(a, b);
-    }
+      for (int s = 0; s < 2; ++s)
+        chains.reset(m.to_vertex_handle(m.halfedge_handle(e, s)).idx());
+    for (const auto e : interface)
+      chains.unite(m.to_vertex_handle(m.halfedge_handle(e, 0)).idx(),
+                   m.to_vertex_handle(m.halfedge_handle(e, 1)).idx());
     // Chains closer than the merge distance are one mouth (split by a mole or a bar smaller than a block).
     std::vector<int> roots;
     std::vector<std::vector<Vec2>> chain_points;
     for (const auto e : interface)
       for (int s = 0; s < 2; ++s) {
         const auto v = m.to_vertex_handle(m.halfedge_handle(e, s));
-        const int r = find_root(parent, v.idx());
+        const int r = chains.find(v.idx());
         const auto it = std::find(roots.begin(), roots.end(), r);
         const std::size_t c = static_cast<std::size_t>(it - roots.begin());
         if (it == roots.end()) {

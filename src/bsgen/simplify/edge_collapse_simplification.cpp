@@ -375,7 +375,8 @@ SimplifyStats simplify_mesh(HalfedgeMesh& hm, const ScalarGrid& size, const Simp
   return s.run();
 }
 
-SimplifyResult simplify_to_faces(const OceanMesh& metric_mesh, const ScalarGrid& size, const SimplifyOptions& options) {
+SimplifyResult simplify_to_faces(const OceanMesh& metric_mesh, const ScalarGrid& size, const SimplifyOptions& options,
+                                 const Coastline* coast) {
   if (metric_mesh.crs.kind == CoordinateKind::Geographic)
     throw OptionError("simplification needs metric coordinates (project the mesh first)");
   SimplifyResult r;
@@ -396,7 +397,12 @@ SimplifyResult simplify_to_faces(const OceanMesh& metric_mesh, const ScalarGrid&
     ChannelClosingOptions co;
     co.max_width = [&size, factor](Vec2 p) { return factor * size.value(p); };
     co.merge_distance = [&size, scale](Vec2 p) { return 3.0 * scale * size.value(p); };
-    closed = close_dead_end_channels(r.mesh, build_coastline(metric_mesh), co);
+    Coastline own;
+    if (!coast) {
+      own = build_coastline(metric_mesh);
+      coast = &own;
+    }
+    closed = close_dead_end_channels(r.mesh, *coast, co);
   }
   r.stats = simplify_mesh(r.mesh, size, options);
   r.stats.channel_triangles = closed.triangles_removed;

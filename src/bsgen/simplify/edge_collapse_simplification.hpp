@@ -6,6 +6,7 @@
 
 #include <cstddef>
 
+#include "bsgen/fields/coastline.hpp"
 #include "bsgen/fields/scalar_grid.hpp"
 #include "bsgen/mesh/halfedge_mesh.hpp"
 #include "bsgen/mesh/ocean_mesh.hpp"
@@ -79,9 +80,11 @@ struct SimplifyResult {
 SimplifyStats simplify_mesh(HalfedgeMesh& hm, const ScalarGrid& size, const SimplifyOptions& options);
 
 /// Converts `metric_mesh` (metric coordinates; project lon/lat first) to half-edge form, closes its sub-element
-/// dead-end channels (close_channels_elements, block_edge_elements) and simplifies it. Same errors as simplify_mesh,
-/// plus OptionError for a Geographic mesh.
-SimplifyResult simplify_to_faces(const OceanMesh& metric_mesh, const ScalarGrid& size, const SimplifyOptions& options);
+/// dead-end channels (close_channels_elements, block_edge_elements) and simplifies it. Channel widths are measured
+/// against `coast`, the mesh's coastline, built here when not given. Same errors as simplify_mesh, plus OptionError
+/// for a Geographic mesh.
+SimplifyResult simplify_to_faces(const OceanMesh& metric_mesh, const ScalarGrid& size, const SimplifyOptions& options,
+                                 const Coastline* coast = nullptr);
 
 /// Sanity figures of a (garbage-collected or not) half-edge mesh, for tests and the CLI.
 struct MeshCheck {
