@@ -237,8 +237,8 @@ TEST_P(MediterraneanSlow, Table1RunIsValidWithTheRightTopology) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Issue8, MediterraneanSlow,
-                         ::testing::Values(Table1Case{8000, 5, 0.30, 0.09}, Table1Case{4000, 9, 0.30, 0.125},
-                                           Table1Case{2000, 9, 0.23, 0.145}),
+                         ::testing::Values(Table1Case{8000, 5, 0.31, 0.09}, Table1Case{4000, 9, 0.35, 0.125},
+                                           Table1Case{2000, 9, 0.31, 0.145}),
                          [](const auto& info) {
                            return std::to_string(info.param.blocks) + "x" +
                                   std::to_string(2 * (info.param.n - 1) * (info.param.n - 1));

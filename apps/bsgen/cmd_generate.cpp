@@ -157,6 +157,16 @@ Action add_generate_command(CLI::App& app, const Common& common) {
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0))
       ->group(adv);
+  gen->add_option("--polish-quality", o.adapt.polish_quality,
+                  "mean-ratio DMO around active triangles below this after fitting (0 = off)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 0.99))
+      ->group(adv);
+  gen->add_option("--clip-quality", o.adapt.clip_quality,
+                  "mask coast ears (two edges on the active boundary) below this mean ratio (0 = keep them)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 0.99))
+      ->group(adv);
   gen->add_option("--partition-passes", o.partition.refinement_passes, "swap passes after the METIS rank partition")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber)

@@ -5,8 +5,10 @@
 #include <limits>
 #include <stdexcept>
 
+#include "bsgen/adapt/sliver_clipping.hpp"
 #include "bsgen/core/error.hpp"
 #include "bsgen/fields/signed_distance.hpp"
+#include "bsgen/metrics/quality.hpp"
 
 namespace bsgen {
 
@@ -23,7 +25,10 @@ void AdaptOptions::validate() const {
   if (!(fit.min_quality >= 0.0 && fit.min_quality < 1.0)) throw OptionError("adapt: fit.min_quality must be in [0, 1)");
   if (!(fit.max_path_ratio >= 1.0)) throw OptionError("adapt: fit.max_path_ratio must be ≥ 1");
   if (!(fit.on_contour_tolerance >= 0.0)) throw OptionError("adapt: fit.on_contour_tolerance must be ≥ 0");
-  for (const DmoParams* p : {&density_dmo, &wiggle_dmo, &boundary_dmo, &slide_dmo, &masked_dmo})
+  if (!(polish_quality >= 0.0 && polish_quality < 1.0)) throw OptionError("adapt: polish_quality must be in [0, 1)");
+  if (polish_rounds < 0) throw OptionError("adapt: polish_rounds must be ≥ 0");
+  if (!(clip_quality >= 0.0 && clip_quality < 1.0)) throw OptionError("adapt: clip_quality must be in [0, 1)");
+  for (const DmoParams* p : {&density_dmo, &wiggle_dmo, &boundary_dmo, &slide_dmo, &masked_dmo, &polish_dmo})
     dmo::detail::check_params(*p);
 }
 
@@ -235,7 +240,74 @@ AdaptResult adapt_grid(BlockGrid& grid, const Coastline& coast, const ScalarGrid
       rep.masked = masked_solver.optimize(std::span<Vec2>(xy), dmo::MeanRatio{}, options.masked_dmo);
     });
   }
-  const BoundaryFitStats fin = boundary_distance_stats(xy, rings, chains, coast, options.fit);
+  // 5. Polish: the mean ratio alone around the worst active triangles. The density metric stops caring at q̂, and the
+  // slide ran before the final density pass moved the interior next to the coast, so the worst triangles of the
+  // grid sit at q̂ or on the coast; a few local mean-ratio sweeps lift them without touching the rest.
+  if (options.polish_quality > 0.0 && options.polish_rounds > 0) {
+    step("polish", [&] {
+      std::vector<std::uint8_t> interior_ok(nv, 0), polished(nv, 0), mark(nv, 0);
+      for (const int v : active_interior)
+        interior_ok[v] = 1;
+      DmoParams slide = options.polish_dmo;
+      slide.grid_size = options.slide_dmo.grid_size;
+      const ActiveFanMeanRatio active_metric{rings.ring.data(), slot_active.data()};
+      for (int r = 0; r < options.polish_rounds; ++r) {
+        std::vector<int> inner, edge;
+        std::fill(mark.begin(), mark.end(), 0);
+        for (std::size_t t = 0; t < tris.size(); ++t) {
+          if (!res.active[t]) continue;
+          const auto& tr = tris[t];
+          if (mean_ratio(xy[tr[0]], xy[tr[1]], xy[tr[2]]) >= options.polish_quality) continue;
+          for (const int v : tr) {
+            mark[v] = 1;
+            for (const int w : rings.fan(v))
+              mark[w] = 1;
+          }
+        }
+        for (int v = 0; v < nv; ++v) {
+          if (!mark[v]) continue;
+          if (interior_ok[v])
+            inner.push_back(v);
+          else if (on_chain[v] && !coast.empty())
+            edge.push_back(v);
+          else
+            continue;
+          polished[v] = 1;
+        }
+        if (inner.empty() && edge.empty()) break;
+        ++rep.polish_rounds;
+        std::int64_t moves = 0;
+        if (!inner.empty())
+          moves += DmoSolver(rings, inner).optimize(std::span<Vec2>(xy), dmo::MeanRatio{}, options.polish_dmo).moves;
+        if (!edge.empty()) {
+          const std::vector<Vec2> before = xy;
+          moves += DmoSolver(rings, edge)
+                       .optimize(std::span<Vec2>(xy), active_metric, slide, ContourProjection{&coast})
+                       .moves;
+          rep.slide_returned += separate_coincident_vertices(xy, before, rings, chains);
+        }
+        if (moves == 0) break;
+      }
+      rep.polish_vertices = static_cast<int>(std::count(polished.begin(), polished.end(), 1));
+    });
+  }
+  // 6. Ears below the floor: water tips the grid cannot resolve, their three vertices pinned on the coast.
+  if (options.masks && !coast.empty() && options.clip_quality > 0.0 && !res.mask.active.empty()) {
+    step("clip", [&] {
+      const int clipped = clip_sliver_ears(xy, tris, rings, slots, res.active, options.clip_quality);
+      if (clipped > 0) {
+        res.mask.active = res.active;
+        res.mask.counts.slivers_clipped = clipped;
+        res.mask.active_triangles -= clipped;
+        res.mask.masked_fraction = double(res.active.size() - res.mask.active_triangles) / double(res.active.size());
+      }
+    });
+  }
+
+  const BoundaryFitStats fin =
+      res.mask.counts.slivers_clipped > 0
+          ? boundary_distance_stats(xy, rings, trace_active_boundary(nv, tris, res.active), coast, options.fit)
+          : boundary_distance_stats(xy, rings, chains, coast, options.fit);
   rep.boundary_vertices = fin.boundary_vertices;
   rep.boundary_on_contour = fin.on_contour;
   rep.boundary_max_distance = fin.max_distance;

@@ -17,6 +17,11 @@
 //  4. Interior repositioning again (density, then one mean-ratio sweep), restricted to vertices whose triangles are
 //     all active; finally the vertices with only masked triangles are smoothed by mean ratio so the full grid (masked
 //     part included) stays untangled and reasonable for viewers and for solvers that keep masked cells.
+//  5. Polish (not in the paper): around the active triangles below `polish_quality`, a few mean-ratio DMO rounds
+//     (interior vertices freely, boundary vertices along the contour). The density metric ignores the mean ratio
+//     above q̂, and the final density pass runs after the slide, so without this the worst triangles sit at q̂.
+//  6. Sliver ears (not in the paper, with masks): active triangles with two edges on the active boundary and a mean
+//     ratio below `clip_quality` are masked (adapt/sliver_clipping.hpp).
 //
 // Every move is quality-monotone for the moving vertex (DMO accepts only improvements; boundary moves keep the whole
 // fan positively oriented), so no triangle of the grid, masked or active, is ever inverted.
@@ -79,6 +84,18 @@ struct AdaptOptions {
   DmoParams slide_dmo = {.grid_size = 4, .max_iterations = 5, .compute_stats = false};
   /// Mean-ratio DMO of the vertices that have only masked triangles.
   DmoParams masked_dmo = {.max_iterations = 10, .compute_stats = false};
+  /// Polish (step 5): the vertices of active triangles below this mean ratio, and their ring neighbours, are moved by
+  /// the mean ratio alone (no density term), boundary vertices along the contour. 0 skips the step.
+  double polish_quality = 0.45;
+  /// Polish rounds at most (each: interior sweep, then contour slide, then the worst triangles are collected again).
+  int polish_rounds = 4;
+  /// The mean-ratio DMO of one polish round; boundary vertices use it with 4×4 candidates.
+  DmoParams polish_dmo = {.max_iterations = 5, .compute_stats = false};
+  /// After polishing, an active "ear" (a triangle with two edges on the active boundary: a water tip narrower than
+  /// the grid resolves, its three vertices pinned on the coast) below this mean ratio is masked, and so on for the
+  /// ears that this uncovers. The coast then cuts the tip's corner by one element. An ear whose removal would leave
+  /// its neighbour isolated stays. 0 keeps every ear (with masks only).
+  double clip_quality = 0.35;
 
   /// Throws OptionError naming the first impossible value.
   void validate() const;
@@ -92,6 +109,8 @@ struct AdaptReport {
   int slide_returned = 0; ///< slid vertices put back because they met another on one coast point
   DmoStats density_final;
   DmoStats masked;
+  int polish_rounds = 0;              ///< polish rounds run
+  int polish_vertices = 0;            ///< distinct vertices polished (all rounds)
   int boundary_vertices = 0;          ///< of the active region
   int boundary_on_contour = 0;        ///< of them, on the coastline at the end
   double boundary_max_distance = 0.0; ///< metres, largest distance of an active-boundary vertex to the coast

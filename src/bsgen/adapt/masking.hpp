@@ -69,6 +69,7 @@ struct MaskCounts {
   int manifold_unmasked = 0; ///< rule 4, unmasked gaps
   int zigzag = 0;            ///< rule 5
   int strait_restored = 0;   ///< rule 6: triangles unmasked to keep water bodies connected
+  int slivers_clipped = 0;   ///< after fitting (adapt_grid's polish): coast ears below the quality floor, masked
 };
 
 struct MaskResult {

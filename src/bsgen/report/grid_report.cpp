@@ -111,7 +111,8 @@ nlohmann::json report_json(const GridReport& r, const GeneratedGrid& g) {
               {"boundary", dmo_json(a.boundary_before_mask)},
               {"slide", dmo_json(a.slide)},
               {"density_final", dmo_json(a.density_final)},
-              {"masked", dmo_json(a.masked)}};
+              {"masked", dmo_json(a.masked)},
+              {"polish", {{"rounds", a.polish_rounds}, {"vertices", a.polish_vertices}}}};
   nlohmann::json kinds = nlohmann::json::object();
   for (int k = 1; k < kBoundaryKindCount; ++k)
     if (g.boundary.edge_counts[k])
@@ -138,7 +139,8 @@ nlohmann::json report_json(const GridReport& r, const GeneratedGrid& g) {
                   {"manifold_masked", m.manifold_masked},
                   {"manifold_unmasked", m.manifold_unmasked},
                   {"zigzag", m.zigzag},
-                  {"strait_restored", m.strait_restored}};
+                  {"strait_restored", m.strait_restored},
+                  {"slivers_clipped", m.slivers_clipped}};
   const SimplifyStats& sim = g.blocks.simplify;
   j["simplification"] = {{"collapses", sim.collapses},
                          {"bridges", sim.virtual_contractions},
