@@ -38,7 +38,7 @@ TEST_F(ConfigCli, EffectiveConfigRepeatsTheRunAndCommandLineOverrides) {
   EXPECT_NE(config.find("generate.blocks=24"), std::string::npos) << config;
   EXPECT_NE(config.find("generate.ranks=4"), std::string::npos) << config;
   EXPECT_NE(config.find("generate.q-hat=0.3"), std::string::npos) << config;
-  EXPECT_NE(config.find("generate.outside-size-factor=4"), std::string::npos) << config; // defaults are written too
+  EXPECT_NE(config.find("generate.outside-size-factor=16"), std::string::npos) << config; // defaults are written too
   EXPECT_EQ(config.find("output"), std::string::npos) << config; // where the run went is not part of it
 
   // `generate --config` and `--config … generate` are the same; the rerun gives the same bytes.

@@ -23,8 +23,9 @@ struct Case {
   GridReport r;
 };
 
-Case run(const OceanMesh& metric, int blocks, int n, bool masks = true) {
+Case run(const OceanMesh& metric, int blocks, int n, bool masks = true, double outside_size_factor = 0.0) {
   Options o;
+  if (outside_size_factor > 0.0) o.adapt.outside_size_factor = outside_size_factor;
   o.blocks = blocks;
   o.refine.n = n;
   o.adapt.masks = masks;
@@ -123,11 +124,12 @@ TEST(Generate, BahamasN53U32) {
 
 TEST(Generate, NorthSeaWithoutMasksKeepsBoundaryVerticesApart) {
   // The sweep's case: without masks, boundary vertices either side of a narrow coast spike met on its tip, once in
-  // the smoothing of the fit step and again in the slide step; the grid then had two nodes on one point.
+  // the smoothing of the fit step and again in the slide step; the grid then had two nodes on one point. The land
+  // inflation of that time (4) reproduces the meeting.
   BSGEN_REQUIRE_MESH(path, "north_sea.msh");
   Diagnostics diag;
   const auto lm = io::load_mesh(path.string(), {}, diag);
-  const Case c = run(lm.metric, 259, 5, false);
+  const Case c = run(lm.metric, 259, 5, false, 4.0);
   expect_valid_grid(c, 259, 5);
   EXPECT_GT(c.g.adapt.report.slide_returned, 0);
 }
@@ -167,8 +169,8 @@ INSTANTIATE_TEST_SUITE_P(Issue4, GenerateSlow,
                            return s.substr(0, s.find('.'));
                          });
 
-/// Paper §5.2, Table 1, on the Mediterranean stand-in: N_B, n, and the bounds this code meets (the issue asks for
-/// q ≥ 0.35 and the paper's μ of 5 / 8 / 12 %; docs/results.md says by how much and why those are missed).
+/// Paper §5.2, Table 1, on the Mediterranean stand-in: N_B, n, and the bounds this code meets. q ≥ 0.35 is the
+/// issue's target; μ is bounded by our values (6.5 / 8.9 / 10.5 %) with a margin, the paper's being 5 / 8 / 12 %.
 struct Table1Case {
   int blocks;
   int n;
@@ -237,8 +239,8 @@ TEST_P(MediterraneanSlow, Table1RunIsValidWithTheRightTopology) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Issue8, MediterraneanSlow,
-                         ::testing::Values(Table1Case{8000, 5, 0.31, 0.09}, Table1Case{4000, 9, 0.35, 0.125},
-                                           Table1Case{2000, 9, 0.31, 0.145}),
+                         ::testing::Values(Table1Case{8000, 5, 0.35, 0.07}, Table1Case{4000, 9, 0.35, 0.095},
+                                           Table1Case{2000, 9, 0.35, 0.11}),
                          [](const auto& info) {
                            return std::to_string(info.param.blocks) + "x" +
                                   std::to_string(2 * (info.param.n - 1) * (info.param.n - 1));

@@ -167,6 +167,11 @@ Action add_generate_command(CLI::App& app, const Common& common) {
       ->capture_default_str()
       ->check(CLI::Range(0.0, 0.99))
       ->group(adv);
+  gen->add_option("--release-quality", o.adapt.release_quality,
+                  "boundary vertices of active triangles still below this may leave the coast a little (0 = never)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 0.99))
+      ->group(adv);
   gen->add_option("--partition-passes", o.partition.refinement_passes, "swap passes after the METIS rank partition")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber)

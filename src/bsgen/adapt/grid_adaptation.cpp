@@ -28,7 +28,9 @@ void AdaptOptions::validate() const {
   if (!(polish_quality >= 0.0 && polish_quality < 1.0)) throw OptionError("adapt: polish_quality must be in [0, 1)");
   if (polish_rounds < 0) throw OptionError("adapt: polish_rounds must be ≥ 0");
   if (!(clip_quality >= 0.0 && clip_quality < 1.0)) throw OptionError("adapt: clip_quality must be in [0, 1)");
-  for (const DmoParams* p : {&density_dmo, &wiggle_dmo, &boundary_dmo, &slide_dmo, &masked_dmo, &polish_dmo})
+  if (!(release_quality >= 0.0 && release_quality < 1.0)) throw OptionError("adapt: release_quality must be in [0, 1)");
+  for (const DmoParams* p :
+       {&density_dmo, &wiggle_dmo, &boundary_dmo, &slide_dmo, &masked_dmo, &polish_dmo, &release_dmo})
     dmo::detail::check_params(*p);
 }
 
@@ -130,8 +132,14 @@ AdaptResult adapt_grid(BlockGrid& grid, const Coastline& coast, const ScalarGrid
     for (int i = 0; i < mx; ++i)
       for (int j = 0; j < my; ++j) {
         const Vec2 p = multiplier.node(i, j);
-        const double s = signed_distance(coast, p), hv = size.value(p);
-        if (s > 0 && hv > 0) multiplier.at(i, j) = 1.0 + f * std::min(1.0, s / hv);
+        const SignedHit sh = signed_nearest(coast, p);
+        const double s = sh.sdf, hv = size.value(p);
+        if (!(s > 0 && hv > 0)) continue;
+        // A land point's nearest coast is its own land's: spare small islands, whose inflated elements would no
+        // longer resolve them.
+        const CoastLoop& loop = coast.loops()[coast.segments()[sh.hit.segment].loop];
+        if (loop.is_island() && -loop.signed_area < options.spared_island_area * hv * hv) continue;
+        multiplier.at(i, j) = 1.0 + f * std::min(1.0, s / hv);
       }
   }
   const auto h_in = [&size, &multiplier](Vec2 p) {
@@ -301,6 +309,27 @@ AdaptResult adapt_grid(BlockGrid& grid, const Coastline& coast, const ScalarGrid
         res.mask.active_triangles -= clipped;
         res.mask.masked_fraction = double(res.active.size() - res.mask.active_triangles) / double(res.active.size());
       }
+    });
+  }
+
+  if (options.masks && options.release_quality > 0.0 && !coast.empty() && !chains.vertices.empty()) {
+    step("release", [&] {
+      std::vector<std::uint8_t> mark(nv, 0);
+      for (std::size_t k = 0; k < slots.slot_triangle.size(); ++k)
+        if (slots.slot_triangle[k] >= 0) slot_active[k] = res.active[slots.slot_triangle[k]];
+      for (std::size_t t = 0; t < tris.size(); ++t) {
+        const auto& tr = tris[t];
+        if (res.active[t] && mean_ratio(xy[tr[0]], xy[tr[1]], xy[tr[2]]) < options.release_quality)
+          for (const int v : tr)
+            mark[v] = on_chain[v];
+      }
+      std::vector<int> free;
+      for (int v = 0; v < nv; ++v)
+        if (mark[v]) free.push_back(v);
+      rep.released_vertices = static_cast<int>(free.size());
+      if (free.empty()) return;
+      const ActiveFanMeanRatio metric{rings.ring.data(), slot_active.data()};
+      DmoSolver(rings, free).optimize(std::span<Vec2>(xy), metric, options.release_dmo);
     });
   }
 

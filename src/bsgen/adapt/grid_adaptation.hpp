@@ -21,7 +21,8 @@
 //     (interior vertices freely, boundary vertices along the contour). The density metric ignores the mean ratio
 //     above q̂, and the final density pass runs after the slide, so without this the worst triangles sit at q̂.
 //  6. Sliver ears (not in the paper, with masks): active triangles with two edges on the active boundary and a mean
-//     ratio below `clip_quality` are masked (adapt/sliver_clipping.hpp).
+//     ratio below `clip_quality` are masked (adapt/sliver_clipping.hpp). The boundary vertices of triangles still
+//     below `release_quality` then move off the contour by mean ratio, a fraction of an element at most.
 //
 // Every move is quality-monotone for the moving vertex (DMO accepts only improvements; boundary moves keep the whole
 // fan positively oriented), so no triangle of the grid, masked or active, is ever inverted.
@@ -53,7 +54,13 @@ struct AdaptOptions {
   /// size h beyond the coast), so the density DMO makes land triangles larger and water triangles smaller: fewer
   /// triangles are masked (lower μ) and the water gets their resolution. 1 disables it (the paper's behaviour).
   /// (Starting the ramp one h off the coast, to spare small islands, gave back most of the μ gain and no island.)
-  double outside_size_factor = 4.0;
+  /// Mediterranean 8000×32 / 4000×128 / 2000×128, μ: 4 → 8.3 / 11.8 / 14.0 %, 16 → 6.5 / 8.9 / 10.5 % (islands
+  /// spared as below), 32 → 5.9 / 8.1 / 9.7 % but q_min 0.30 and the smallest elements halved.
+  double outside_size_factor = 16.0;
+  /// Islands smaller than this many h² (h the input's size there) keep the plain size field: inflated, their
+  /// elements would grow past them and the grid would no longer resolve them (Mediterranean, factor 16: 178 / 221 /
+  /// 112 islands visible without sparing, 200 / 252 / 145 with 25 h², 196 / 239 / 140 at factor 4 without).
+  double spared_island_area = 25.0;
   /// Interior repositioning by density (§4.1), before masking and again at the end. The authors run 100 sweeps; 10
   /// reach the same minimum quality and CFL range on the shared meshes (40 gave q_min 0.351 / CFL min 23.6 on Gulf
   /// of Mexico 300×128, 10 gave 0.369 / 25.0) at a quarter of the time.
@@ -96,6 +103,14 @@ struct AdaptOptions {
   /// ears that this uncovers. The coast then cuts the tip's corner by one element. An ear whose removal would leave
   /// its neighbour isolated stays. 0 keeps every ear (with masks only).
   double clip_quality = 0.35;
+  /// Last resort for active triangles still below this after clipping (a triangle across a channel narrower than an
+  /// element, its apex on the far coast): their boundary vertices may leave the contour, by at most a quarter of
+  /// their ring, to raise the mean ratio (the paper: non-degenerate triangles matter more than boundary vertices
+  /// placed perfectly). 0 keeps every boundary vertex on the contour; so does masks = false, where the grid boundary
+  /// is the domain boundary.
+  double release_quality = 0.35;
+  /// The mean-ratio DMO of released boundary vertices (no projection; masked triangles only kept untangled).
+  DmoParams release_dmo = {.initial_scale = 0.25, .max_iterations = 3, .compute_stats = false};
 
   /// Throws OptionError naming the first impossible value.
   void validate() const;
@@ -111,6 +126,7 @@ struct AdaptReport {
   DmoStats masked;
   int polish_rounds = 0;              ///< polish rounds run
   int polish_vertices = 0;            ///< distinct vertices polished (all rounds)
+  int released_vertices = 0;          ///< boundary vertices allowed off the contour (release_quality)
   int boundary_vertices = 0;          ///< of the active region
   int boundary_on_contour = 0;        ///< of them, on the coastline at the end
   double boundary_max_distance = 0.0; ///< metres, largest distance of an active-boundary vertex to the coast

@@ -112,7 +112,8 @@ nlohmann::json report_json(const GridReport& r, const GeneratedGrid& g) {
               {"slide", dmo_json(a.slide)},
               {"density_final", dmo_json(a.density_final)},
               {"masked", dmo_json(a.masked)},
-              {"polish", {{"rounds", a.polish_rounds}, {"vertices", a.polish_vertices}}}};
+              {"polish", {{"rounds", a.polish_rounds}, {"vertices", a.polish_vertices}}},
+              {"released_boundary_vertices", a.released_vertices}};
   nlohmann::json kinds = nlohmann::json::object();
   for (int k = 1; k < kBoundaryKindCount; ++k)
     if (g.boundary.edge_counts[k])
