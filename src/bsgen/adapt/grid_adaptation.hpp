@@ -54,13 +54,14 @@ struct AdaptOptions {
   /// size h beyond the coast), so the density DMO makes land triangles larger and water triangles smaller: fewer
   /// triangles are masked (lower μ) and the water gets their resolution. 1 disables it (the paper's behaviour).
   /// (Starting the ramp one h off the coast, to spare small islands, gave back most of the μ gain and no island.)
-  /// Mediterranean 8000×32 / 4000×128 / 2000×128, μ: 4 → 8.3 / 11.8 / 14.0 %, 16 → 6.5 / 8.9 / 10.5 % (islands
-  /// spared as below), 32 → 5.9 / 8.1 / 9.7 % but q_min 0.30 and the smallest elements halved.
+  /// Mediterranean 8000×32 / 4000×128 / 2000×128, μ: 4 → 8.3 / 11.8 / 14.0 %, 16 → 6.1 / 8.4 / 9.9 % (islands
+  /// spared as below), 32 → 5.9 / 8.1 / 9.7 % (25 h² spared) but q_min 0.30 and the smallest elements halved.
   double outside_size_factor = 16.0;
   /// Islands smaller than this many h² (h the input's size there) keep the plain size field: inflated, their
-  /// elements would grow past them and the grid would no longer resolve them (Mediterranean, factor 16: 178 / 221 /
-  /// 112 islands visible without sparing, 200 / 252 / 145 with 25 h², 196 / 239 / 140 at factor 4 without).
-  double spared_island_area = 25.0;
+  /// elements would grow past them and the grid would no longer resolve them (Mediterranean, factor 16, islands
+  /// visible: 178 / 221 / 112 sparing none, 189 / 237 / – with 4 h², 201 / 252 / 137 with 10 h², 200 / 252 / 145
+  /// with 25 h²; 196 / 239 / 140 at factor 4).
+  double spared_island_area = 10.0;
   /// Interior repositioning by density (§4.1), before masking and again at the end. The authors run 100 sweeps; 10
   /// reach the same minimum quality and CFL range on the shared meshes (40 gave q_min 0.351 / CFL min 23.6 on Gulf
   /// of Mexico 300×128, 10 gave 0.369 / 25.0) at a quarter of the time.
