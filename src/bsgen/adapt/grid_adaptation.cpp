@@ -193,8 +193,16 @@ AdaptResult adapt_grid(BlockGrid& grid, const Coastline& coast, const ScalarGrid
   // 3. Boundary adaptation.
   const BoundaryChains chains = trace_active_boundary(nv, tris, res.active);
   std::vector<std::uint8_t> slot_active(rings.ring.size(), 0);
-  for (std::size_t k = 0; k < slots.slot_triangle.size(); ++k)
-    if (slots.slot_triangle[k] >= 0) slot_active[k] = res.active[slots.slot_triangle[k]];
+  const auto refresh_slot_active = [&] {
+    for (std::size_t k = 0; k < slots.slot_triangle.size(); ++k)
+      if (slots.slot_triangle[k] >= 0) slot_active[k] = res.active[slots.slot_triangle[k]];
+  };
+  refresh_slot_active();
+  // An active triangle below mean ratio q (the polish and release steps collect the vertices of these).
+  const auto active_below = [&](std::size_t t, double q) {
+    const auto& tr = tris[t];
+    return res.active[t] && mean_ratio(xy[tr[0]], xy[tr[1]], xy[tr[2]]) < q;
+  };
   std::vector<int> active_interior, masked_only;
   std::vector<std::uint8_t> on_chain(nv, 0);
   for (const int v : chains.vertices)
@@ -263,10 +271,8 @@ AdaptResult adapt_grid(BlockGrid& grid, const Coastline& coast, const ScalarGrid
         std::vector<int> inner, edge;
         std::fill(mark.begin(), mark.end(), 0);
         for (std::size_t t = 0; t < tris.size(); ++t) {
-          if (!res.active[t]) continue;
-          const auto& tr = tris[t];
-          if (mean_ratio(xy[tr[0]], xy[tr[1]], xy[tr[2]]) >= options.polish_quality) continue;
-          for (const int v : tr) {
+          if (!active_below(t, options.polish_quality)) continue;
+          for (const int v : tris[t]) {
             mark[v] = 1;
             for (const int w : rings.fan(v))
               mark[w] = 1;
@@ -315,14 +321,11 @@ AdaptResult adapt_grid(BlockGrid& grid, const Coastline& coast, const ScalarGrid
   if (options.masks && options.release_quality > 0.0 && !coast.empty() && !chains.vertices.empty()) {
     step("release", [&] {
       std::vector<std::uint8_t> mark(nv, 0);
-      for (std::size_t k = 0; k < slots.slot_triangle.size(); ++k)
-        if (slots.slot_triangle[k] >= 0) slot_active[k] = res.active[slots.slot_triangle[k]];
-      for (std::size_t t = 0; t < tris.size(); ++t) {
-        const auto& tr = tris[t];
-        if (res.active[t] && mean_ratio(xy[tr[0]], xy[tr[1]], xy[tr[2]]) < options.release_quality)
-          for (const int v : tr)
+      refresh_slot_active(); // clipping may have masked ears
+      for (std::size_t t = 0; t < tris.size(); ++t)
+        if (active_below(t, options.release_quality))
+          for (const int v : tris[t])
             mark[v] = on_chain[v];
-      }
       std::vector<int> free;
       for (int v = 0; v < nv; ++v)
         if (mark[v]) free.push_back(v);
