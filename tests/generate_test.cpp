@@ -169,8 +169,8 @@ INSTANTIATE_TEST_SUITE_P(Issue4, GenerateSlow,
                            return s.substr(0, s.find('.'));
                          });
 
-/// Paper §5.2, Table 1, on the Mediterranean stand-in: N_B, n, and the bounds this code meets. q ≥ 0.35 is the
-/// issue's target; μ is bounded by our values (6.1 / 8.4 / 9.9 %) with a margin, the paper's being 5 / 8 / 12 %.
+/// Paper §5.2, Table 1, on the Mediterranean stand-in: N_B, n, and the issue's targets: q ≥ 0.35 and μ at or below
+/// the paper's 5 / 8 / 12 % (ours: 4.86 / 6.99 / 8.28 %).
 struct Table1Case {
   int blocks;
   int n;
@@ -239,8 +239,8 @@ TEST_P(MediterraneanSlow, Table1RunIsValidWithTheRightTopology) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Issue8, MediterraneanSlow,
-                         ::testing::Values(Table1Case{8000, 5, 0.35, 0.065}, Table1Case{4000, 9, 0.35, 0.09},
-                                           Table1Case{2000, 9, 0.35, 0.105}),
+                         ::testing::Values(Table1Case{8000, 5, 0.35, 0.05}, Table1Case{4000, 9, 0.35, 0.08},
+                                           Table1Case{2000, 9, 0.35, 0.12}),
                          [](const auto& info) {
                            return std::to_string(info.param.blocks) + "x" +
                                   std::to_string(2 * (info.param.n - 1) * (info.param.n - 1));

@@ -154,6 +154,35 @@ TEST(Masking, IslandAndThinStrait) {
             << r.counts.manifold_unmasked << "/" << r.counts.zigzag << ", " << secs << " s\n";
 }
 
+TEST(Masking, VertexRuleOnIslandsOnlyByDefault) {
+  // Rule 3 masks a boundary vertex farther from the coast than all its active neighbours. By default it applies only
+  // near islands (where it opens the island's hole); the paper applies it on every coast.
+  StraitCase c = strait_case(0.6);
+  // A mainland coast at an angle to the grid lines, so that some boundary vertices stick out towards the land.
+  PolylineLoop outer{{{0.05, 0.1}, {10.1, -0.2}, {10.2, 4.1}, {-0.1, 4.25}}, {}};
+  PolylineLoop island;
+  for (int i = 0; i < 64; ++i) {
+    const double a = 2.0 * M_PI * i / 64;
+    island.points.push_back({2.0 + 0.8 * std::cos(a), 2.0 + 0.8 * std::sin(a)});
+  }
+  c.coast = Coastline::from_loops({outer, island});
+  MaskOptions paper;
+  paper.vertex_rule_islands_only = false;
+  const MaskResult dflt = mask_grid(c.grid.xy, c.tris, c.coast), all = mask_grid(c.grid.xy, c.tris, c.coast, paper);
+  EXPECT_GT(all.counts.vertex_rule, dflt.counts.vertex_rule);
+  EXPECT_GT(dflt.counts.vertex_rule, 0) << "the island still needs the rule";
+  EXPECT_GT(dflt.active_triangles, all.active_triangles);
+  int differ = 0;
+  for (std::size_t t = 0; t < c.tris.size(); ++t) {
+    if (dflt.active[t] == all.active[t]) continue;
+    ++differ;
+    const int seg = c.coast.nearest(centroid(c.grid.xy, c.tris[t])).segment;
+    EXPECT_FALSE(c.coast.loops()[c.coast.segments()[seg].loop].is_island()) << "triangle " << t << " by the island";
+  }
+  EXPECT_GT(differ, 0);
+  EXPECT_EQ(dflt.non_manifold_vertices, 0);
+}
+
 TEST(Masking, DeterministicForAnyThreadCount) {
   const StraitCase c = strait_case(0.06);
   const int saved = omp_get_max_threads();

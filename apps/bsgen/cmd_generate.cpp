@@ -157,6 +157,16 @@ Action add_generate_command(CLI::App& app, const Common& common) {
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0))
       ->group(adv);
+  gen->add_option("--pull-rounds", o.adapt.pull_rounds,
+                  "rounds of pulling the grid boundary from land onto the coast before masking (0 = off)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 100))
+      ->group(adv);
+  gen->add_option("--vertex-rule-islands-only", o.adapt.mask.vertex_rule_islands_only,
+                  "mask a boundary vertex farther from the coast than all its neighbours only near islands "
+                  "(false: on every coast, as the paper)")
+      ->capture_default_str()
+      ->group(adv);
   gen->add_option("--polish-quality", o.adapt.polish_quality,
                   "mean-ratio DMO around active triangles below this after fitting (0 = off)")
       ->capture_default_str()

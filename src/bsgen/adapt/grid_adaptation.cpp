@@ -22,6 +22,9 @@ void AdaptOptions::validate() const {
   if (!(unmasked_min_quality >= 0.0 && unmasked_min_quality < 1.0))
     throw OptionError("adapt: unmasked_min_quality must be in [0, 1)");
   if (relax_iterations < 0) throw OptionError("adapt: relax_iterations must be ≥ 0");
+  if (pull_rounds < 0) throw OptionError("adapt: pull_rounds must be ≥ 0");
+  if (!(pull.min_quality >= 0.0 && pull.min_quality < 1.0))
+    throw OptionError("adapt: pull.min_quality must be in [0, 1)");
   if (!(fit.min_quality >= 0.0 && fit.min_quality < 1.0)) throw OptionError("adapt: fit.min_quality must be in [0, 1)");
   if (!(fit.max_path_ratio >= 1.0)) throw OptionError("adapt: fit.max_path_ratio must be ≥ 1");
   if (!(fit.on_contour_tolerance >= 0.0)) throw OptionError("adapt: fit.on_contour_tolerance must be ≥ 0");
@@ -30,7 +33,7 @@ void AdaptOptions::validate() const {
   if (!(clip_quality >= 0.0 && clip_quality < 1.0)) throw OptionError("adapt: clip_quality must be in [0, 1)");
   if (!(release_quality >= 0.0 && release_quality < 1.0)) throw OptionError("adapt: release_quality must be in [0, 1)");
   for (const DmoParams* p :
-       {&density_dmo, &wiggle_dmo, &boundary_dmo, &slide_dmo, &masked_dmo, &polish_dmo, &release_dmo})
+       {&density_dmo, &pull_relax_dmo, &wiggle_dmo, &boundary_dmo, &slide_dmo, &masked_dmo, &polish_dmo, &release_dmo})
     dmo::detail::check_params(*p);
 }
 
@@ -157,6 +160,20 @@ AdaptResult adapt_grid(BlockGrid& grid, const Coastline& coast, const ScalarGrid
   });
   step("boundary", [&] {
     if (outer.empty() || coast.empty()) return;
+    if (options.masks) {
+      for (int r = 0; r < options.pull_rounds; ++r) {
+        const BoundaryPullStats ps = pull_boundary_to_coast(xy, rings, outer, coast, options.pull);
+        if (r == 0) {
+          rep.pull.candidates = ps.candidates;
+          rep.pull.before_m = ps.before_m;
+        }
+        rep.pull.pulled += ps.pulled;
+        rep.pull.reached += ps.reached;
+        rep.pull.after_m = ps.after_m; // vertices that reached the coast earlier are no longer candidates
+        if (ps.pulled == 0) break;
+        interior_solver.optimize(std::span<Vec2>(xy), density_in, options.pull_relax_dmo);
+      }
+    }
     const DmoSolver outer_solver(rings, outer);
     std::vector<double> d0(nv, 0.0), allowance(nv, 0.0);
     DmoParams one = options.boundary_dmo;

@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "bsgen/adapt/boundary_fitting.hpp"
+#include "bsgen/adapt/boundary_pull.hpp"
 #include "bsgen/adapt/dmo.hpp"
 #include "bsgen/adapt/masking.hpp"
 #include "bsgen/core/progress.hpp"
@@ -68,6 +69,13 @@ struct AdaptOptions {
   DmoParams density_dmo = {.max_iterations = 10, .tolerance = 2e-2, .compute_stats = false};
   /// The mean-ratio sweeps that remove density wiggles (§4.1: "one iteration").
   DmoParams wiggle_dmo = {.max_iterations = 1, .compute_stats = false};
+  /// With masks, before the boundary DMO: rounds of pulling the grid-boundary vertices on land straight towards the
+  /// coast (adapt/boundary_pull.hpp), each followed by `pull_relax_dmo` of the interior by density. The coarse
+  /// structure covers the domain from outside, and its land margin was most of the masked triangles (Mediterranean
+  /// 8000 × 32: μ 5.5 → 4.9 %, 4000 × 128: 7.7 → 7.0 %, with the island-only vertex rule). 0 skips it.
+  int pull_rounds = 4;
+  BoundaryPullOptions pull;
+  DmoParams pull_relax_dmo = {.max_iterations = 1, .tolerance = 2e-2, .compute_stats = false};
   /// Grid-boundary vertices before masking: mean ratio, only towards the coast from outside.
   DmoParams boundary_dmo = {.max_iterations = 5, .compute_stats = false};
   /// Masking rules and thresholds.
@@ -120,7 +128,8 @@ struct AdaptOptions {
 struct AdaptReport {
   DmoStats density_before_mask; ///< step 1 interior
   DmoStats boundary_before_mask;
-  BoundaryFitStats fit; ///< after the last round (mapped/partial/rejected/smoothed summed over rounds)
+  BoundaryPullStats pull; ///< summed over the rounds (candidates and before_m of the first round)
+  BoundaryFitStats fit;   ///< after the last round (mapped/partial/rejected/smoothed summed over rounds)
   DmoStats slide;
   int slide_returned = 0; ///< slid vertices put back because they met another on one coast point
   DmoStats density_final;

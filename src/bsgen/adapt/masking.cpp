@@ -641,13 +641,21 @@ MaskResult mask_grid(const std::vector<Vec2>& nodes, const std::vector<std::arra
   }
   // Rule 3, Jacobi passes until stable.
   if (opt.vertex_rule) {
+    std::vector<std::uint8_t> candidate(outside);
+    if (opt.vertex_rule_islands_only)
+#pragma omp parallel for schedule(dynamic, 256)
+      for (int v = 0; v < nv; ++v)
+        if (candidate[v]) {
+          const int s = coast.nearest(nodes[v]).segment;
+          candidate[v] = s >= 0 && coast.loops()[coast.segments()[s].loop].is_island();
+        }
     std::vector<std::uint8_t> bvert;
     for (;;) {
       mk.boundary_flags(bvert, nullptr);
       std::vector<int> list;
       int nverts = 0;
       for (int v = 0; v < nv; ++v) {
-        if (!bvert[v] || !outside[v]) continue;
+        if (!bvert[v] || !candidate[v]) continue;
         bool all_closer = true;
         bool any_active = false;
         for (int t : tp.tris_of(v)) {

@@ -16,7 +16,10 @@
 //     practice (k = 4, 256 samples) below 1 % (tested against exact half-plane clipping).
 //  3. Vertex rule: a vertex on the active boundary with sdf > tol·h whose active neighbours (ends of its active edges)
 //     are ALL closer to the coast (|sdf_u| < sdf_v) is masked with its incident triangles: its one-ring approximates
-//     the contour better. Jacobi passes until stable (two adjacent vertices can never both qualify).
+//     the contour better. Jacobi passes until stable (two adjacent vertices can never both qualify). By default only
+//     vertices whose nearest coast is an island's (`vertex_rule_islands_only`): that is what opens an island smaller
+//     than a block as a hole; on the mainland the boundary fitting maps such a vertex onto the contour instead, and
+//     the rule only costs water-side triangles (Mediterranean 8000 × 32: μ 6.1 → 5.5 %, the same 201 islands).
 //  4. Manifold: a vertex whose active triangles form more than one fan (bow-tie) keeps its largest fan and the other
 //     fans are masked; if that would disconnect a water body (rule 6) the smallest masked gap between two fans is
 //     unmasked instead. After `manifold_passes` passes of this, only gaps are unmasked, which strictly grows the
@@ -48,14 +51,15 @@
 namespace bsgen {
 
 struct MaskOptions {
-  double major_outside = 0.85;   ///< rule 2 threshold on the outside area fraction, in (0, 1]
-  int area_sample_level = 4;     ///< k of rule 2: 4^k samples per triangle, 0 … 8
-  double coast_tolerance = 1e-6; ///< tol: sdf ≤ tol·(shortest incident edge) counts as on the coast (≥ 0)
-  bool vertex_rule = true;       ///< rule 3
-  bool zigzag_rule = true;       ///< rule 5
-  double zigzag_quality = 0.3;   ///< rule 5 threshold on the mapped mean ratio
-  bool keep_straits = true;      ///< rule 6 (and the water test of rule 4)
-  int manifold_passes = 20;      ///< rule 4 passes that may mask before only unmasking is allowed (≥ 0)
+  double major_outside = 0.85;          ///< rule 2 threshold on the outside area fraction, in (0, 1]
+  int area_sample_level = 4;            ///< k of rule 2: 4^k samples per triangle, 0 … 8
+  double coast_tolerance = 1e-6;        ///< tol: sdf ≤ tol·(shortest incident edge) counts as on the coast (≥ 0)
+  bool vertex_rule = true;              ///< rule 3
+  bool vertex_rule_islands_only = true; ///< rule 3 only for vertices nearest an island loop (false: the paper's rule)
+  bool zigzag_rule = true;              ///< rule 5
+  double zigzag_quality = 0.3;          ///< rule 5 threshold on the mapped mean ratio
+  bool keep_straits = true;             ///< rule 6 (and the water test of rule 4)
+  int manifold_passes = 20;             ///< rule 4 passes that may mask before only unmasking is allowed (≥ 0)
 };
 
 /// Net triangles masked by each rule (after the rule-6 restorations of that step); rule 4 reports masked and

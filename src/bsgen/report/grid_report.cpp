@@ -113,7 +113,13 @@ nlohmann::json report_json(const GridReport& r, const GeneratedGrid& g) {
               {"density_final", dmo_json(a.density_final)},
               {"masked", dmo_json(a.masked)},
               {"polish", {{"rounds", a.polish_rounds}, {"vertices", a.polish_vertices}}},
-              {"released_boundary_vertices", a.released_vertices}};
+              {"released_boundary_vertices", a.released_vertices},
+              {"pull",
+               {{"candidates", a.pull.candidates},
+                {"pulled", a.pull.pulled},
+                {"reached", a.pull.reached},
+                {"margin_before_km", a.pull.before_m / 1e3},
+                {"margin_after_km", a.pull.after_m / 1e3}}}};
   nlohmann::json kinds = nlohmann::json::object();
   for (int k = 1; k < kBoundaryKindCount; ++k)
     if (g.boundary.edge_counts[k])
