@@ -112,7 +112,8 @@ struct ActiveFanMeanRatio {
   const int* ring_base = nullptr;            ///< rings.ring.data()
   const std::uint8_t* slot_active = nullptr; ///< per ring entry: 1 if that fan slot's triangle is active
 
-  template <class T> void operator()(const dmo::FanView<T>& fan, const T* cx, const T* cy, int m, T* q) const {
+  template <class T>
+  BSGEN_DMO_INLINE void operator()(const dmo::FanView<T>& fan, const T* cx, const T* cy, int m, T* q) const {
     const std::size_t base = static_cast<std::size_t>(fan.ring - ring_base);
     for (int c = 0; c < m; ++c) {
       T acc = T(1);
@@ -141,7 +142,8 @@ template <class SizeFn> struct ActiveFanDensity {
   SizeFn h;
   double q_hat = 0.3;
 
-  template <class T> void operator()(const dmo::FanView<T>& fan, const T* cx, const T* cy, int m, T* q) const {
+  template <class T>
+  BSGEN_DMO_INLINE void operator()(const dmo::FanView<T>& fan, const T* cx, const T* cy, int m, T* q) const {
     active(fan, cx, cy, m, q);
     const std::size_t base = static_cast<std::size_t>(fan.ring - active.ring_base);
     const int spokes = fan.spokes();

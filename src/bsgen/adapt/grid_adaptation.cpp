@@ -57,6 +57,7 @@ void accumulate(BoundaryFitStats& total, const BoundaryFitStats& s) {
 struct TowardsCoast {
   const Coastline* coast = nullptr;
   const double* start_distance = nullptr; ///< per vertex, refreshed before each sweep
+  const int* start_segment = nullptr;     ///< per vertex: its nearest segment then (seeds the candidates' queries)
   /// Per vertex, refreshed before each sweep: how far onto land a vertex whose fan is below q_hat may go (its mean
   /// spoke length). A block squeezed into a channel narrower than itself (a canal, a lagoon inlet: the coarse mesh
   /// keeps such channels as one row of sliver quads) can only become shapely by spreading over land, which masking
@@ -66,8 +67,8 @@ struct TowardsCoast {
 
   /// Not inside the water and not farther than d0 from the coast. When the closest contour point is inside a segment,
   /// the side of that segment decides inside/outside exactly; at a contour vertex the exact crossing test does.
-  bool admissible(Vec2 x, double d0) const {
-    const NearestHit hit = coast->nearest(x);
+  bool admissible(Vec2 x, double d0, int seed) const {
+    const NearestHit hit = coast->nearest(x, seed);
     if (hit.distance > d0) return false;
     if (hit.distance == 0.0) return true;
     if (hit.t > 0.0 && hit.t < 1.0) {
@@ -77,7 +78,8 @@ struct TowardsCoast {
     return domain_side(*coast, x) != DomainSide::Inside;
   }
 
-  template <class T> void operator()(const dmo::FanView<T>& fan, const T* cx, const T* cy, int m, T* q) const {
+  template <class T>
+  BSGEN_DMO_INLINE void operator()(const dmo::FanView<T>& fan, const T* cx, const T* cy, int m, T* q) const {
     dmo::fan_min_mean_ratio(fan, cx, cy, m, q);
     const T zero[1] = {T(0)};
     T q0[1];
@@ -93,7 +95,7 @@ struct TowardsCoast {
         if (q[c] > q0[0] && (best < 0 || q[c] > q[best])) best = c;
       if (best < 0) return;
       const Vec2 x = fan.absolute(double(cx[best]), double(cy[best]));
-      if (admissible(x, d0)) return;
+      if (admissible(x, d0, start_segment ? start_segment[fan.vertex] : -1)) return;
       q[best] = -std::numeric_limits<T>::infinity();
     }
   }
@@ -176,12 +178,18 @@ AdaptResult adapt_grid(BlockGrid& grid, const Coastline& coast, const ScalarGrid
     }
     const DmoSolver outer_solver(rings, outer);
     std::vector<double> d0(nv, 0.0), allowance(nv, 0.0);
+    std::vector<int> seg0(nv, -1);
     DmoParams one = options.boundary_dmo;
     one.max_iterations = 1;
-    const TowardsCoast metric{&coast, d0.data(), options.masks ? allowance.data() : nullptr, options.q_hat};
+    const TowardsCoast metric{&coast, d0.data(), seg0.data(), options.masks ? allowance.data() : nullptr,
+                              options.q_hat};
     for (int it = 0; it < options.boundary_dmo.max_iterations; ++it) {
-      for (const int v : outer) {
-        d0[v] = coast.nearest(xy[v]).distance;
+#pragma omp parallel for schedule(static)
+      for (std::size_t i = 0; i < outer.size(); ++i) {
+        const int v = outer[i];
+        const NearestHit hit = coast.nearest(xy[v], seg0[v]);
+        d0[v] = hit.distance;
+        seg0[v] = hit.segment;
         double sum = 0.0;
         const auto fan = rings.fan(v);
         for (const int w : fan)

@@ -147,6 +147,23 @@ struct Split {
 };
 Split find_split(const Topo& tp, const std::vector<std::uint8_t>& active, const std::vector<int>& before,
                  const std::vector<int>& body, const std::vector<int>& comp, int num_bodies) {
+  int num_before = 0;
+  for (int t = 0; t < tp.nt; ++t)
+    num_before = std::max(num_before, before[t] + 1);
+  const std::int64_t keys = static_cast<std::int64_t>(num_before) * num_bodies;
+  if (keys <= (std::int64_t{1} << 22)) { // a flat table: the map's lookups were most of a strait check's time
+    std::vector<int> first(static_cast<std::size_t>(keys), -1);
+    for (int t = 0; t < tp.nt; ++t) {
+      if (!active[t] || body[t] < 0 || before[t] < 0) continue;
+      const std::int64_t key = static_cast<std::int64_t>(before[t]) * num_bodies + body[t];
+      int& f = first[static_cast<std::size_t>(key)];
+      if (f < 0)
+        f = comp[t];
+      else if (f != comp[t])
+        return {key, f};
+    }
+    return {};
+  }
   std::map<std::int64_t, int> first;
   for (int t = 0; t < tp.nt; ++t) {
     if (!active[t] || body[t] < 0 || before[t] < 0) continue;
@@ -359,20 +376,20 @@ struct Masker {
     seeds.erase(std::unique(seeds.begin(), seeds.end()), seeds.end());
     if (seeds.size() <= 1) return true;
     if (mark.empty()) mark.assign(tp.nt, 0);
-    std::vector<int> visited{seeds[0]}, stack{seeds[0]};
+    // Breadth first: the other seeds are usually a few triangles away around v (a depth-first walk wandered off and
+    // hit the bound, and the global fallback was most of rule 4's time).
+    std::vector<int> visited{seeds[0]};
     mark[seeds[0]] = 1;
     std::size_t found = 0; // seeds reached
     const auto is_seed = [&](int t) { return std::binary_search(seeds.begin(), seeds.end(), t); };
     found += 1;
     constexpr std::size_t limit = 4096;
-    while (!stack.empty() && found < seeds.size() && visited.size() < limit) {
-      const int t = stack.back();
-      stack.pop_back();
+    for (std::size_t head = 0; head < visited.size() && found < seeds.size() && visited.size() < limit; ++head) {
+      const int t = visited[head];
       for (int n : tp.nbr[t])
         if (n >= 0 && active[n] && !mark[n]) {
           mark[n] = 1;
           visited.push_back(n);
-          stack.push_back(n);
           if (is_seed(n)) ++found;
         }
     }
@@ -390,10 +407,24 @@ struct Masker {
   }
 
   void manifold(MaskCounts& counts) {
+    // Only a vertex with both active and masked triangles can be non-manifold, and only one whose triangles changed
+    // since its last check can have become so: each pass visits those, in index order, and decides exactly as a full
+    // scan would (a full scan of fans per pass was half the masking time at 4000 × 128).
+    std::vector<std::uint8_t> dirty(tp.nv, 1);
+    const auto touch = [&](const std::vector<int>& changed) {
+      for (const int t : changed)
+        for (const int u : (*tp.tri)[t])
+          dirty[u] = 1;
+    };
     for (int pass = 0;; ++pass) {
       const bool may_mask = pass < opt.manifold_passes;
       bool any = false;
       for (int v = 0; v < tp.nv; ++v) {
+        if (!dirty[v]) continue;
+        dirty[v] = 0;
+        const auto inc = tp.tris_of(v);
+        const auto n_active = std::count_if(inc.begin(), inc.end(), [&](int t) { return active[t] != 0; });
+        if (n_active == 0 || n_active == static_cast<std::ptrdiff_t>(inc.size())) continue;
         const auto fans = fans_at(tp, v, active, true);
         if (fans.size() <= 1) continue;
         any = true;
@@ -414,6 +445,7 @@ struct Masker {
               active[t] = 0;
             if (!opt.keep_straits || stays_connected(drop)) {
               counts.manifold_masked += static_cast<int>(drop.size());
+              touch(drop);
               continue;
             }
             for (int t : drop)
@@ -427,6 +459,7 @@ struct Masker {
           if (gaps[i].size() < gaps[best].size()) best = i;
         for (int t : gaps[best])
           active[t] = 1;
+        touch(gaps[best]);
         counts.manifold_unmasked += static_cast<int>(gaps[best].size());
       }
       if (!any || pass > opt.manifold_passes + tp.nt) break;
