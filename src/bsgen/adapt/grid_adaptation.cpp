@@ -32,8 +32,8 @@ void AdaptOptions::validate() const {
   if (polish_rounds < 0) throw OptionError("adapt: polish_rounds must be ≥ 0");
   if (!(clip_quality >= 0.0 && clip_quality < 1.0)) throw OptionError("adapt: clip_quality must be in [0, 1)");
   if (!(release_quality >= 0.0 && release_quality < 1.0)) throw OptionError("adapt: release_quality must be in [0, 1)");
-  for (const DmoParams* p :
-       {&density_dmo, &pull_relax_dmo, &wiggle_dmo, &boundary_dmo, &slide_dmo, &masked_dmo, &polish_dmo, &release_dmo})
+  for (const DmoParams* p : {&density_dmo, &density_final_dmo, &pull_relax_dmo, &wiggle_dmo, &boundary_dmo, &slide_dmo,
+                             &masked_dmo, &polish_dmo, &release_dmo})
     dmo::detail::check_params(*p);
 }
 
@@ -272,7 +272,7 @@ AdaptResult adapt_grid(BlockGrid& grid, const Coastline& coast, const ScalarGrid
 
   // 4. Interior again, then the masked part.
   step("density_final", [&] {
-    rep.density_final = active_solver.optimize(std::span<Vec2>(xy), density, options.density_dmo);
+    rep.density_final = active_solver.optimize(std::span<Vec2>(xy), density, options.density_final_dmo);
     active_solver.optimize(std::span<Vec2>(xy), dmo::MeanRatio{}, options.wiggle_dmo);
   });
   if (!masked_only.empty()) {

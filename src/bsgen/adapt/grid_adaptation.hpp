@@ -67,6 +67,11 @@ struct AdaptOptions {
   /// reach the same minimum quality and CFL range on the shared meshes (40 gave q_min 0.351 / CFL min 23.6 on Gulf
   /// of Mexico 300×128, 10 gave 0.369 / 25.0) at a quarter of the time.
   DmoParams density_dmo = {.max_iterations = 10, .tolerance = 2e-2, .compute_stats = false};
+  /// The final density pass over the active interior (step 4). It starts from the first pass's result, so a vertex
+  /// that moves less than 5 % of its spokes stops re-activating its neighbours: a quarter fewer updates at
+  /// Mediterranean 4000 × 128 for the same q_min, islands and coast distance, CFL min 4.4 → 5.6 at 8000 × 32 (at
+  /// 10 % half the updates, but CFL min 1.9 → 1.7 at 4000 × 128).
+  DmoParams density_final_dmo = {.max_iterations = 10, .tolerance = 5e-2, .compute_stats = false};
   /// The mean-ratio sweeps that remove density wiggles (§4.1: "one iteration").
   DmoParams wiggle_dmo = {.max_iterations = 1, .compute_stats = false};
   /// With masks, before the boundary DMO: rounds of pulling the grid-boundary vertices on land straight towards the
@@ -104,7 +109,9 @@ struct AdaptOptions {
   /// the mean ratio alone (no density term), boundary vertices along the contour. 0 skips the step.
   double polish_quality = 0.45;
   /// Polish rounds at most (each: interior sweep, then contour slide, then the worst triangles are collected again).
-  int polish_rounds = 4;
+  /// A round costs about 0.05 s on the Mediterranean; 4 left an interior triangle of the Danube delta at 0.3497 at
+  /// 8000 × 32, 10 lift every run's minimum to 0.351.
+  int polish_rounds = 10;
   /// The mean-ratio DMO of one polish round; boundary vertices use it with 4×4 candidates.
   DmoParams polish_dmo = {.max_iterations = 5, .compute_stats = false};
   /// After polishing, an active "ear" (a triangle with two edges on the active boundary: a water tip narrower than
