@@ -1,12 +1,11 @@
 #include "bsgen/adapt/boundary_pull.hpp"
 
+#include "bsgen/adapt/occupied_points.hpp"
+#include "bsgen/fields/signed_distance.hpp"
+#include "bsgen/geometry/predicates.hpp"
+#include "bsgen/metrics/quality.hpp"
 #include <algorithm>
 #include <cmath>
-#include <set>
-#include <utility>
-
-#include "bsgen/fields/signed_distance.hpp"
-#include "bsgen/metrics/quality.hpp"
 
 namespace bsgen {
 
@@ -22,10 +21,9 @@ bool crosses_coast(const Coastline& coast, Vec2 a, Vec2 b) {
       const int c = j * g.nx + i;
       for (int k = g.start[c]; k < g.start[c + 1]; ++k) {
         const CoastSegment& s = segs[g.items[k]];
-        const double o1 = orient2d(a, b, s.a), o2 = orient2d(a, b, s.b);
-        if (!((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0))) continue;
-        const double o3 = orient2d(s.a, s.b, a), o4 = orient2d(s.a, s.b, b);
-        if ((o3 > 0 && o4 < 0) || (o3 < 0 && o4 > 0)) return true;
+        const int o1 = orient2d_sign(a, b, s.a), o2 = orient2d_sign(a, b, s.b);
+        if (o1 * o2 >= 0) continue;
+        if (orient2d_sign(s.a, s.b, a) * orient2d_sign(s.a, s.b, b) < 0) return true;
       }
     }
   return false;
@@ -43,11 +41,11 @@ BoundaryPullStats pull_boundary_to_coast(std::vector<Vec2>& xy, const OneRings& 
       q = std::min(q, mean_ratio(x, xy[f[k]], xy[f[k + 1]]));
     return q;
   };
-  // Positions taken by boundary vertices: two vertices pulled onto one coast point (a bay's tip, seen from two sides)
-  // would coincide.
-  std::set<std::pair<double, double>> taken;
+  // Two vertices pulled onto one coast point (a bay's tip, seen from two sides) would coincide.
+  std::vector<int> held;
   for (const int v : boundary)
-    if (v >= 0 && v < rings.n_vertices()) taken.insert({xy[v].x, xy[v].y});
+    if (v >= 0 && v < rings.n_vertices()) held.push_back(v);
+  OccupiedPoints occupied(xy, held);
   for (const int v : boundary) {
     if (v < 0 || v >= rings.n_vertices() || rings.kind[v] != OneRings::Open) continue;
     const auto f = rings.fan(v);
@@ -62,9 +60,10 @@ BoundaryPullStats pull_boundary_to_coast(std::vector<Vec2>& xy, const OneRings& 
     const Vec2 p = sh.hit.point;
     double moved = 0.0;
     const Vec2 d = p - x;
+    const double eps = kCoincident * min_incident_edge(xy, rings, v);
     for (const double t : {1.0, 0.75, 0.5, 0.25}) {
-      const Vec2 y = t == 1.0 ? p : x + t * (p - x);
-      if (taken.count({y.x, y.y})) continue;
+      const Vec2 y = t == 1.0 ? p : x + t * d;
+      if (occupied.taken(y, x, eps)) continue;
       // The water ahead (direction d) must lie inside the fan's sector: else the vertex is heading for another part
       // of the grid's coast (across a spit or a hole narrower than the margin) and its fan would overlap that part.
       const Vec2 a = xy[f.front()] - y, b = xy[f.back()] - y;
@@ -75,8 +74,7 @@ BoundaryPullStats pull_boundary_to_coast(std::vector<Vec2>& xy, const OneRings& 
       if (!(q > 0.0) || q < floor) continue;
       // The open fan's first and last neighbours are v's boundary neighbours.
       if (crosses_coast(coast, xy[f.front()], y) || crosses_coast(coast, y, xy[f.back()])) continue;
-      taken.erase({x.x, x.y});
-      taken.insert({y.x, y.y});
+      occupied.move(x, y);
       xy[v] = y;
       moved = t;
       break;

@@ -39,7 +39,7 @@ struct BoundaryPullStats {
 ///      before the move);
 ///  (b) neither of its two boundary edges properly crosses a coast segment;
 ///  (c) the direction p − x points into the fan's sector (the grid lies ahead, towards that water);
-///  (d) no other vertex of `boundary` sits exactly at the new position.
+///  (d) no other vertex of `boundary` sits at the new position (within kCoincident × v's shortest edge).
 /// Inputs: positions (updated in place), the grid's one-rings (build_one_rings on its CCW triangles), the vertices
 /// to try (others are ignored), the coastline. Vertices with a Closed, Isolated or NonManifold fan, in the water or on
 /// the coast are skipped. Deterministic (sequential). Throws nothing beyond std::bad_alloc.
@@ -47,7 +47,7 @@ BoundaryPullStats pull_boundary_to_coast(std::vector<Vec2>& xy, const OneRings& 
                                          const Coastline& coast, const BoundaryPullOptions& options = {});
 
 /// True when segment a → b properly crosses (interior points on both sides) a segment of `coast`; touching at an end
-/// point or running along the coast does not count. Exact in the sense of orient2d's sign on doubles.
+/// point or running along the coast does not count. Exact (orient2d_sign).
 bool crosses_coast(const Coastline& coast, Vec2 a, Vec2 b);
 
 } // namespace bsgen
