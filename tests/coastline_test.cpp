@@ -1,5 +1,6 @@
 // The contour (fields/coastline.hpp): loops and orientation, exact nearest/within against brute force, kind_at.
 #include <algorithm>
+#include <cmath>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -198,6 +199,36 @@ TEST(Coastline, NearestEqualsBruteForceOnArchipelago) {
     // Seeding with any segment does not change the answer.
     ASSERT_EQ(c.nearest(pts[i], static_cast<int>(i % c.size())).segment, id) << i;
   }
+}
+
+// Clusters of 8×8 candidates (DMO levels) at every size, from far inside one element to spanning the domain (which
+// takes the per-point fallback): the same point and segment as nearest() for every member.
+TEST(Coastline, NearestClusterEqualsNearest) {
+  const OceanMesh mesh = make_example({"archipelago", 0.0, 1});
+  const Coastline c = build_coastline(mesh);
+  const auto centres = random_points(c.bbox(), 300, 5, 0.05);
+  const double span = std::max(c.bbox().size().x, c.bbox().size().y);
+  std::vector<Vec2> pts(64);
+  std::vector<NearestHit> hits(64);
+  int checked = 0;
+  for (std::size_t k = 0; k < centres.size(); ++k) {
+    const double w = span * std::pow(10.0, -5.0 + 5.0 * double(k % 11) / 10.0); // 1e-5 … 1 × the domain
+    for (int i = 0; i < 8; ++i)
+      for (int j = 0; j < 8; ++j)
+        pts[i * 8 + j] = centres[k] + Vec2{w * (j / 7.0 - 0.5), w * (i / 7.0 - 0.5)};
+    // Snap a few members onto the contour: ties between two segments at a shared vertex.
+    pts[0] = c.segments()[k % c.size()].a;
+    c.nearest_cluster(pts, hits, static_cast<int>(k % 3 == 0 ? -1 : k % c.size()));
+    for (int i = 0; i < 64; ++i) {
+      const NearestHit h = c.nearest(pts[i]);
+      ASSERT_EQ(hits[i].segment, h.segment) << k << " " << i;
+      ASSERT_EQ(hits[i].point.x, h.point.x) << k << " " << i;
+      ASSERT_EQ(hits[i].point.y, h.point.y) << k << " " << i;
+      ASSERT_EQ(hits[i].distance, h.distance) << k << " " << i;
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 300 * 64);
 }
 
 TEST(Coastline, WithinEqualsBruteForce) {

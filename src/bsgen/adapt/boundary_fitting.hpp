@@ -142,20 +142,25 @@ template <class SizeFn> struct ActiveFanDensity {
   SizeFn h;
   double q_hat = 0.3;
 
-  template <class T>
-  BSGEN_DMO_INLINE void operator()(const dmo::FanView<T>& fan, const T* cx, const T* cy, int m, T* q) const {
-    active(fan, cx, cy, m, q);
+  /// scratch[i] = 1 / h̄_i in local units for the spokes of active fan triangles, 0 for the others.
+  template <class T> BSGEN_DMO_INLINE void prepare(const dmo::FanView<T>& fan) const {
     const std::size_t base = static_cast<std::size_t>(fan.ring - active.ring_base);
-    const int spokes = fan.spokes();
-    T* w = fan.scratch;
     const double h0 = h(fan.origin);
-    for (int i = 0; i < spokes; ++i) {
+    for (int i = 0; i < fan.spokes(); ++i) {
       // Spoke i borders fan triangles i−1 and i (cyclically for a closed fan).
       const int before = i > 0 ? i - 1 : (fan.closed ? fan.n - 2 : -1);
       const bool used =
           (i < fan.n - 1 && active.slot_active[base + i]) || (before >= 0 && active.slot_active[base + before]);
-      w[i] = used ? T(2.0 * fan.scale / (h0 + h(fan.points[fan.ring[i]]))) : T(0);
+      fan.scratch[i] = used ? T(2.0 * fan.scale / (h0 + h(fan.points[fan.ring[i]]))) : T(0);
     }
+  }
+
+  template <class T>
+  BSGEN_DMO_INLINE void operator()(const dmo::FanView<T>& fan, const T* cx, const T* cy, int m, T* q) const {
+    active(fan, cx, cy, m, q);
+    const int spokes = fan.spokes();
+    if (!fan.prepared) prepare(fan);
+    const T* w = fan.scratch;
     const T qh = T(q_hat);
     for (int c = 0; c < m; ++c) {
       if (!(q[c] > qh)) continue;
@@ -173,9 +178,26 @@ template <class SizeFn> struct ActiveFanDensity {
 };
 
 /// Projection of DMO candidates onto the contour (closest point), for sliding boundary vertices along it.
+/// `seed` (optional, per vertex) names a segment near each vertex; the BVH search starts from it, which prunes most of
+/// the tree for a candidate within the vertex's ring. The result does not depend on it (Coastline::nearest is exact).
 struct ContourProjection {
   const Coastline* coast = nullptr;
-  Vec2 operator()(int, Vec2 x) const { return coast->nearest(x).point; }
+  const int* seed = nullptr;
+  Vec2 operator()(int v, Vec2 x) const { return coast->nearest(x, seed ? seed[v] : -1).point; }
+  /// One level's candidates at once (the DMO engine's batch hook), in v's local frame (absolute = origin + scale ·
+  /// local): the same points as operator() on each, from one cluster query (Coastline::nearest_cluster).
+  template <class T> void project_batch(int v, Vec2 origin, double scale, T* cx, T* cy, int m) const {
+    std::array<Vec2, dmo::kMaxCandidates> pts;
+    std::array<NearestHit, dmo::kMaxCandidates> hits;
+    for (int c = 0; c < m; ++c)
+      pts[c] = {origin.x + scale * double(cx[c]), origin.y + scale * double(cy[c])};
+    coast->nearest_cluster(std::span<const Vec2>(pts.data(), m), std::span<NearestHit>(hits.data(), m),
+                           seed ? seed[v] : -1);
+    for (int c = 0; c < m; ++c) {
+      cx[c] = T((hits[c].point.x - origin.x) / scale);
+      cy[c] = T((hits[c].point.y - origin.y) / scale);
+    }
+  }
 };
 
 } // namespace bsgen

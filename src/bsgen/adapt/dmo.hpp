@@ -81,7 +81,9 @@ struct DmoStats {
 };
 
 /// Candidate projection that does nothing (interior vertices). A custom projection is callable as
-/// Vec2(int vertex, Vec2 candidate) on absolute positions (e.g. "onto the coastline") and must be thread safe.
+/// Vec2(int vertex, Vec2 candidate) on absolute positions (e.g. "onto the coastline") and must be thread safe. It may
+/// also offer project_batch(int v, Vec2 origin, double scale, T* cx, T* cy, int m), projecting one level's m
+/// candidates given in v's local frame in place, with the same results as operator() on each (ContourProjection).
 struct IdentityProjection {
   static constexpr bool is_identity = true;
   Vec2 operator()(int, Vec2 x) const { return x; }
@@ -209,7 +211,8 @@ BSGEN_DMO_INLINE bool optimize_vertex(const OneRings& rings, const Vec2* pos, in
   // Box half-extents at s = 1 in the local frame; an axis without extent (collinear ring) borrows the other's.
   const T hx = T(ex > 0 ? ex / scale : 1.0), hy = T(ey > 0 ? ey / scale : 1.0);
 
-  const FanView<T> fan = make_fan<T>(rings, pos, v, o, scale, ws);
+  FanView<T> fan = make_fan<T>(rings, pos, v, o, scale, ws);
+  prepare_fan(metric, fan);
   auto b = ws.get<T>();
   T* __restrict cx = b[2];
   T* __restrict cy = b[3];
@@ -229,7 +232,9 @@ BSGEN_DMO_INLINE bool optimize_vertex(const OneRings& rings, const Vec2* pos, in
         cy[i * nq + j] = y;
       }
     }
-    if constexpr (!is_identity_projection<Projection>()) {
+    if constexpr (requires { projection.project_batch(v, o, scale, cx, cy, m); }) {
+      projection.project_batch(v, o, scale, cx, cy, m);
+    } else if constexpr (!is_identity_projection<Projection>()) {
       for (int c = 0; c < m; ++c) {
         const Vec2 a = projection(v, fan.absolute(double(cx[c]), double(cy[c])));
         cx[c] = T((a.x - o.x) / scale);
@@ -258,7 +263,8 @@ BSGEN_DMO_INLINE bool optimize_vertex(const OneRings& rings, const Vec2* pos, in
   }
   {
     // Re-check in double (also for T = double: kMinGain applies to every accepted move).
-    const FanView<double> fd = make_fan<double>(rings, pos, v, o, scale, ws);
+    FanView<double> fd = make_fan<double>(rings, pos, v, o, scale, ws);
+    prepare_fan(metric, fd);
     double* qd = ws.get<double>()[4];
     qb = evaluate_at(metric, fd, 0.0, 0.0, qd);
     qa = evaluate_at(metric, fd, lx, ly, qd);
@@ -358,7 +364,8 @@ double vertex_quality(const OneRings& rings, std::span<const Vec2> positions, in
   if (!(scale > 0) || !std::isfinite(scale)) return NAN;
   dmo::detail::Workspace ws(n);
   // The same frame as the acceptance test in optimize_vertex, so "before" values agree bit for bit.
-  const auto fan = dmo::detail::make_fan<double>(rings, positions.data(), v, positions[v], scale, ws);
+  auto fan = dmo::detail::make_fan<double>(rings, positions.data(), v, positions[v], scale, ws);
+  dmo::prepare_fan(metric, fan);
   return dmo::detail::evaluate_at(metric, fan, 0.0, 0.0, ws.get<double>()[4]);
 }
 

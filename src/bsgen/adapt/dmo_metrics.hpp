@@ -46,6 +46,8 @@ template <class T> struct FanView {
   Vec2 origin;                  ///< v's current position: local (0, 0)
   double scale = 1.0;           ///< local unit length
   T* scratch = nullptr;         ///< for the metric's own use: at least n + 4·kMaxCandidates entries
+  /// The metric's prepare() has filled its part of `scratch` for this fan (see prepare_fan).
+  bool prepared = false;
 
   int triangles() const { return n - 1; }
   /// Number of distinct neighbours.
@@ -108,6 +110,17 @@ template <class T> BSGEN_DMO_INLINE void newton_sqrt_v(typename Simd<T>::type& a
 }
 
 } // namespace detail
+
+/// Calls metric.prepare(fan) where the metric has one, and marks the fan prepared. A metric's prepare() computes
+/// what depends only on the fan (not on the candidate), e.g. size-field samples, into fan.scratch once per vertex
+/// update; the engine evaluates a fan up to five times per update (start, three levels, re-check), and a metric
+/// called on an unprepared fan prepares it itself.
+template <class Metric, class T> BSGEN_DMO_INLINE void prepare_fan(const Metric& metric, FanView<T>& fan) {
+  if constexpr (requires(const FanView<T>& f) { metric.prepare(f); }) {
+    metric.prepare(static_cast<const FanView<T>&>(fan));
+    fan.prepared = true;
+  }
+}
 
 /// Candidates per SIMD block.
 template <class T> inline constexpr int kBlock = 64 / static_cast<int>(sizeof(T));
@@ -221,15 +234,20 @@ template <class SizeFn> struct DensityMeanRatio {
   SizeFn h;
   double q_hat = 0.3;
 
+  /// scratch[k] = 1 / h̄_k in local units, per spoke k (the size samples do not depend on the candidate).
+  template <class T> BSGEN_DMO_INLINE void prepare(const FanView<T>& fan) const {
+    const double h0 = h(fan.origin);
+    for (int i = 0; i < fan.spokes(); ++i)
+      fan.scratch[i] = T(2.0 * fan.scale / (h0 + h(fan.points[fan.ring[i]])));
+  }
+
   template <class T>
   BSGEN_DMO_INLINE void operator()(const FanView<T>& fan, const T* __restrict cx, const T* __restrict cy, int m,
                                    T* __restrict q) const {
     fan_min_mean_ratio(fan, cx, cy, m, q);
     const int k = fan.spokes();
-    T* __restrict w = fan.scratch; // per spoke: 1 / h̄_k in local units
-    const double h0 = h(fan.origin);
-    for (int i = 0; i < k; ++i)
-      w[i] = T(2.0 * fan.scale / (h0 + h(fan.points[fan.ring[i]])));
+    if (!fan.prepared) prepare(fan);
+    const T* __restrict w = fan.scratch; // per spoke: 1 / h̄_k in local units
     const T qh = T(q_hat);
     constexpr int B = kBlock<T>;
     int c = 0;
@@ -275,6 +293,11 @@ template <class SizeFn> DensityMeanRatio(SizeFn, double) -> DensityMeanRatio<Siz
 template <class Inner, class Pred> struct Constrained {
   Inner inner;
   Pred pred;
+
+  template <class T> BSGEN_DMO_INLINE void prepare(const FanView<T>& fan) const requires requires {
+    inner.prepare(fan);
+  }
+  { inner.prepare(fan); }
 
   template <class T>
   BSGEN_DMO_INLINE void operator()(const FanView<T>& fan, const T* cx, const T* cy, int m, T* q) const {

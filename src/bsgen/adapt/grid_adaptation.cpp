@@ -244,6 +244,13 @@ AdaptResult adapt_grid(BlockGrid& grid, const Coastline& coast, const ScalarGrid
     else if (!any)
       masked_only.push_back(v);
   }
+  // Per chain vertex, its nearest coast segment: seeds the contour projection's queries (speed only).
+  std::vector<int> contour_seed(nv, -1);
+  const auto refresh_contour_seeds = [&](std::span<const int> verts) {
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < verts.size(); ++i)
+      contour_seed[verts[i]] = coast.nearest(xy[verts[i]], contour_seed[verts[i]]).segment;
+  };
   const DmoSolver active_solver(rings, active_interior);
   DmoParams relax = options.wiggle_dmo;
   relax.max_iterations = options.relax_iterations;
@@ -265,7 +272,9 @@ AdaptResult adapt_grid(BlockGrid& grid, const Coastline& coast, const ScalarGrid
       const DmoSolver slide_solver(rings, chains.vertices);
       const ActiveFanDensity<decltype(h)> metric{{rings.ring.data(), slot_active.data()}, h, options.slide_q_hat};
       const std::vector<Vec2> before = xy;
-      rep.slide = slide_solver.optimize(std::span<Vec2>(xy), metric, options.slide_dmo, ContourProjection{&coast});
+      refresh_contour_seeds(chains.vertices);
+      rep.slide = slide_solver.optimize(std::span<Vec2>(xy), metric, options.slide_dmo,
+                                        ContourProjection{&coast, contour_seed.data()});
       rep.slide_returned = separate_coincident_vertices(xy, before, rings, chains);
     });
   }
@@ -320,9 +329,11 @@ AdaptResult adapt_grid(BlockGrid& grid, const Coastline& coast, const ScalarGrid
           moves += DmoSolver(rings, inner).optimize(std::span<Vec2>(xy), dmo::MeanRatio{}, options.polish_dmo).moves;
         if (!edge.empty()) {
           const std::vector<Vec2> before = xy;
-          moves += DmoSolver(rings, edge)
-                       .optimize(std::span<Vec2>(xy), active_metric, slide, ContourProjection{&coast})
-                       .moves;
+          refresh_contour_seeds(edge);
+          moves +=
+              DmoSolver(rings, edge)
+                  .optimize(std::span<Vec2>(xy), active_metric, slide, ContourProjection{&coast, contour_seed.data()})
+                  .moves;
           rep.slide_returned += separate_coincident_vertices(xy, before, rings, chains);
         }
         if (moves == 0) break;

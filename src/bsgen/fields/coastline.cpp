@@ -395,6 +395,79 @@ NearestHit Coastline::classify(Vec2 p) const {
   return hit;
 }
 
+void Coastline::nearest_cluster(std::span<const Vec2> points, std::span<NearestHit> out, int seed) const {
+  if (points.empty()) return;
+  if (segments_.empty()) {
+    std::fill(out.begin(), out.end(), NearestHit{});
+    return;
+  }
+  Vec2 lo = points[0], hi = points[0];
+  for (const Vec2 p : points) {
+    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y)};
+    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y)};
+  }
+  const Vec2 c = 0.5 * (lo + hi);
+  double reach2 = 0.0;
+  for (const Vec2 p : points)
+    reach2 = std::max(reach2, norm2(p - c));
+  const NearestHit hc = nearest(c, seed);
+  // Every segment within r of c (closed), in leaf order; the slack covers the rounding of the distances compared.
+  const double r =
+      (hc.distance + 2.0 * std::sqrt(reach2)) * (1.0 + 1e-9) + tol_ + 1e-12 * (std::fabs(c.x) + std::fabs(c.y));
+  constexpr int kMaxLocal = 64;
+  int local[kMaxLocal];
+  int n = 0;
+  const double lim = r * r;
+  int stack[kMaxStack];
+  int sp = 0;
+  stack[sp++] = 0;
+  while (sp > 0 && n <= kMaxLocal) {
+    const int id = stack[--sp];
+    const Node& nd = nodes_[id];
+    if (box_distance2(c, nd.lo, nd.hi) > lim) continue;
+    if (nd.count == 0) {
+      stack[sp++] = nd.first;
+      stack[sp++] = id + 1;
+      continue;
+    }
+    for (int k = nd.first; k < nd.first + nd.count; ++k) {
+      if (segment_distance2(c, leaf_a_[k], leaf_b_[k]) > lim) continue;
+      if (n == kMaxLocal) {
+        n = kMaxLocal + 1;
+        break;
+      }
+      local[n++] = k;
+    }
+  }
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Vec2 p = points[i];
+    if (n > kMaxLocal) {
+      out[i] = nearest(p, hc.segment);
+      continue;
+    }
+    // The same (distance², id) minimum as nearest(), over the gathered segments.
+    double best2 = INFINITY;
+    int best = -1;
+    for (int j = 0; j < n; ++j) {
+      const int k = local[j];
+      const double d2 = segment_distance2(p, leaf_a_[k], leaf_b_[k]);
+      const int sid = order_[k];
+      if (d2 < best2 || (d2 == best2 && sid < best)) {
+        best2 = d2;
+        best = sid;
+      }
+    }
+    const auto& sg = segments_[best];
+    const SegmentProjection pr = project_to_segment(p, sg.a, sg.b);
+    NearestHit& h = out[i];
+    h.distance = std::sqrt(pr.distance2);
+    h.point = pr.point;
+    h.segment = best;
+    h.t = pr.t;
+    h.kind = sg.kind;
+  }
+}
+
 std::vector<NearestHit> Coastline::within(Vec2 p, double r) const {
   std::vector<NearestHit> out;
   if (segments_.empty() || !(r >= 0.0) || !is_finite(p)) return out;

@@ -102,6 +102,13 @@ public:
   NearestHit nearest(Vec2 p, int seed) const;
   /// nearest() for many points, OpenMP-parallel (each thread seeds with its previous answer); deterministic.
   std::vector<NearestHit> nearest(std::span<const Vec2> points) const;
+  /// The nearest contour points of a cluster of points (e.g. one DMO level's candidates): out[i].point and
+  /// out[i].segment equal nearest(points[i]) bit for bit (distance, t and kind are filled too). One nearest() query at
+  /// the cluster's centre c and one radius query gather every segment that can be nearest to a point of the cluster
+  /// (within d(c) + 2·max|p − c| of c, by the triangle inequality); the points are then matched against those only.
+  /// A cluster too spread for that (more than 64 such segments) falls back to one query per point. Sequential;
+  /// `seed` as for nearest(). Precondition: out.size() == points.size(), every point finite.
+  void nearest_cluster(std::span<const Vec2> points, std::span<NearestHit> out, int seed = -1) const;
 
   /// nearest(p) with the vertex tie rule applied: when the closest point is a vertex shared by two segments, the
   /// hit is reported on the segment whose direction away from the vertex makes the smaller angle with p − vertex
