@@ -49,29 +49,47 @@ FanTriangles build_fan_triangles(const OneRings& rings, std::span<const std::arr
 BoundaryChains trace_active_boundary(int num_nodes, std::span<const std::array<int, 3>> triangles,
                                      std::span<const std::uint8_t> active) {
   if (active.size() != triangles.size()) throw std::invalid_argument("trace_active_boundary: active size mismatch");
-  // Directed active edges sorted by key; a boundary edge a→b has no active b→a.
-  std::vector<std::uint64_t> keys;
-  keys.reserve(triangles.size() * 3);
-  auto key = [](int a, int b) { return (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint32_t>(b); };
+  // Directed active edges bucketed by their tail (counting sort), each bucket sorted by head: the edges in (a, b)
+  // order, as a global sort would give, at linear cost. A boundary edge a→b has no active b→a.
+  std::vector<int> start(static_cast<std::size_t>(num_nodes) + 1, 0);
   for (std::size_t t = 0; t < triangles.size(); ++t)
     if (active[t])
-      for (int k = 0; k < 3; ++k)
-        keys.push_back(key(triangles[t][k], triangles[t][(k + 1) % 3]));
-  std::sort(keys.begin(), keys.end());
+      for (int k = 0; k < 3; ++k) {
+        const int a = triangles[t][k];
+        if (a < 0 || a >= num_nodes) throw std::invalid_argument("trace_active_boundary: node index out of range");
+        ++start[a + 1];
+      }
+  for (int v = 0; v < num_nodes; ++v)
+    start[v + 1] += start[v];
+  std::vector<int> head(start[num_nodes]);
+  {
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (std::size_t t = 0; t < triangles.size(); ++t)
+      if (active[t])
+        for (int k = 0; k < 3; ++k)
+          head[fill[triangles[t][k]]++] = triangles[t][(k + 1) % 3];
+  }
+  for (int v = 0; v < num_nodes; ++v)
+    std::sort(head.begin() + start[v], head.begin() + start[v + 1]);
+  const auto has_edge = [&](int a, int b) {
+    if (b < 0 || b >= num_nodes) return false;
+    return std::binary_search(head.begin() + start[a], head.begin() + start[a + 1], b);
+  };
   BoundaryChains c;
   c.prev.assign(num_nodes, -1);
   c.next.assign(num_nodes, -1);
   std::vector<std::uint8_t> bad(num_nodes, 0);
-  for (const std::uint64_t k : keys) {
-    const int a = static_cast<int>(k >> 32), b = static_cast<int>(k & 0xffffffffu);
-    if (std::binary_search(keys.begin(), keys.end(), key(b, a))) continue;
-    if (c.next[a] >= 0 || c.prev[b] >= 0) {
-      bad[c.next[a] >= 0 ? a : b] = 1;
-      continue;
+  for (int a = 0; a < num_nodes; ++a)
+    for (int e = start[a]; e < start[a + 1]; ++e) {
+      const int b = head[e];
+      if (has_edge(b, a)) continue;
+      if (c.next[a] >= 0 || c.prev[b] >= 0) {
+        bad[c.next[a] >= 0 ? a : b] = 1;
+        continue;
+      }
+      c.next[a] = b;
+      c.prev[b] = a;
     }
-    c.next[a] = b;
-    c.prev[b] = a;
-  }
   for (int v = 0; v < num_nodes; ++v) {
     if (bad[v]) {
       ++c.non_manifold;

@@ -48,7 +48,8 @@ struct BoundaryChains {
   int non_manifold = 0; ///< vertices with more than one outgoing boundary edge (not chained; 0 after masking)
 };
 /// Traces the boundary edges (an edge of an active triangle whose twin is masked or missing).
-/// Precondition: `triangles` consistently oriented (CCW), active.size() == triangles.size().
+/// Precondition: `triangles` consistently oriented (CCW). Throws std::invalid_argument when active.size() !=
+/// triangles.size() or an active triangle has a node outside [0, num_nodes).
 BoundaryChains trace_active_boundary(int num_nodes, std::span<const std::array<int, 3>> triangles,
                                      std::span<const std::uint8_t> active);
 
