@@ -1,6 +1,7 @@
 #include "bsgen/adapt/dmo.hpp"
 
 #include <cstring>
+#include <limits>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -8,6 +9,8 @@
 
 namespace bsgen {
 namespace {
+
+constexpr std::size_t kMaxCandidatesForTest = dmo::kMaxCandidates;
 
 struct TestMesh {
   std::vector<Vec2> pos;
@@ -412,6 +415,31 @@ TEST(DmoConstrained, RejectedCandidatesAreNeverTaken) {
   EXPECT_GT(st.moves, 0);
   for (std::size_t v = 0; v < m.pos.size(); ++v)
     EXPECT_LE(m.pos[v].x, start[v].x);
+}
+
+// The SIMD argmax against the plain scan: the first maximum among entries above −∞, ties and NaN included, for
+// lengths that fill whole SIMD blocks, part of one, or several plus a tail.
+template <class T> void check_first_argmax() {
+  std::mt19937 rng(3);
+  std::vector<T> q(kMaxCandidatesForTest);
+  for (int trial = 0; trial < 2000; ++trial) {
+    const int m = 1 + static_cast<int>(rng() % q.size());
+    for (int c = 0; c < m; ++c) {
+      const unsigned r = rng() % 16;
+      q[c] = r == 0   ? std::numeric_limits<T>::quiet_NaN()
+             : r == 1 ? -std::numeric_limits<T>::infinity()
+                      : T(rng() % 8) / T(8); // few distinct values: many ties
+    }
+    int expect = 0;
+    T best = -std::numeric_limits<T>::infinity();
+    for (int c = 0; c < m; ++c)
+      if (q[c] > best) best = q[c], expect = c;
+    ASSERT_EQ(dmo::detail::first_argmax(q.data(), m), expect) << trial << " m=" << m;
+  }
+}
+TEST(DmoArgmax, FirstMaximumAsAPlainScan) {
+  check_first_argmax<float>();
+  check_first_argmax<double>();
 }
 
 TEST(DmoParamsCheck, InvalidParametersThrow) {

@@ -166,29 +166,44 @@ BSGEN_DMO_INLINE std::array<double, 2> ring_extent(const OneRings& rings, const 
 /// never decreases" robust to the rounding of re-evaluating in a frame centred on the new position.
 inline constexpr double kMinGain = 1e-12;
 
-/// Index of the first maximum of q[0 … m) (NaN entries never win; 0 if all are NaN): a SIMD max, then a scan for its
-/// first position; a plain compare-and-branch scan cost a quarter of the sweep time.
+/// Index of the first maximum of q[0 … m) among the entries above −∞ (NaN entries never win); 0 if there is none.
+/// One SIMD pass keeps each lane's best value and the index where it first occurred; the lanes are then merged
+/// (larger value, then smaller index). The earlier "SIMD max, then scan for its position" spent a fifth of the
+/// mean-ratio sweep in the scan's mispredicted branches.
 template <class T> BSGEN_DMO_INLINE int first_argmax(const T* __restrict q, int m) {
   constexpr int B = kBlock<T>;
-  T mx = -std::numeric_limits<T>::infinity();
+  T best = -std::numeric_limits<T>::infinity();
+  int bi = 0;
   int c = 0;
   if (m >= B) {
     using V = typename Simd<T>::type;
-    V vm;
-    __builtin_memcpy(&vm, q, sizeof(V));
-    for (c = B; c + B <= m; c += B) {
+    using I = typename Simd<T>::itype;
+    V vm = V{} - std::numeric_limits<T>::infinity();
+    I vi = {}, idx = {};
+    for (int l = 0; l < B; ++l)
+      idx[l] = l;
+    for (; c + B <= m; c += B) {
       V x;
       __builtin_memcpy(&x, q + c, sizeof(V));
-      vm = x > vm ? x : vm;
+      const auto gt = x > vm;
+      vm = gt ? x : vm;
+      vi = gt ? idx : vi;
+      idx += B;
     }
-    for (int l = 0; l < B; ++l)
-      mx = vm[l] > mx ? vm[l] : mx;
+    for (int l = 0; l < B; ++l) {
+      const T v = vm[l];
+      const int i = static_cast<int>(vi[l]);
+      const bool take = v > best || (v == best && v > -std::numeric_limits<T>::infinity() && i < bi);
+      best = take ? v : best;
+      bi = take ? i : bi;
+    }
   }
   for (; c < m; ++c)
-    mx = q[c] > mx ? q[c] : mx;
-  for (c = 0; c < m; ++c)
-    if (q[c] == mx) return c;
-  return 0;
+    if (q[c] > best) {
+      best = q[c];
+      bi = c;
+    }
+  return bi;
 }
 
 struct VertexOutcome {
