@@ -259,8 +259,12 @@ struct Masker {
       const int nc = components(tp, active, comp);
       std::vector<std::pair<std::int64_t, int>> pairs; // (key, component) of wet active triangles
       for (int t = 0; t < tp.nt; ++t)
-        if (active[t] && body[t] >= 0 && before[t] >= 0)
-          pairs.emplace_back(static_cast<std::int64_t>(before[t]) * num_bodies + body[t], comp[t]);
+        if (active[t] && body[t] >= 0 && before[t] >= 0) {
+          const std::pair<std::int64_t, int> p{static_cast<std::int64_t>(before[t]) * num_bodies + body[t], comp[t]};
+          // Neighbouring indices mostly share their pair: skipping repeats shrinks the sort from all wet triangles
+          // to a few per component (the same set after sort + unique).
+          if (pairs.empty() || pairs.back() != p) pairs.push_back(p);
+        }
       std::sort(pairs.begin(), pairs.end());
       pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
       bool any_split = false;
@@ -599,8 +603,10 @@ MaskResult mask_grid(const std::vector<Vec2>& nodes, const std::vector<std::arra
   }
 
   const std::vector<int> loop_body = water_body_of_loops(coast);
-  auto body_of = [&](Vec2 p) {
-    const int s = coast.nearest(p).segment;
+  // `seed`: the thread's previous answer, a segment near p (speed only; nearest() is exact).
+  auto body_of = [&](Vec2 p, int& seed) {
+    const int s = coast.nearest(p, seed).segment;
+    if (s >= 0) seed = s;
     return s < 0 ? -1 : loop_body[coast.segments()[s].loop];
   };
 
@@ -612,47 +618,51 @@ MaskResult mask_grid(const std::vector<Vec2>& nodes, const std::vector<std::arra
   mk.frac.assign(nt, 0.0);
   mk.body.assign(nt, -1);
   std::vector<double> csdf(nt);
-#pragma omp parallel for schedule(dynamic, 64)
-  for (int t = 0; t < nt; ++t) {
-    const Tri& v = triangles[t];
-    const Vec2 a = nodes[v[0]], b = nodes[v[1]], c = nodes[v[2]];
-    const Vec2 g = (a + b + c) / 3.0;
-    const double r = std::max({distance(g, a), distance(g, b), distance(g, c)});
-    // sdf is 1-Lipschitz: a vertex with |sdf_v| ≥ |g − v| + r puts g on its side with |sdf(g)| ≥ r, so the triangle
-    // is wholly on that side and the centroid needs no query (most interior triangles).
-    double s = 0.0;
-    bool bounded = false;
-    for (int k = 0; k < 3 && !bounded; ++k) {
-      const double sv = res.sdf[v[k]], m = std::fabs(sv) - distance(g, nodes[v[k]]);
-      if (sv != 0.0 && m >= r) {
-        s = sv > 0.0 ? m : -m;
-        bounded = true;
+#pragma omp parallel
+  {
+    int seed = -1;
+#pragma omp for schedule(dynamic, 64)
+    for (int t = 0; t < nt; ++t) {
+      const Tri& v = triangles[t];
+      const Vec2 a = nodes[v[0]], b = nodes[v[1]], c = nodes[v[2]];
+      const Vec2 g = (a + b + c) / 3.0;
+      const double r = std::max({distance(g, a), distance(g, b), distance(g, c)});
+      // sdf is 1-Lipschitz: a vertex with |sdf_v| ≥ |g − v| + r puts g on its side with |sdf(g)| ≥ r, so the triangle
+      // is wholly on that side and the centroid needs no query (most interior triangles).
+      double s = 0.0;
+      bool bounded = false;
+      for (int k = 0; k < 3 && !bounded; ++k) {
+        const double sv = res.sdf[v[k]], m = std::fabs(sv) - distance(g, nodes[v[k]]);
+        if (sv != 0.0 && m >= r) {
+          s = sv > 0.0 ? m : -m;
+          bounded = true;
+        }
       }
+      if (!bounded) s = signed_distance(coast, g);
+      csdf[t] = s;
+      Vec2 wet_point = g;
+      bool wet;
+      if (std::fabs(s) >= r) { // the disk around g through the farthest vertex misses the coast: all in or all out
+        mk.frac[t] = s > 0.0 ? 1.0 : 0.0;
+        wet = s <= 0.0;
+      } else {
+        const DomainSide gs = s < 0.0 ? DomainSide::Inside : s > 0.0 ? DomainSide::Outside : DomainSide::OnContour;
+        mk.frac[t] = sample_fraction(coast, a, b, c, opt.area_sample_level, &wet_point, &gs);
+        wet = mk.frac[t] < 1.0;
+      }
+      // Prefer the deepest vertex (or the centroid) as the point naming the water body.
+      int deepest = 0;
+      for (int k = 1; k < 3; ++k)
+        if (res.sdf[v[k]] < res.sdf[v[deepest]]) deepest = k;
+      if (res.sdf[v[deepest]] < 0.0 && res.sdf[v[deepest]] <= s) {
+        wet = true;
+        wet_point = nodes[v[deepest]];
+      } else if (s < 0.0) {
+        wet = true;
+        wet_point = g;
+      }
+      if (wet) mk.body[t] = body_of(wet_point, seed);
     }
-    if (!bounded) s = signed_distance(coast, g);
-    csdf[t] = s;
-    Vec2 wet_point = g;
-    bool wet;
-    if (std::fabs(s) >= r) { // the disk around g through the farthest vertex misses the coast: all in or all out
-      mk.frac[t] = s > 0.0 ? 1.0 : 0.0;
-      wet = s <= 0.0;
-    } else {
-      const DomainSide gs = s < 0.0 ? DomainSide::Inside : s > 0.0 ? DomainSide::Outside : DomainSide::OnContour;
-      mk.frac[t] = sample_fraction(coast, a, b, c, opt.area_sample_level, &wet_point, &gs);
-      wet = mk.frac[t] < 1.0;
-    }
-    // Prefer the deepest vertex (or the centroid) as the point naming the water body.
-    int deepest = 0;
-    for (int k = 1; k < 3; ++k)
-      if (res.sdf[v[k]] < res.sdf[v[deepest]]) deepest = k;
-    if (res.sdf[v[deepest]] < 0.0 && res.sdf[v[deepest]] <= s) {
-      wet = true;
-      wet_point = nodes[v[deepest]];
-    } else if (s < 0.0) {
-      wet = true;
-      wet_point = g;
-    }
-    if (wet) mk.body[t] = body_of(wet_point);
   }
   res.counts = {};
 
