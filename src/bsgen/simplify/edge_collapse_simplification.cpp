@@ -65,10 +65,25 @@ public:
     cache_.assign(m_.n_edges(), {});
 
     if (opt_.close_small_holes) close_initial_holes();
-    for (auto e : m_.edges())
-      if (!m_.status(e).deleted()) evaluate_edge(e);
+    // The first evaluation of every edge and boundary vertex reads the mesh only and writes per-edge (per-vertex)
+    // state, so it runs in parallel; the entries then enter the heap in index order. The heap's order is total
+    // (cost, kind, id), so the run is the same as a sequential one.
+    {
+      const int ne = static_cast<int>(m_.n_edges());
+      std::vector<Entry> first(ne);
+      std::vector<char> has(ne, 0);
+#pragma omp parallel for schedule(dynamic, 256)
+      for (int i = 0; i < ne; ++i) {
+        const EdgeHandle e(i);
+        if (!m_.status(e).deleted()) has[i] = prepare_edge(e, first[i]);
+      }
+      for (int i = 0; i < ne; ++i)
+        if (has[i]) heap_.push(first[i]);
+    }
     if (opt_.virtual_contractions) {
       rebuild_index();
+      // max_bridges_ is still 0 here, so no bridge is queued before the first collapse: bridges enter through
+      // update_around.
       for (auto v : m_.vertices())
         if (!m_.status(v).deleted() && m_.is_boundary(v)) evaluate_virtual(v);
     }
@@ -124,14 +139,22 @@ private:
   }
 
   void evaluate_edge(EdgeHandle e) {
+    Entry entry;
+    if (prepare_edge(e, entry)) heap_.push(entry);
+  }
+
+  // evaluate_edge without the heap: true with `entry` filled when e has a valid collapse. Touches only e's own
+  // state (and reads the mesh), so distinct edges may be prepared concurrently.
+  bool prepare_edge(EdgeHandle e, Entry& entry) {
     const std::uint32_t version = ++eversion_[e.idx()];
     live_[e.idx()] = 0;
     const CollapsePlan plan = plan_collapse(hm_, e, rules_);
-    if (!plan.valid()) return;
+    if (!plan.valid()) return false;
     const double cost = plan_cost(e, plan);
-    if (!std::isfinite(cost)) return;
-    heap_.push({cost, static_cast<std::uint32_t>(e.idx()), version, false});
+    if (!std::isfinite(cost)) return false;
+    entry = {cost, static_cast<std::uint32_t>(e.idx()), version, false};
     live_[e.idx()] = 1;
+    return true;
   }
 
   void pop_edge(const Entry& top) {
@@ -278,10 +301,17 @@ private:
   }
 
   void evaluate_virtual(VertexHandle v) {
+    if (index_.stale()) rebuild_index();
+    Entry entry;
+    if (prepare_virtual(v, entry)) heap_.push(entry);
+  }
+
+  // evaluate_virtual without the heap, for a fresh index: touches only v's own state (and reads the mesh, the index
+  // and the cached edge costs), so distinct vertices may be prepared concurrently.
+  bool prepare_virtual(VertexHandle v, Entry& entry) {
     const std::uint32_t version = ++vversion_[v.idx()];
     vpartner_[v.idx()] = -1;
-    if (!m_.is_boundary(v) || stats_.virtual_contractions >= max_bridges_) return;
-    if (index_.stale()) rebuild_index();
+    if (!m_.is_boundary(v) || stats_.virtual_contractions >= max_bridges_) return false;
     const Vec2 pv = hm_.point(v);
     // A virtual contraction is taken only when it is cheaper than v's best edge collapse (§3.1, after [30]); the
     // cached errors of v's live edge entries give that bound, and it prunes most overlap tests.
@@ -301,9 +331,10 @@ private:
       best = cost;
       partner = w.idx();
     }
-    if (partner < 0) return;
+    if (partner < 0) return false;
     vpartner_[v.idx()] = partner;
-    heap_.push({best, static_cast<std::uint32_t>(v.idx()), version, true});
+    entry = {best, static_cast<std::uint32_t>(v.idx()), version, true};
+    return true;
   }
 
   void pop_virtual(const Entry& top) {
