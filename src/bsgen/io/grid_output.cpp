@@ -1,5 +1,7 @@
 #include "bsgen/io/grid_output.hpp"
 
+#include <exception>
+
 #include <fmt/format.h>
 
 #include "bsgen/io/adcirc_output.hpp"
@@ -68,64 +70,85 @@ std::vector<std::string> write_generated_grid(const std::filesystem::path& dir, 
                                               const GridReport& r, nlohmann::json report,
                                               const OutputContext& context) {
   std::filesystem::create_directories(dir);
-  std::vector<std::string> files;
-  write_vtu((dir / "grid.vtu").string(), grid_vtu(g, r));
-  files.push_back("grid.vtu");
-
-  std::vector<int> grid_node_of;
-  const OceanMesh active = active_mesh(g, context.input_crs, &grid_node_of);
-  write_grid14((dir / "grid.14").string(), active);
-  files.push_back("grid.14");
-  if (context.fort15) {
-    write_grid15((dir / "grid.15").string(), *context.fort15, active, g.forcing, grid_node_of);
-    files.push_back("grid.15");
+  // The mesh files and the pictures do not depend on each other: two sections, one per core. Each file is written
+  // atomically on its own; the list keeps the sequential order.
+  std::vector<std::string> mesh_files, picture_files;
+  std::exception_ptr mesh_error, picture_error;
+#pragma omp parallel sections num_threads(2)
+  {
+#pragma omp section
+    {
+      try {
+        write_vtu((dir / "grid.vtu").string(), grid_vtu(g, r));
+        mesh_files.push_back("grid.vtu");
+        std::vector<int> grid_node_of;
+        const OceanMesh active = active_mesh(g, context.input_crs, &grid_node_of);
+        write_grid14((dir / "grid.14").string(), active);
+        mesh_files.push_back("grid.14");
+        if (context.fort15) {
+          write_grid15((dir / "grid.15").string(), *context.fort15, active, g.forcing, grid_node_of);
+          mesh_files.push_back("grid.15");
+        }
+        write_ugrid((dir / "grid.nc").string(), g, g.partition.rank, r.quality, &context.input_crs);
+        mesh_files.push_back("grid.nc");
+        if (exastencils_compatible(g.grid.n)) {
+          const auto written = write_exastencils(dir / "exastencils", exastencils_data(g, context.name));
+          for (const auto& f : written)
+            mesh_files.push_back(std::filesystem::path(f).lexically_relative(dir).string());
+          report["exastencils"] = {{"written", true}, {"folder", "exastencils"}, {"coordinates", "metres"}};
+        } else {
+          report["exastencils"] = {
+              {"written", false},
+              {"reason", fmt::format("n = {} nodes per block edge: ExaStencils needs n − 1 a power of two", g.grid.n)}};
+        }
+      } catch (...) {
+        mesh_error = std::current_exception();
+      }
+    }
+#pragma omp section
+    {
+      try {
+        PictureStyle style;
+        style.zoom = context.zoom;
+        render_histogram_png((dir / "quality.png").string(), r.active_quality.histogram,
+                             fmt::format("{}: mean ratio of the {} active triangles (min {:.3f})", context.name,
+                                         r.active_triangles, r.active_quality.min));
+        picture_files.push_back("quality.png");
+        if (context.stages) {
+          std::vector<StagePanel> panels;
+          if (context.input) panels.push_back({"input", MeshPanel{context.input, nullptr}});
+          panels.push_back({"simplified", MeshPanel{&g.blocks.simplified, nullptr}});
+          panels.push_back({"remeshed", MeshPanel{&g.blocks.remeshed, nullptr}});
+          panels.push_back({"quad blocks", QuadPanel{&g.blocks.quads}});
+          panels.push_back({"refined and adapted", GridPanel{&g.grid, {}, {}}});
+          panels.push_back({"masked", GridPanel{&g.grid, g.adapt.active, {}}});
+          PictureStyle wide = style;
+          wide.width = 2400;
+          render_stages_png((dir / "stages.png").string(), panels, &g.coast, wide, context.name);
+          picture_files.push_back("stages.png");
+          const OceanMesh mesh = to_ocean_mesh(g.grid);
+          PictureStyle cfl = style;
+          cfl.log_scale = true;
+          cfl.value_label = "CFL quotient";
+          render_mesh_png(
+              (dir / "cfl.png").string(), mesh, &r.cfl, &g.coast, cfl,
+              fmt::format("{}: CFL quotient Δx/√H, {:.1f} – {:.1f}", context.name, r.active_cfl.min, r.active_cfl.max));
+          picture_files.push_back("cfl.png");
+        }
+        render_grid_png((dir / "overview.png").string(), g.grid, g.adapt.active, g.partition.rank, &g.coast, style,
+                        fmt::format("{}: {} blocks × {} triangles on {} rank{}, {} active (μ {:.1f} %)", context.name,
+                                    r.blocks, r.elements_per_block, g.partition.ranks,
+                                    g.partition.ranks == 1 ? "" : "s", r.active_triangles, 100.0 * r.masked_fraction));
+        picture_files.push_back("overview.png");
+      } catch (...) {
+        picture_error = std::current_exception();
+      }
+    }
   }
-  write_ugrid((dir / "grid.nc").string(), g, g.partition.rank, r.quality, &context.input_crs);
-  files.push_back("grid.nc");
-
-  if (exastencils_compatible(g.grid.n)) {
-    const auto written = write_exastencils(dir / "exastencils", exastencils_data(g, context.name));
-    for (const auto& f : written)
-      files.push_back(std::filesystem::path(f).lexically_relative(dir).string());
-    report["exastencils"] = {{"written", true}, {"folder", "exastencils"}, {"coordinates", "metres"}};
-  } else {
-    report["exastencils"] = {
-        {"written", false},
-        {"reason", fmt::format("n = {} nodes per block edge: ExaStencils needs n − 1 a power of two", g.grid.n)}};
-  }
-
-  PictureStyle style;
-  style.zoom = context.zoom;
-  render_histogram_png((dir / "quality.png").string(), r.active_quality.histogram,
-                       fmt::format("{}: mean ratio of the {} active triangles (min {:.3f})", context.name,
-                                   r.active_triangles, r.active_quality.min));
-  files.push_back("quality.png");
-  if (context.stages) {
-    std::vector<StagePanel> panels;
-    if (context.input) panels.push_back({"input", MeshPanel{context.input, nullptr}});
-    panels.push_back({"simplified", MeshPanel{&g.blocks.simplified, nullptr}});
-    panels.push_back({"remeshed", MeshPanel{&g.blocks.remeshed, nullptr}});
-    panels.push_back({"quad blocks", QuadPanel{&g.blocks.quads}});
-    panels.push_back({"refined and adapted", GridPanel{&g.grid, {}, {}}});
-    panels.push_back({"masked", GridPanel{&g.grid, g.adapt.active, {}}});
-    PictureStyle wide = style;
-    wide.width = 2400;
-    render_stages_png((dir / "stages.png").string(), panels, &g.coast, wide, context.name);
-    files.push_back("stages.png");
-    const OceanMesh mesh = to_ocean_mesh(g.grid);
-    PictureStyle cfl = style;
-    cfl.log_scale = true;
-    cfl.value_label = "CFL quotient";
-    render_mesh_png(
-        (dir / "cfl.png").string(), mesh, &r.cfl, &g.coast, cfl,
-        fmt::format("{}: CFL quotient Δx/√H, {:.1f} – {:.1f}", context.name, r.active_cfl.min, r.active_cfl.max));
-    files.push_back("cfl.png");
-  }
-  render_grid_png((dir / "overview.png").string(), g.grid, g.adapt.active, g.partition.rank, &g.coast, style,
-                  fmt::format("{}: {} blocks × {} triangles on {} rank{}, {} active (μ {:.1f} %)", context.name,
-                              r.blocks, r.elements_per_block, g.partition.ranks, g.partition.ranks == 1 ? "" : "s",
-                              r.active_triangles, 100.0 * r.masked_fraction));
-  files.push_back("overview.png");
+  if (mesh_error) std::rethrow_exception(mesh_error);
+  if (picture_error) std::rethrow_exception(picture_error);
+  std::vector<std::string> files = mesh_files;
+  files.insert(files.end(), picture_files.begin(), picture_files.end());
   if (!context.config_toml.empty()) {
     write_text_atomically(dir / "config.toml", context.config_toml);
     files.push_back("config.toml");

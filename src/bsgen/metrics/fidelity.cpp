@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
+#include <optional>
 #include <stdexcept>
 
 #include "bsgen/fields/triangle_locator.hpp"
@@ -108,7 +110,27 @@ Fidelity measure_fidelity(std::span<const Vec2> nodes, std::span<const std::arra
   full.xy.assign(nodes.begin(), nodes.end());
   full.triangles.assign(triangles.begin(), triangles.end());
   full.depth.assign(full.xy.size(), 0.0);
-  const TriangleLocator all(full), covered(act);
+  // Two independent spatial indexes of 10⁵–10⁶ triangles each: built side by side.
+  std::optional<TriangleLocator> all_index, covered_index;
+  std::exception_ptr error[2];
+#pragma omp parallel sections num_threads(2)
+  {
+#pragma omp section
+    try {
+      all_index.emplace(full);
+    } catch (...) {
+      error[0] = std::current_exception();
+    }
+#pragma omp section
+    try {
+      covered_index.emplace(act);
+    } catch (...) {
+      error[1] = std::current_exception();
+    }
+  }
+  for (const auto& e : error)
+    if (e) std::rethrow_exception(e);
+  const TriangleLocator &all = *all_index, &covered = *covered_index;
   const auto& loops = coast.loops();
   std::vector<int> state(loops.size(), 0); // 0 not an island, 1 too small, 2 visible, 3 missing
   std::vector<double> elems(loops.size(), 0.0), cov(loops.size(), 0.0);
