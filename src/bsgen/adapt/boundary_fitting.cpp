@@ -187,8 +187,11 @@ BoundaryFitStats boundary_distance_stats(std::span<const Vec2> positions, const 
                                          const BoundaryFitOptions& options) {
   BoundaryFitStats st;
   st.boundary_vertices = static_cast<int>(chains.vertices.size());
+  int seed = -1; // the previous vertex's nearest segment (speed only)
   for (const int v : chains.vertices) {
-    const double d = coast.nearest(positions[v]).distance;
+    const NearestHit hit = coast.nearest(positions[v], seed);
+    seed = hit.segment;
+    const double d = hit.distance;
     if (on_contour(d, min_incident_edge(positions, rings, v), options)) ++st.on_contour;
     st.max_distance = std::max(st.max_distance, d);
     const double h = mean_incident_edge(positions, rings, v);
@@ -262,9 +265,11 @@ BoundaryFitStats smooth_boundary_on_contour(std::vector<Vec2>& positions, const 
   if (coast.empty()) return st;
   const ArcLength arc(coast);
   OccupiedPoints occupied(positions, coast_vertices(rings, chains));
+  int seed = -1; // the previous vertex's nearest segment (speed only)
   for (const int v : chains.vertices) {
     const Vec2 x = positions[v];
-    const NearestHit hv = coast.nearest(x);
+    const NearestHit hv = coast.nearest(x, seed);
+    seed = hv.segment;
     const double shortest = min_incident_edge(positions, rings, v);
     if (!on_contour(hv.distance, shortest, options)) continue;
     const int p = chains.prev[v], n = chains.next[v];

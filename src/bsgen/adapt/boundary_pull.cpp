@@ -46,12 +46,14 @@ BoundaryPullStats pull_boundary_to_coast(std::vector<Vec2>& xy, const OneRings& 
   for (const int v : boundary)
     if (v >= 0 && v < rings.n_vertices()) held.push_back(v);
   OccupiedPoints occupied(xy, held);
+  int seed = -1; // the previous vertex's nearest segment (speed only)
   for (const int v : boundary) {
     if (v < 0 || v >= rings.n_vertices() || rings.kind[v] != OneRings::Open) continue;
     const auto f = rings.fan(v);
     if (f.size() < 2) continue;
     const Vec2 x = xy[v];
-    const SignedHit sh = signed_nearest(coast, x);
+    const SignedHit sh = signed_nearest(coast, x, seed);
+    seed = sh.hit.segment;
     if (!(sh.sdf > 0.0) || !std::isfinite(sh.sdf)) continue;
     ++st.candidates;
     st.before_m += sh.sdf;

@@ -133,19 +133,24 @@ AdaptResult adapt_grid(BlockGrid& grid, const Coastline& coast, const ScalarGrid
     const int my = std::clamp(static_cast<int>(target / mx), 2, size.ny());
     multiplier = ScalarGrid(box, mx, my, 1.0);
     const double f = options.outside_size_factor - 1.0;
-#pragma omp parallel for schedule(static)
-    for (int i = 0; i < mx; ++i)
-      for (int j = 0; j < my; ++j) {
-        const Vec2 p = multiplier.node(i, j);
-        const SignedHit sh = signed_nearest(coast, p);
-        const double s = sh.sdf, hv = size.value(p);
-        if (!(s > 0 && hv > 0)) continue;
-        // A land point's nearest coast is its own land's: spare small islands, whose inflated elements would no
-        // longer resolve them.
-        const CoastLoop& loop = coast.loops()[coast.segments()[sh.hit.segment].loop];
-        if (loop.is_island() && -loop.signed_area < options.spared_island_area * hv * hv) continue;
-        multiplier.at(i, j) = 1.0 + f * std::min(1.0, s / hv);
-      }
+#pragma omp parallel
+    {
+      int seed = -1; // the thread's previous node's nearest segment (speed only)
+#pragma omp for schedule(static)
+      for (int i = 0; i < mx; ++i)
+        for (int j = 0; j < my; ++j) {
+          const Vec2 p = multiplier.node(i, j);
+          const SignedHit sh = signed_nearest(coast, p, seed);
+          seed = sh.hit.segment;
+          const double s = sh.sdf, hv = size.value(p);
+          if (!(s > 0 && hv > 0)) continue;
+          // A land point's nearest coast is its own land's: spare small islands, whose inflated elements would no
+          // longer resolve them.
+          const CoastLoop& loop = coast.loops()[coast.segments()[sh.hit.segment].loop];
+          if (loop.is_island() && -loop.signed_area < options.spared_island_area * hv * hv) continue;
+          multiplier.at(i, j) = 1.0 + f * std::min(1.0, s / hv);
+        }
+    }
   }
   const auto h_in = [&size, &multiplier](Vec2 p) {
     return multiplier.empty() ? size.value(p) : size.value(p) * multiplier.value(p);

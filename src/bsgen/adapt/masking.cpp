@@ -638,7 +638,7 @@ MaskResult mask_grid(const std::vector<Vec2>& nodes, const std::vector<std::arra
           bounded = true;
         }
       }
-      if (!bounded) s = signed_distance(coast, g);
+      if (!bounded) s = signed_distance(coast, g, seed);
       csdf[t] = s;
       Vec2 wet_point = g;
       bool wet;

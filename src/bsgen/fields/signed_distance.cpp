@@ -120,14 +120,14 @@ inline double signed_from(const Coastline& coast, Vec2 p, const NearestHit& hit)
 }
 } // namespace
 
-double signed_distance(const Coastline& coast, Vec2 p) {
+double signed_distance(const Coastline& coast, Vec2 p, int seed) {
   if (coast.empty()) return INFINITY;
-  return signed_from(coast, p, coast.nearest(p));
+  return signed_from(coast, p, coast.nearest(p, seed));
 }
 
-SignedHit signed_nearest(const Coastline& coast, Vec2 p) {
+SignedHit signed_nearest(const Coastline& coast, Vec2 p, int seed) {
   SignedHit r;
-  r.hit = coast.nearest(p);
+  r.hit = coast.nearest(p, seed);
   r.sdf = coast.empty() ? INFINITY : signed_from(coast, p, r.hit);
   if (r.sdf == 0.0 && !coast.empty()) {
     // On the contour: the projection is the point itself.

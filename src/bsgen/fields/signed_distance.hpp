@@ -30,8 +30,9 @@ DomainSide domain_side(const Coastline& coast, Vec2 p);
 inline bool inside_domain(const Coastline& coast, Vec2 p) { return domain_side(coast, p) != DomainSide::Outside; }
 
 /// Signed distance of p: −d inside the water, +d outside, exactly 0 for points on the contour, where d is
-/// coast.nearest(p).distance. +infinity for an empty coastline; NaN for a non-finite p.
-double signed_distance(const Coastline& coast, Vec2 p);
+/// coast.nearest(p).distance. +infinity for an empty coastline; NaN for a non-finite p. `seed` as for
+/// Coastline::nearest (a segment near p: speed only).
+double signed_distance(const Coastline& coast, Vec2 p, int seed = -1);
 
 /// signed_distance for every point, OpenMP-parallel (static schedule; each point's value does not depend on the
 /// thread count or order, so the result is deterministic).
@@ -42,7 +43,7 @@ struct SignedHit {
   double sdf = 0.0;
   NearestHit hit;
 };
-SignedHit signed_nearest(const Coastline& coast, Vec2 p);
+SignedHit signed_nearest(const Coastline& coast, Vec2 p, int seed = -1);
 
 /// Exact test: p lies on the closed segment [a, b].
 bool on_segment_exact(Vec2 p, Vec2 a, Vec2 b);
