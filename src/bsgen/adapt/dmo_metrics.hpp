@@ -10,6 +10,8 @@
 // cx, cy are the m candidate positions in the fan's *local frame* (absolute = fan.origin + fan.scale·local); q receives
 // m qualities. Working in the local frame (origin at the vertex, unit ≈ ring radius) keeps float evaluation accurate
 // for coordinates in metres and makes every purely geometric metric scale invariant by construction.
+// Optionally, `template <class T> void prepare(const FanView<T>& fan) const` computes what does not depend on the
+// candidate (size samples) into fan.scratch once per fan; the engine calls it through prepare_fan.
 //
 // Why batches: a loop "for each fan triangle: for each candidate: q[c] = min(q[c], ...)" has a fixed-length,
 // branch-free inner loop that the compiler vectorises (16 float lanes with AVX-512); the branchy "evaluate, if better
