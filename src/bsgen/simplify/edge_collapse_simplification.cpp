@@ -65,9 +65,9 @@ public:
     cache_.assign(m_.n_edges(), {});
 
     if (opt_.close_small_holes) close_initial_holes();
-    // The first evaluation of every edge and boundary vertex reads the mesh only and writes per-edge (per-vertex)
-    // state, so it runs in parallel; the entries then enter the heap in index order. The heap's order is total
-    // (cost, kind, id), so the run is the same as a sequential one.
+    // The first evaluation of every edge reads the mesh only and writes per-edge state, so it runs in parallel; the
+    // entries then enter the heap in index order. The heap's order is total (cost, kind, id), so the run is the same
+    // as a sequential one.
     {
       const int ne = static_cast<int>(m_.n_edges());
       std::vector<Entry> first(ne);
@@ -301,17 +301,10 @@ private:
   }
 
   void evaluate_virtual(VertexHandle v) {
-    if (index_.stale()) rebuild_index();
-    Entry entry;
-    if (prepare_virtual(v, entry)) heap_.push(entry);
-  }
-
-  // evaluate_virtual without the heap, for a fresh index: touches only v's own state (and reads the mesh, the index
-  // and the cached edge costs), so distinct vertices may be prepared concurrently.
-  bool prepare_virtual(VertexHandle v, Entry& entry) {
     const std::uint32_t version = ++vversion_[v.idx()];
     vpartner_[v.idx()] = -1;
-    if (!m_.is_boundary(v) || stats_.virtual_contractions >= max_bridges_) return false;
+    if (!m_.is_boundary(v) || stats_.virtual_contractions >= max_bridges_) return;
+    if (index_.stale()) rebuild_index();
     const Vec2 pv = hm_.point(v);
     // A virtual contraction is taken only when it is cheaper than v's best edge collapse (§3.1, after [30]); the
     // cached errors of v's live edge entries give that bound, and it prunes most overlap tests.
@@ -331,10 +324,9 @@ private:
       best = cost;
       partner = w.idx();
     }
-    if (partner < 0) return false;
+    if (partner < 0) return;
     vpartner_[v.idx()] = partner;
-    entry = {best, static_cast<std::uint32_t>(v.idx()), version, true};
-    return true;
+    heap_.push({best, static_cast<std::uint32_t>(v.idx()), version, true});
   }
 
   void pop_virtual(const Entry& top) {
