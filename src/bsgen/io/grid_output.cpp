@@ -1,9 +1,8 @@
 #include "bsgen/io/grid_output.hpp"
 
-#include <exception>
-
 #include <fmt/format.h>
 
+#include "bsgen/core/side_by_side.hpp"
 #include "bsgen/io/adcirc_output.hpp"
 #include "bsgen/io/atomic_file.hpp"
 #include "bsgen/io/exastencils.hpp"
@@ -73,12 +72,8 @@ std::vector<std::string> write_generated_grid(const std::filesystem::path& dir, 
   // The mesh files and the pictures do not depend on each other: two sections, one per core. Each file is written
   // atomically on its own; the list keeps the sequential order.
   std::vector<std::string> mesh_files, picture_files;
-  std::exception_ptr mesh_error, picture_error;
-#pragma omp parallel sections num_threads(2)
-  {
-#pragma omp section
-    {
-      try {
+  run_side_by_side(
+      [&] {
         write_vtu((dir / "grid.vtu").string(), grid_vtu(g, r));
         mesh_files.push_back("grid.vtu");
         std::vector<int> grid_node_of;
@@ -101,13 +96,8 @@ std::vector<std::string> write_generated_grid(const std::filesystem::path& dir, 
               {"written", false},
               {"reason", fmt::format("n = {} nodes per block edge: ExaStencils needs n − 1 a power of two", g.grid.n)}};
         }
-      } catch (...) {
-        mesh_error = std::current_exception();
-      }
-    }
-#pragma omp section
-    {
-      try {
+      },
+      [&] {
         PictureStyle style;
         style.zoom = context.zoom;
         render_histogram_png((dir / "quality.png").string(), r.active_quality.histogram,
@@ -140,13 +130,7 @@ std::vector<std::string> write_generated_grid(const std::filesystem::path& dir, 
                                     r.blocks, r.elements_per_block, g.partition.ranks,
                                     g.partition.ranks == 1 ? "" : "s", r.active_triangles, 100.0 * r.masked_fraction));
         picture_files.push_back("overview.png");
-      } catch (...) {
-        picture_error = std::current_exception();
-      }
-    }
-  }
-  if (mesh_error) std::rethrow_exception(mesh_error);
-  if (picture_error) std::rethrow_exception(picture_error);
+      });
   std::vector<std::string> files = mesh_files;
   files.insert(files.end(), picture_files.begin(), picture_files.end());
   if (!context.config_toml.empty()) {

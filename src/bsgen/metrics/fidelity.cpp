@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <exception>
 #include <optional>
 #include <stdexcept>
 
+#include "bsgen/core/side_by_side.hpp"
 #include "bsgen/fields/triangle_locator.hpp"
 #include "bsgen/mesh/ocean_mesh.hpp"
 
@@ -112,24 +112,7 @@ Fidelity measure_fidelity(std::span<const Vec2> nodes, std::span<const std::arra
   full.depth.assign(full.xy.size(), 0.0);
   // Two independent spatial indexes of 10⁵–10⁶ triangles each: built side by side.
   std::optional<TriangleLocator> all_index, covered_index;
-  std::exception_ptr error[2];
-#pragma omp parallel sections num_threads(2)
-  {
-#pragma omp section
-    try {
-      all_index.emplace(full);
-    } catch (...) {
-      error[0] = std::current_exception();
-    }
-#pragma omp section
-    try {
-      covered_index.emplace(act);
-    } catch (...) {
-      error[1] = std::current_exception();
-    }
-  }
-  for (const auto& e : error)
-    if (e) std::rethrow_exception(e);
+  run_side_by_side([&] { all_index.emplace(full); }, [&] { covered_index.emplace(act); });
   const TriangleLocator &all = *all_index, &covered = *covered_index;
   const auto& loops = coast.loops();
   std::vector<int> state(loops.size(), 0); // 0 not an island, 1 too small, 2 visible, 3 missing
