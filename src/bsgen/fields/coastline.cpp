@@ -395,6 +395,24 @@ NearestHit Coastline::classify(Vec2 p) const {
   return hit;
 }
 
+template <class F> void Coastline::visit_near(Vec2 p, double box_limit2, F&& f) const {
+  int stack[kMaxStack];
+  int sp = 0;
+  stack[sp++] = 0;
+  while (sp > 0) {
+    const int id = stack[--sp];
+    const Node& nd = nodes_[id];
+    if (box_distance2(p, nd.lo, nd.hi) > box_limit2) continue;
+    if (nd.count == 0) {
+      stack[sp++] = nd.first;
+      stack[sp++] = id + 1;
+      continue;
+    }
+    for (int k = nd.first; k < nd.first + nd.count; ++k)
+      if (!f(k)) return;
+  }
+}
+
 void Coastline::nearest_cluster(std::span<const Vec2> points, std::span<NearestHit> out, int seed) const {
   if (points.empty()) return;
   if (segments_.empty()) {
@@ -418,27 +436,15 @@ void Coastline::nearest_cluster(std::span<const Vec2> points, std::span<NearestH
   int local[kMaxLocal];
   int n = 0;
   const double lim = r * r;
-  int stack[kMaxStack];
-  int sp = 0;
-  stack[sp++] = 0;
-  while (sp > 0 && n <= kMaxLocal) {
-    const int id = stack[--sp];
-    const Node& nd = nodes_[id];
-    if (box_distance2(c, nd.lo, nd.hi) > lim) continue;
-    if (nd.count == 0) {
-      stack[sp++] = nd.first;
-      stack[sp++] = id + 1;
-      continue;
+  visit_near(c, lim, [&](int k) {
+    if (segment_distance2(c, leaf_a_[k], leaf_b_[k]) > lim) return true;
+    if (n == kMaxLocal) {
+      n = kMaxLocal + 1;
+      return false;
     }
-    for (int k = nd.first; k < nd.first + nd.count; ++k) {
-      if (segment_distance2(c, leaf_a_[k], leaf_b_[k]) > lim) continue;
-      if (n == kMaxLocal) {
-        n = kMaxLocal + 1;
-        break;
-      }
-      local[n++] = k;
-    }
-  }
+    local[n++] = k;
+    return true;
+  });
   for (std::size_t i = 0; i < points.size(); ++i) {
     const Vec2 p = points[i];
     if (n > kMaxLocal) {
@@ -473,29 +479,18 @@ std::vector<NearestHit> Coastline::within(Vec2 p, double r) const {
   if (segments_.empty() || !(r >= 0.0) || !is_finite(p)) return out;
   const double tol = tol_ + 1e-13 * (std::fabs(p.x) + std::fabs(p.y));
   const double lim = (r + tol) * (r + tol), r2 = r * r;
-  std::vector<int> stack{0};
-  while (!stack.empty()) {
-    const Node& nd = nodes_[stack.back()];
-    const int id = stack.back();
-    stack.pop_back();
-    if (box_distance2(p, nd.lo, nd.hi) > lim) continue;
-    if (nd.count == 0) {
-      stack.push_back(nd.first);
-      stack.push_back(id + 1);
-      continue;
-    }
-    for (int k = nd.first; k < nd.first + nd.count; ++k) {
-      const SegmentProjection pr = project_to_segment(p, leaf_a_[k], leaf_b_[k]);
-      if (pr.distance2 > r2) continue;
-      NearestHit h;
-      h.distance = std::sqrt(pr.distance2);
-      h.point = pr.point;
-      h.segment = order_[k];
-      h.t = pr.t;
-      h.kind = segments_[h.segment].kind;
-      out.push_back(h);
-    }
-  }
+  visit_near(p, lim, [&](int k) {
+    const SegmentProjection pr = project_to_segment(p, leaf_a_[k], leaf_b_[k]);
+    if (pr.distance2 > r2) return true;
+    NearestHit h;
+    h.distance = std::sqrt(pr.distance2);
+    h.point = pr.point;
+    h.segment = order_[k];
+    h.t = pr.t;
+    h.kind = segments_[h.segment].kind;
+    out.push_back(h);
+    return true;
+  });
   std::sort(out.begin(), out.end(), [](const NearestHit& a, const NearestHit& b) {
     return a.distance < b.distance || (a.distance == b.distance && a.segment < b.segment);
   });

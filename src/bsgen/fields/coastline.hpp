@@ -131,6 +131,9 @@ private:
     int count = 0; ///< > 0 for a leaf
   };
   void finish(); ///< bbox, BVH and bucket grid from segments_
+  /// Calls f(k) for each leaf slot k (into order_, leaf_a_, leaf_b_) of the BVH nodes whose box lies within
+  /// √box_limit2 of p; f returns false to stop the walk. The radius queries' shared traversal.
+  template <class F> void visit_near(Vec2 p, double box_limit2, F&& f) const;
   void build_tree();
   void build_grid();
 
