@@ -71,8 +71,8 @@ BoundaryChains trace_active_boundary(int num_nodes, std::span<const std::array<i
   }
   for (int v = 0; v < num_nodes; ++v)
     std::sort(head.begin() + start[v], head.begin() + start[v + 1]);
+  // Every head is also a tail (a triangle's three corners all start an edge), so it was range-checked above.
   const auto has_edge = [&](int a, int b) {
-    if (b < 0 || b >= num_nodes) return false;
     return std::binary_search(head.begin() + start[a], head.begin() + start[a + 1], b);
   };
   BoundaryChains c;

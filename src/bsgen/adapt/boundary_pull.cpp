@@ -1,11 +1,12 @@
 #include "bsgen/adapt/boundary_pull.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "bsgen/adapt/occupied_points.hpp"
 #include "bsgen/fields/signed_distance.hpp"
 #include "bsgen/geometry/predicates.hpp"
 #include "bsgen/metrics/quality.hpp"
-#include <algorithm>
-#include <cmath>
 
 namespace bsgen {
 
