@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <vector>
 
 #include "bsgen/metrics/quality.hpp"
 #include "bsgen/simplify/collapse_rules.hpp"
@@ -28,15 +29,19 @@ Quad quad_of(const TriHalfedge& m, EdgeHandle e) {
           m.to_vertex_handle(m.next_halfedge_handle(o))};
 }
 
+// corrected_valence minus the valence: 0 inside, the angle term on the boundary. Interior flips move no point and
+// change no boundary edge, so it stays fixed during a flip pass.
+int boundary_correction(const HalfedgeMesh& hm, VertexHandle v) {
+  if (!hm.mesh.is_boundary(v)) return 0;
+  const double alpha = kPi - boundary_turn_angle(hm, v); // interior angle in [0, 2π)
+  // A relative epsilon so that an exactly straight boundary (α = π up to rounding) gets its +3 reliably.
+  return static_cast<int>(std::floor((2.0 * kPi - alpha) / (kPi / 3.0) + 1e-9));
+}
+
 } // namespace
 
 int corrected_valence(const HalfedgeMesh& hm, VertexHandle v) {
-  const auto& m = hm.mesh;
-  const int n = static_cast<int>(m.valence(v));
-  if (!m.is_boundary(v)) return n;
-  const double alpha = kPi - boundary_turn_angle(hm, v); // interior angle in [0, 2π)
-  // A relative epsilon so that an exactly straight boundary (α = π up to rounding) gets its +3 reliably.
-  return n + static_cast<int>(std::floor((2.0 * kPi - alpha) / (kPi / 3.0) + 1e-9));
+  return static_cast<int>(hm.mesh.valence(v)) + boundary_correction(hm, v);
 }
 
 int valence_energy(int n1, int n2, int n3, int n4) {
@@ -73,13 +78,25 @@ const char* flip_violation(const HalfedgeMesh& hm, EdgeHandle e, double min_qual
 std::size_t valence_flip_pass(HalfedgeMesh& hm, const FlipOptions& options) {
   auto& m = hm.mesh;
   std::size_t flips = 0;
+  if (options.max_sweeps <= 0) return 0;
+  // Corrected valences kept up to date across the flips (the same decisions as flip_reduces_irregularity, without
+  // circulating four vertices per edge and sweep: that was a third of the remeshing's time).
+  std::vector<int> cv(m.n_vertices(), 0);
+  for (auto v : m.vertices())
+    if (!m.status(v).deleted()) cv[v.idx()] = corrected_valence(hm, v);
   for (int sweep = 0; sweep < options.max_sweeps; ++sweep) {
     std::size_t now = 0;
     for (auto e : m.edges()) {
       if (m.status(e).deleted() || m.is_boundary(e)) continue;
-      if (!flip_reduces_irregularity(hm, e)) continue;
+      const Quad q = quad_of(m, e);
+      int& n1 = cv[q.v1.idx()];
+      int& n2 = cv[q.v2.idx()];
+      int& n3 = cv[q.v3.idx()];
+      int& n4 = cv[q.v4.idx()];
+      if (!(flipped_valence_energy(n1, n2, n3, n4) < valence_energy(n1, n2, n3, n4))) continue;
       if (flip_violation(hm, e, options.min_quality)) continue;
       m.flip(e); // an interior edge stays interior: its kind (Interior) is still right
+      --n1, --n2, ++n3, ++n4;
       ++now;
     }
     flips += now;
