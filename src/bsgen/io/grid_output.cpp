@@ -69,27 +69,21 @@ std::vector<std::string> write_generated_grid(const std::filesystem::path& dir, 
                                               const GridReport& r, nlohmann::json report,
                                               const OutputContext& context) {
   std::filesystem::create_directories(dir);
-  // The mesh files and the pictures do not depend on each other: two sections, one per core. Each file is written
-  // atomically on its own; the list keeps the sequential order.
-  std::vector<std::string> mesh_files, picture_files;
+  // The files do not depend on each other: two sections, one per core. The VTU, UGRID and ExaStencils files in
+  // one; the ADCIRC files and the pictures in the other (the two took about equal times on the Mediterranean runs;
+  // with all mesh files in one section the second core idled 0.4 s at 4000 × 128). Each file is written atomically
+  // on its own; the list keeps the sequential order.
+  std::vector<std::string> vtu_files, adcirc_files, later_files, picture_files;
   run_side_by_side(
       [&] {
         write_vtu((dir / "grid.vtu").string(), grid_vtu(g, r));
-        mesh_files.push_back("grid.vtu");
-        std::vector<int> grid_node_of;
-        const OceanMesh active = active_mesh(g, context.input_crs, &grid_node_of);
-        write_grid14((dir / "grid.14").string(), active);
-        mesh_files.push_back("grid.14");
-        if (context.fort15) {
-          write_grid15((dir / "grid.15").string(), *context.fort15, active, g.forcing, grid_node_of);
-          mesh_files.push_back("grid.15");
-        }
+        vtu_files.push_back("grid.vtu");
         write_ugrid((dir / "grid.nc").string(), g, g.partition.rank, r.quality, &context.input_crs);
-        mesh_files.push_back("grid.nc");
+        later_files.push_back("grid.nc");
         if (exastencils_compatible(g.grid.n)) {
           const auto written = write_exastencils(dir / "exastencils", exastencils_data(g, context.name));
           for (const auto& f : written)
-            mesh_files.push_back(std::filesystem::path(f).lexically_relative(dir).string());
+            later_files.push_back(std::filesystem::path(f).lexically_relative(dir).string());
           report["exastencils"] = {{"written", true}, {"folder", "exastencils"}, {"coordinates", "metres"}};
         } else {
           report["exastencils"] = {
@@ -98,6 +92,14 @@ std::vector<std::string> write_generated_grid(const std::filesystem::path& dir, 
         }
       },
       [&] {
+        std::vector<int> grid_node_of;
+        const OceanMesh active = active_mesh(g, context.input_crs, &grid_node_of);
+        write_grid14((dir / "grid.14").string(), active);
+        adcirc_files.push_back("grid.14");
+        if (context.fort15) {
+          write_grid15((dir / "grid.15").string(), *context.fort15, active, g.forcing, grid_node_of);
+          adcirc_files.push_back("grid.15");
+        }
         PictureStyle style;
         style.zoom = context.zoom;
         render_histogram_png((dir / "quality.png").string(), r.active_quality.histogram,
@@ -131,8 +133,9 @@ std::vector<std::string> write_generated_grid(const std::filesystem::path& dir, 
                                     g.partition.ranks == 1 ? "" : "s", r.active_triangles, 100.0 * r.masked_fraction));
         picture_files.push_back("overview.png");
       });
-  std::vector<std::string> files = mesh_files;
-  files.insert(files.end(), picture_files.begin(), picture_files.end());
+  std::vector<std::string> files = vtu_files;
+  for (const auto* part : {&adcirc_files, &later_files, &picture_files})
+    files.insert(files.end(), part->begin(), part->end());
   if (!context.config_toml.empty()) {
     write_text_atomically(dir / "config.toml", context.config_toml);
     files.push_back("config.toml");
