@@ -210,6 +210,20 @@ TEST(Masking, RejectsBadOptionsAndInput) {
   EXPECT_THROW(mask_grid(xy, {{0, 1, 7}}, sq), std::invalid_argument);
   EXPECT_THROW(mask_grid(xy, {{0, 1, 1}}, sq), std::invalid_argument);
   EXPECT_THROW(mask_grid(xy, {{0, 1, 2}, {0, 1, 3}}, sq), std::invalid_argument);
+  // A bad edge is named by the smallest triangle that has it: three triangles on edge 1–2, or edge 3–1 twice in the
+  // same direction (edge 2–5, triangles 2 and 3; the first two are fine).
+  const std::vector<Vec2> xy6{{0, 0}, {1, 0}, {0, 1}, {1, 1}, {2, 2}, {3, 0}};
+  const auto message = [&](const std::vector<std::array<int, 3>>& tris) {
+    try {
+      mask_grid(xy6, tris, sq);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message({{0, 1, 2}, {3, 2, 1}, {2, 1, 4}}).find("edge of triangle 0 is not manifold"), std::string::npos);
+  EXPECT_NE(message({{0, 1, 2}, {3, 2, 1}, {5, 4, 2}, {2, 5, 0}}).find("edge of triangle 2 is not manifold"),
+            std::string::npos);
   // The unit square itself: nothing is masked.
   const MaskResult r = mask_grid(xy, ok, sq);
   EXPECT_EQ(r.active_triangles, 2);

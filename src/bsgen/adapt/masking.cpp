@@ -44,13 +44,6 @@ Topo build_topo(std::size_t num_nodes, const std::vector<Tri>& tris) {
   tp.tri = &tris;
   tp.nbr.assign(tris.size(), Tri{-1, -1, -1});
   tp.off.assign(num_nodes + 1, 0);
-  struct E {
-    std::int64_t key;
-    int t, k;
-    bool fwd;
-  };
-  std::vector<E> edges;
-  edges.reserve(tris.size() * 3);
   for (int t = 0; t < tp.nt; ++t) {
     const Tri& v = tris[t];
     for (int k = 0; k < 3; ++k)
@@ -58,34 +51,61 @@ Topo build_topo(std::size_t num_nodes, const std::vector<Tri>& tris) {
         throw std::invalid_argument("mask_grid: triangle " + std::to_string(t) + " has node index out of range");
     if (v[0] == v[1] || v[1] == v[2] || v[0] == v[2])
       throw std::invalid_argument("mask_grid: triangle " + std::to_string(t) + " repeats a vertex");
-    for (int k = 0; k < 3; ++k) {
-      const int a = v[k], b = v[(k + 1) % 3];
-      edges.push_back({static_cast<std::int64_t>(std::min(a, b)) * tp.nv + std::max(a, b), t, k, a < b});
-      ++tp.off[a + 1];
-    }
-  }
-  std::sort(edges.begin(), edges.end(),
-            [](const E& x, const E& y) { return x.key != y.key ? x.key < y.key : x.t < y.t; });
-  for (std::size_t i = 0; i < edges.size();) {
-    std::size_t j = i;
-    while (j < edges.size() && edges[j].key == edges[i].key)
-      ++j;
-    if (j - i > 2 || (j - i == 2 && edges[i].fwd == edges[i + 1].fwd))
-      throw std::invalid_argument("mask_grid: an edge of triangle " + std::to_string(edges[i].t) +
-                                  " is not manifold (shared by more than two triangles or in the same direction)");
-    if (j - i == 2) {
-      tp.nbr[edges[i].t][edges[i].k] = edges[i + 1].t;
-      tp.nbr[edges[i + 1].t][edges[i + 1].k] = edges[i].t;
-    }
-    i = j;
+    for (int k = 0; k < 3; ++k)
+      ++tp.off[v[k] + 1];
   }
   for (int v = 0; v < tp.nv; ++v)
     tp.off[v + 1] += tp.off[v];
   tp.list.resize(tp.off[tp.nv]);
-  std::vector<int> fill(tp.off.begin(), tp.off.end() - 1);
-  for (int t = 0; t < tp.nt; ++t)
-    for (int k = 0; k < 3; ++k)
-      tp.list[fill[tris[t][k]]++] = t;
+  {
+    std::vector<int> fill(tp.off.begin(), tp.off.end() - 1);
+    for (int t = 0; t < tp.nt; ++t)
+      for (int k = 0; k < 3; ++k)
+        tp.list[fill[tris[t][k]]++] = t;
+  }
+  // Neighbours across each edge from the fans (a few triangles per vertex) instead of sorting 3T edge keys: linear
+  // and parallel. A bad edge (in more than two triangles, or twice in the same direction) is reported as the sort
+  // did: the one of smallest key (min·nv + max), named by its smallest triangle.
+  std::int64_t bad_key = std::numeric_limits<std::int64_t>::max();
+  int bad_tri = -1;
+#pragma omp parallel
+  {
+    std::int64_t my_key = std::numeric_limits<std::int64_t>::max();
+    int my_tri = -1;
+#pragma omp for schedule(static)
+    for (int t = 0; t < tp.nt; ++t) {
+      const Tri& v = tris[t];
+      for (int k = 0; k < 3; ++k) {
+        const int a = v[k], b = v[(k + 1) % 3];
+        int other = -1, count = 0, smallest = t;
+        bool same_direction = false;
+        for (const int u : tp.tris_of(a)) {
+          if (u == t) continue;
+          const Tri& w = tris[u];
+          const int ka = w[0] == a ? 0 : w[1] == a ? 1 : 2;
+          if (w[(ka + 1) % 3] == b) {
+            same_direction = true;
+          } else if (w[(ka + 2) % 3] != b) {
+            continue;
+          }
+          other = u;
+          ++count;
+          smallest = std::min(smallest, u);
+        }
+        if (count > 1 || same_direction) {
+          const std::int64_t key = static_cast<std::int64_t>(std::min(a, b)) * tp.nv + std::max(a, b);
+          if (key < my_key) my_key = key, my_tri = smallest;
+        } else if (count == 1) {
+          tp.nbr[t][k] = other;
+        }
+      }
+    }
+#pragma omp critical(bsgen_build_topo)
+    if (my_key < bad_key) bad_key = my_key, bad_tri = my_tri;
+  }
+  if (bad_tri >= 0)
+    throw std::invalid_argument("mask_grid: an edge of triangle " + std::to_string(bad_tri) +
+                                " is not manifold (shared by more than two triangles or in the same direction)");
   return tp;
 }
 
