@@ -78,10 +78,13 @@ ChannelClosingStats close_dead_end_channels(HalfedgeMesh& hm, const Coastline& c
   if (deep.pts.empty()) return st;
   SampleTree tree(2, deep, nanoflann::KDTreeSingleIndexAdaptorParams(16));
   tree.buildIndex();
+  // Each narrow triangle's test only reads the tree and writes its own flag: parallel, the same flags.
+#pragma omp parallel
   {
     std::vector<std::pair<std::uint32_t, double>> found;
     nanoflann::SearchParams params;
     params.sorted = false;
+#pragma omp for schedule(dynamic, 256)
     for (int f = 0; f < nf; ++f) {
       if (!narrow[f]) continue;
       // An empty disc of radius ≥ r around c has a radius-r disc inside it with c on its rim, centred within r of c.
