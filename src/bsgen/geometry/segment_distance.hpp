@@ -16,10 +16,30 @@ struct SegmentProjection {
 /// Projects `p` onto segment [a, b]. A degenerate segment (a == b) projects to a with t = t_raw = 0.
 /// The clamped ends return the endpoints themselves, so two segments sharing a vertex give bit-identical distances
 /// for points whose projection clamps to that vertex. Inputs must be finite.
-SegmentProjection project_to_segment(Vec2 p, Vec2 a, Vec2 b);
+/// Inline: the coastline queries call it for every leaf segment they visit (a call each was a tenth of their time).
+/// Callers that must agree bit for bit (the BVH against brute force) compile it without FMA contraction, as every
+/// translation unit of the library does outside the DMO kernels.
+inline SegmentProjection project_to_segment(Vec2 p, Vec2 a, Vec2 b) {
+  SegmentProjection r;
+  const Vec2 d = b - a;
+  const double len2 = norm2(d);
+  if (len2 > 0.0) r.t_raw = dot(p - a, d) / len2;
+  if (r.t_raw <= 0.0) {
+    r.t = 0.0;
+    r.point = a;
+  } else if (r.t_raw >= 1.0) {
+    r.t = 1.0;
+    r.point = b;
+  } else {
+    r.t = r.t_raw;
+    r.point = a + d * r.t;
+  }
+  r.distance2 = norm2(p - r.point);
+  return r;
+}
 
 /// Squared distance from `p` to segment [a, b] (same value as project_to_segment(p, a, b).distance2).
-double segment_distance2(Vec2 p, Vec2 a, Vec2 b);
+inline double segment_distance2(Vec2 p, Vec2 a, Vec2 b) { return project_to_segment(p, a, b).distance2; }
 
 /// Distance from `p` to segment [a, b].
 double segment_distance(Vec2 p, Vec2 a, Vec2 b);
