@@ -32,6 +32,19 @@ std::string quote(std::string_view s) {
 TextReader::TextReader(const std::string& path, char comment) : file_(path), comment_(comment) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, 0, "cannot open file");
+  // A regular file is read in one piece into a string of its size (a string stream copied a 7 MB mesh twice and
+  // grew its buffer step by step); pipes and other unsized inputs go through the stream.
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  if (size >= 0 && in) {
+    in.seekg(0, std::ios::beg);
+    text_.resize(static_cast<std::size_t>(size));
+    in.read(text_.data(), size);
+    if (in.gcount() == size) return;
+    in.clear();
+  }
+  in.clear();
+  in.seekg(0, std::ios::beg);
   std::ostringstream ss;
   ss << in.rdbuf();
   text_ = ss.str();
