@@ -205,6 +205,29 @@ TEST(QuadSmoothing, JitteredGrids) {
   }
 }
 
+TEST(QuadSmoothing, VectorisedEvaluationIsBitIdentical) {
+  // Heavy jitter makes non-convex and non-simple candidate quads (the lanes the scalar simplicity test decides);
+  // 3 and 16 candidates per axis cover partial and full batches of eight.
+  for (unsigned seed : {1u, 2u, 3u}) {
+    for (double jitter : {0.2, 0.6, 0.9}) {
+      for (int grid : {3, 7, 16}) {
+        SCOPED_TRACE(testing::Message() << "seed " << seed << " jitter " << jitter << " grid " << grid);
+        const QuadMesh raw = jittered_grid(14, jitter, seed);
+        QuadSmoothingOptions o;
+        o.grid_size = grid;
+        QuadMesh vec = raw, ref = raw;
+        const auto rv = smooth_quad_mesh(vec, o);
+        o.vectorised = false;
+        const auto rr = smooth_quad_mesh(ref, o);
+        EXPECT_TRUE(identical(vec, ref));
+        EXPECT_EQ(rv.moves, rr.moves);
+        EXPECT_EQ(rv.updates, rr.updates);
+        EXPECT_EQ(rv.resplits, rr.resplits);
+      }
+    }
+  }
+}
+
 TEST(QuadSmoothing, MetricsAllImproveOnAJitteredGrid) {
   for (QuadCornerMetric metric : {QuadCornerMetric::Condition, QuadCornerMetric::Angle, QuadCornerMetric::Combined}) {
     QuadMesh m = jittered_grid(12, 0.4, 9);

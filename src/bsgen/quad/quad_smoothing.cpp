@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <unordered_map>
 
 #include <fmt/format.h>
+#include <immintrin.h>
 
 #include "bsgen/core/error.hpp"
 #include "bsgen/geometry/segment_intersection.hpp"
@@ -77,6 +79,89 @@ bool strictly_improves(const Local& a, const Local& cur) {
   return a.nonconvex < cur.nonconvex || a.min_dep > cur.min_dep + kGain || a.sum > cur.sum + kGain;
 }
 
+/// One incident quad seen from the moving corner x: (x, next, opp, prev) counter-clockwise.
+struct Wedge {
+  Vec2 prev, next, opp;
+  double opp_value; ///< the corner value at opp, which does not depend on x
+  bool opp_convex;
+};
+
+bool has_avx512() {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq");
+}
+
+// Smoother::evaluate for eight candidates at once under the Condition metric: per lane the same operations in the
+// same order (no FMA contraction here; std::min's first-of-equals rule by compare-and-blend), so every Local equals
+// the scalar one bit for bit. A lane whose quad is not strictly convex is marked in `check` (bit w·8 + lane is not
+// needed: one mask per wedge) for the scalar simplicity test. The candidates' evaluation was the quad smoothing's
+// whole cost, and the stage is sequential.
+#pragma GCC push_options
+#pragma GCC optimize("fp-contract=off")
+#define BSGEN_AVX512 gnu::target("avx512f,avx512dq"), gnu::always_inline
+// corner_value(prev, p, next) for a = next − p, b = prev − p given by components (Condition metric).
+[[BSGEN_AVX512]] inline __m512d corner8(__m512d ax, __m512d ay, __m512d bx, __m512d by) {
+  const __m512d la = _mm512_add_pd(_mm512_mul_pd(ax, ax), _mm512_mul_pd(ay, ay));
+  const __m512d lb = _mm512_add_pd(_mm512_mul_pd(bx, bx), _mm512_mul_pd(by, by));
+  const __m512d cr = _mm512_sub_pd(_mm512_mul_pd(ax, by), _mm512_mul_pd(ay, bx));
+  const __m512d cond = _mm512_div_pd(_mm512_mul_pd(_mm512_set1_pd(2.0), cr), _mm512_add_pd(la, lb));
+  const __m512d zero = _mm512_setzero_pd();
+  const __mmask8 degenerate = _mm512_cmp_pd_mask(la, zero, _CMP_EQ_OQ) | _mm512_cmp_pd_mask(lb, zero, _CMP_EQ_OQ);
+  return _mm512_mask_blend_pd(degenerate, cond, _mm512_set1_pd(-1.0));
+}
+// (c < r) ? c : r, std::min_element's rule.
+[[BSGEN_AVX512]] inline __m512d keep_less8(__m512d r, __m512d c) {
+  return _mm512_mask_blend_pd(_mm512_cmp_pd_mask(c, r, _CMP_LT_OQ), r, c);
+}
+// orient2d(a, b, c) > 0, with orient2d = cross(b − a, c − a).
+[[BSGEN_AVX512]] inline __mmask8 left8(__m512d ax, __m512d ay, __m512d bx, __m512d by, __m512d cx, __m512d cy) {
+  const __m512d ux = _mm512_sub_pd(bx, ax), uy = _mm512_sub_pd(by, ay);
+  const __m512d vx = _mm512_sub_pd(cx, ax), vy = _mm512_sub_pd(cy, ay);
+  return _mm512_cmp_pd_mask(_mm512_sub_pd(_mm512_mul_pd(ux, vy), _mm512_mul_pd(uy, vx)), _mm512_setzero_pd(),
+                            _CMP_GT_OQ);
+}
+#undef BSGEN_AVX512
+
+[[gnu::target("avx512f,avx512dq")]] void condition_batch_avx512(const Wedge* fan, int nw, const double* xs,
+                                                                const double* ys, int n, int* nonconvex,
+                                                                double* min_dep, double* sum,
+                                                                std::uint8_t* nonconvex_mask) {
+  const __mmask8 m = static_cast<__mmask8>((1u << n) - 1u);
+  const __m512d x = _mm512_maskz_loadu_pd(m, xs), y = _mm512_maskz_loadu_pd(m, ys);
+  const __m512d zero = _mm512_setzero_pd();
+  __m512d md = _mm512_set1_pd(std::numeric_limits<double>::infinity()), sm = zero;
+  __m512i nc = _mm512_setzero_si512();
+  const __m512i one = _mm512_set1_epi64(1);
+  for (int k = 0; k < nw; ++k) {
+    const Wedge& w = fan[k];
+    const __m512d prx = _mm512_set1_pd(w.prev.x), pry = _mm512_set1_pd(w.prev.y);
+    const __m512d nxx = _mm512_set1_pd(w.next.x), nxy = _mm512_set1_pd(w.next.y);
+    const __m512d opx = _mm512_set1_pd(w.opp.x), opy = _mm512_set1_pd(w.opp.y);
+    // c_prev = corner_value(opp, prev, x); c_x = corner_value(prev, x, next); c_next = corner_value(x, next, opp).
+    const __m512d c_prev = corner8(_mm512_sub_pd(x, prx), _mm512_sub_pd(y, pry), _mm512_set1_pd(w.opp.x - w.prev.x),
+                                   _mm512_set1_pd(w.opp.y - w.prev.y));
+    const __m512d c_x =
+        corner8(_mm512_sub_pd(nxx, x), _mm512_sub_pd(nxy, y), _mm512_sub_pd(prx, x), _mm512_sub_pd(pry, y));
+    const __m512d c_next = corner8(_mm512_set1_pd(w.opp.x - w.next.x), _mm512_set1_pd(w.opp.y - w.next.y),
+                                   _mm512_sub_pd(x, nxx), _mm512_sub_pd(y, nxy));
+    __mmask8 convex = 0;
+    if (w.opp_convex)
+      convex = left8(opx, opy, prx, pry, x, y) & left8(prx, pry, x, y, nxx, nxy) & left8(x, y, nxx, nxy, opx, opy);
+    const __mmask8 bad = static_cast<__mmask8>(~convex & m);
+    nonconvex_mask[k] = bad;
+    nc = _mm512_mask_add_epi64(nc, bad, nc, one);
+    md = keep_less8(keep_less8(keep_less8(md, c_prev), c_x), c_next);
+    sm = _mm512_add_pd(sm, keep_less8(keep_less8(keep_less8(c_prev, c_x), c_next), _mm512_set1_pd(w.opp_value)));
+  }
+  alignas(64) std::int64_t ncs[8];
+  _mm512_store_si512(ncs, nc);
+  _mm512_mask_storeu_pd(min_dep, m, md);
+  _mm512_mask_storeu_pd(sum, m, sm);
+  for (int l = 0; l < n; ++l)
+    nonconvex[l] = static_cast<int>(ncs[l]);
+}
+#pragma GCC pop_options
+
 /// Quads around each node: CSR of (quad, corner index).
 struct Incidence {
   std::vector<int> offsets;
@@ -104,13 +189,6 @@ class Smoother {
 public:
   Smoother(QuadMesh& qm, const QuadSmoothingOptions& o, const std::vector<int>& free)
       : qm_(qm), o_(o), free_(free), inc_(build_incidence(qm)) {}
-
-  /// One incident quad seen from the moving corner x: (x, next, opp, prev) counter-clockwise.
-  struct Wedge {
-    Vec2 prev, next, opp;
-    double opp_value; ///< the corner value at opp, which does not depend on x
-    bool opp_convex;
-  };
 
   Local evaluate(const std::vector<Wedge>& fan, Vec2 x) const {
     Local l;
@@ -163,14 +241,17 @@ public:
     double s = o_.initial_scale;
     for (int level = 0; level < o_.depth; ++level) {
       const Vec2 centre = bx;
+      int c = 0;
       for (int i = 0; i < nq; ++i)
-        for (int j = 0; j < nq; ++j) {
-          const Vec2 x{centre.x + s * ex * (j * unit - 1.0), centre.y + s * ey * (i * unit - 1.0)};
-          const Local l = evaluate(fan_, x);
-          if (admissible(l, cur) && better(l, best)) {
-            best = l;
-            bx = x;
-          }
+        for (int j = 0; j < nq; ++j, ++c) {
+          xs_[c] = centre.x + s * ex * (j * unit - 1.0);
+          ys_[c] = centre.y + s * ey * (i * unit - 1.0);
+        }
+      evaluate_all(c);
+      for (int k = 0; k < c; ++k)
+        if (admissible(locals_[k], cur) && better(locals_[k], best)) {
+          best = locals_[k];
+          bx = {xs_[k], ys_[k]};
         }
       s *= unit;
     }
@@ -223,7 +304,40 @@ private:
   const std::vector<int>& free_;
   Incidence inc_;
   const std::vector<char>* flags_ = nullptr;
+  // evaluate() for the candidates xs_[k], ys_[k], k < n, into locals_: eight at a time with AVX-512 under the
+  // Condition metric (bit-identical), else one by one.
+  void evaluate_all(int n) {
+    static const bool simd = has_avx512();
+    if (!simd || !o_.vectorised || o_.metric != QuadCornerMetric::Condition) {
+      for (int k = 0; k < n; ++k)
+        locals_[k] = evaluate(fan_, {xs_[k], ys_[k]});
+      return;
+    }
+    const int nw = static_cast<int>(fan_.size());
+    mask_.resize(fan_.size());
+    for (int k0 = 0; k0 < n; k0 += 8) {
+      const int m = std::min(8, n - k0);
+      int nonconvex[8];
+      double min_dep[8], sum[8];
+      condition_batch_avx512(fan_.data(), nw, xs_ + k0, ys_ + k0, m, nonconvex, min_dep, sum, mask_.data());
+      for (int l = 0; l < m; ++l) {
+        Local& out = locals_[k0 + l];
+        out.valid = true;
+        out.nonconvex = nonconvex[l];
+        out.min_dep = min_dep[l];
+        out.sum = sum[l];
+        if (nonconvex[l] == 0) continue;
+        const Vec2 x{xs_[k0 + l], ys_[k0 + l]};
+        for (int w = 0; w < nw && out.valid; ++w)
+          if (mask_[w] >> l & 1u) out.valid = is_simple_ccw_quad({x, fan_[w].next, fan_[w].opp, fan_[w].prev});
+      }
+    }
+  }
+
   std::vector<Wedge> fan_; // scratch of update()
+  std::vector<std::uint8_t> mask_;
+  double xs_[256], ys_[256]; // candidates of one level (grid_size ≤ 16)
+  Local locals_[256];
 };
 
 std::uint64_t key(int a, int b) { return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b); }

@@ -62,6 +62,9 @@ struct QuadSmoothingOptions {
   double tolerance = 1e-2;    ///< a move below tolerance × mean spoke length does not re-activate neighbours
   bool resplit = true;        ///< try hexagon re-splits of quads still non-convex after smoothing
   int resplit_rounds = 3;     ///< alternations of re-split and smoothing, ≥ 0
+  /// Evaluate a level's candidates eight at a time with AVX-512 where the CPU has it (Condition metric only). The
+  /// result is bit-identical either way; false forces the one-by-one path (the tests' reference).
+  bool vectorised = true;
 
   /// Throws OptionError naming the first value outside its range.
   void validate() const;
