@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -186,16 +187,29 @@ BoundaryFitStats boundary_distance_stats(std::span<const Vec2> positions, const 
                                          const BoundaryChains& chains, const Coastline& coast,
                                          const BoundaryFitOptions& options) {
   BoundaryFitStats st;
-  st.boundary_vertices = static_cast<int>(chains.vertices.size());
-  int seed = -1; // the previous vertex's nearest segment (speed only)
-  for (const int v : chains.vertices) {
-    const NearestHit hit = coast.nearest(positions[v], seed);
-    seed = hit.segment;
-    const double d = hit.distance;
-    if (on_contour(d, min_incident_edge(positions, rings, v), options)) ++st.on_contour;
-    st.max_distance = std::max(st.max_distance, d);
-    const double h = mean_incident_edge(positions, rings, v);
-    if (h > 0) st.max_relative = std::max(st.max_relative, d / h);
+  const auto& verts = chains.vertices;
+  st.boundary_vertices = static_cast<int>(verts.size());
+  // Per vertex in parallel, then reduced in chain order (a count and two maxima: the same figures).
+  std::vector<double> dist(verts.size()), rel(verts.size(), 0.0);
+  std::vector<std::uint8_t> on(verts.size());
+#pragma omp parallel
+  {
+    int seed = -1; // the previous vertex's nearest segment (speed only)
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < verts.size(); ++i) {
+      const int v = verts[i];
+      const NearestHit hit = coast.nearest(positions[v], seed);
+      seed = hit.segment;
+      dist[i] = hit.distance;
+      on[i] = on_contour(hit.distance, min_incident_edge(positions, rings, v), options);
+      const double h = mean_incident_edge(positions, rings, v);
+      if (h > 0) rel[i] = hit.distance / h;
+    }
+  }
+  for (std::size_t i = 0; i < verts.size(); ++i) {
+    st.on_contour += on[i];
+    st.max_distance = std::max(st.max_distance, dist[i]);
+    st.max_relative = std::max(st.max_relative, rel[i]);
   }
   return st;
 }
@@ -212,6 +226,22 @@ BoundaryFitStats with_distances(BoundaryFitStats st, std::span<const Vec2> posit
   st.max_distance = d.max_distance;
   st.max_relative = d.max_relative;
   return st;
+}
+
+/// The nearest coast point of each listed vertex, in parallel (seeded by the thread's previous answer; speed only).
+std::vector<NearestHit> nearest_of_chain(const Coastline& coast, std::span<const Vec2> positions,
+                                         const std::vector<int>& verts) {
+  std::vector<NearestHit> out(verts.size());
+#pragma omp parallel
+  {
+    int seed = -1;
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < verts.size(); ++i) {
+      out[i] = coast.nearest(positions[verts[i]], seed);
+      seed = out[i].segment;
+    }
+  }
+  return out;
 }
 
 /// The vertices that can sit on the coast: the chain vertices, and the grid's own boundary vertices (step 1 of the
@@ -232,11 +262,16 @@ BoundaryFitStats map_boundary_to_contour(std::vector<Vec2>& positions, const One
                                          const Coastline& coast, const BoundaryFitOptions& options) {
   BoundaryFitStats st;
   OccupiedPoints occupied(positions, coast_vertices(rings, chains));
-  int seed = -1;
-  for (const int v : chains.vertices) {
+  // A vertex moves only on its own turn, so its nearest coast point can be found for all of them up front, in
+  // parallel (nearest() is exact: the same hit as in the loop).
+  const std::vector<NearestHit> hits = nearest_of_chain(coast, positions, chains.vertices);
+  const std::vector<Vec2> start(positions.begin(), positions.end());
+  for (std::size_t i = 0; i < chains.vertices.size(); ++i) {
+    const int v = chains.vertices[i];
     const Vec2 x = positions[v];
-    const NearestHit hit = coast.nearest(x, seed);
-    seed = hit.segment;
+    // (A vertex listed twice, at a pinch of two chains, may have moved on its first turn.)
+    const bool same = x.x == start[v].x && x.y == start[v].y;
+    const NearestHit hit = same ? hits[i] : coast.nearest(x, hits[i].segment);
     const double shortest = min_incident_edge(positions, rings, v);
     if (hit.segment < 0 || on_contour(hit.distance, shortest, options)) continue;
     const FanQuality before = fan_quality(positions, rings, slots, active, v, x);
@@ -265,17 +300,37 @@ BoundaryFitStats smooth_boundary_on_contour(std::vector<Vec2>& positions, const 
   if (coast.empty()) return st;
   const ArcLength arc(coast);
   OccupiedPoints occupied(positions, coast_vertices(rings, chains));
-  int seed = -1; // the previous vertex's nearest segment (speed only)
-  for (const int v : chains.vertices) {
+  // Nearest coast points of the starting positions, found up front in parallel: a vertex's own is still valid on
+  // its turn (only it moves then), and its neighbours' and their midpoint's are valid while those have not moved.
+  // nearest() is exact, so the reused hits equal the ones the loop would find.
+  const std::vector<Vec2> start(positions.begin(), positions.end());
+  const std::vector<NearestHit> hits = nearest_of_chain(coast, positions, chains.vertices);
+  std::vector<int> slot(positions.size(), -1);
+  for (std::size_t i = 0; i < chains.vertices.size(); ++i)
+    slot[chains.vertices[i]] = static_cast<int>(i);
+  const auto unmoved = [&](int u) { return positions[u].x == start[u].x && positions[u].y == start[u].y; };
+  const auto hit_at = [&](int u, int seed) {
+    return slot[u] >= 0 && unmoved(u) ? hits[slot[u]] : coast.nearest(positions[u], seed);
+  };
+  std::vector<Vec2> mids(chains.vertices.size());
+  std::vector<NearestHit> mid_hits(chains.vertices.size());
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < chains.vertices.size(); ++i) {
+    const int v = chains.vertices[i];
+    mids[i] = 0.5 * (positions[chains.prev[v]] + positions[chains.next[v]]);
+    mid_hits[i] = coast.nearest(mids[i], hits[i].segment);
+  }
+  for (std::size_t i = 0; i < chains.vertices.size(); ++i) {
+    const int v = chains.vertices[i];
     const Vec2 x = positions[v];
-    const NearestHit hv = coast.nearest(x, seed);
-    seed = hv.segment;
+    const NearestHit hv = unmoved(v) ? hits[i] : coast.nearest(x, hits[i].segment); // listed twice: may have moved
     const double shortest = min_incident_edge(positions, rings, v);
     if (!on_contour(hv.distance, shortest, options)) continue;
     const int p = chains.prev[v], n = chains.next[v];
-    const NearestHit hp = coast.nearest(positions[p], hv.segment), hn = coast.nearest(positions[n], hv.segment);
+    const NearestHit hp = hit_at(p, hv.segment), hn = hit_at(n, hv.segment);
     const int loop = coast.segments()[hv.segment].loop;
-    Vec2 target = coast.nearest(0.5 * (positions[p] + positions[n]), hv.segment).point;
+    const Vec2 mid = 0.5 * (positions[p] + positions[n]);
+    Vec2 target = mid.x == mids[i].x && mid.y == mids[i].y ? mid_hits[i].point : coast.nearest(mid, hv.segment).point;
     if (coast.segments()[hp.segment].loop == loop && coast.segments()[hn.segment].loop == loop) {
       const double L = arc.loop_length[loop];
       const double sp = arc.at(coast, hp), sn = arc.at(coast, hn), sv = arc.at(coast, hv);
