@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "bsgen/adapt/occupied_points.hpp"
 #include "bsgen/fields/signed_distance.hpp"
@@ -47,14 +48,29 @@ BoundaryPullStats pull_boundary_to_coast(std::vector<Vec2>& xy, const OneRings& 
   for (const int v : boundary)
     if (v >= 0 && v < rings.n_vertices()) held.push_back(v);
   OccupiedPoints occupied(xy, held);
-  int seed = -1; // the previous vertex's nearest segment (speed only)
-  for (const int v : boundary) {
+  // Each vertex moves only on its own turn: its signed nearest coast point is found for all up front, in parallel
+  // (exact, so the same hit), and reused unless the vertex already moved (listed twice).
+  const std::vector<Vec2> start(xy.begin(), xy.end());
+  std::vector<SignedHit> hits(boundary.size());
+#pragma omp parallel
+  {
+    int seed = -1; // the thread's previous nearest segment (speed only)
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < boundary.size(); ++i) {
+      const int v = boundary[i];
+      if (v < 0 || v >= rings.n_vertices() || rings.kind[v] != OneRings::Open || rings.fan(v).size() < 2) continue;
+      hits[i] = signed_nearest(coast, xy[v], seed);
+      seed = hits[i].hit.segment;
+    }
+  }
+  for (std::size_t i = 0; i < boundary.size(); ++i) {
+    const int v = boundary[i];
     if (v < 0 || v >= rings.n_vertices() || rings.kind[v] != OneRings::Open) continue;
     const auto f = rings.fan(v);
     if (f.size() < 2) continue;
     const Vec2 x = xy[v];
-    const SignedHit sh = signed_nearest(coast, x, seed);
-    seed = sh.hit.segment;
+    const bool same = x.x == start[v].x && x.y == start[v].y;
+    const SignedHit sh = same ? hits[i] : signed_nearest(coast, x, hits[i].hit.segment);
     if (!(sh.sdf > 0.0) || !std::isfinite(sh.sdf)) continue;
     ++st.candidates;
     st.before_m += sh.sdf;
