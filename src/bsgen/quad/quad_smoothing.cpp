@@ -93,9 +93,9 @@ bool has_avx512() {
 
 // Smoother::evaluate for eight candidates at once under the Condition metric: per lane the same operations in the
 // same order (no FMA contraction here; std::min's first-of-equals rule by compare-and-blend), so every Local equals
-// the scalar one bit for bit. A lane whose quad is not strictly convex is marked in `check` (bit w·8 + lane is not
-// needed: one mask per wedge) for the scalar simplicity test. The candidates' evaluation was the quad smoothing's
-// whole cost, and the stage is sequential.
+// the scalar one bit for bit. Lanes whose quad at wedge k is not strictly convex are the bits of nonconvex_mask[k];
+// the caller runs the scalar simplicity test on them. The candidates' evaluation was the quad smoothing's whole
+// cost, and the stage is sequential.
 #pragma GCC push_options
 #pragma GCC optimize("fp-contract=off")
 #define BSGEN_AVX512 gnu::target("avx512f,avx512dq"), gnu::always_inline
