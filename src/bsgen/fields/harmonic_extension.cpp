@@ -4,8 +4,10 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include "bsgen/core/error.hpp"
+#include "bsgen/core/huge_pages.hpp"
 
 namespace bsgen {
 namespace {
@@ -292,8 +294,11 @@ template <class T> void restrict_row(const Level& f, const T* r, const Level& c,
   });
 }
 
+// Scratch arrays of a few to tens of MB, touched for the first time here: huge pages (core/huge_pages.hpp).
+template <class T> using Scratch = std::vector<T, HugePageAllocator<T>>;
+
 template <class T> struct Work {
-  std::vector<T> z, res, fc, zc; // per level: V-cycle correction, residual, coarse rhs, coarse correction
+  Scratch<T> z, res, fc, zc; // per level: V-cycle correction, residual, coarse rhs, coarse correction
 };
 
 // The step of CG that precedes a V-cycle: u += alpha p, r −= alpha ap row by row, fused into the V-cycle's first pass
@@ -402,7 +407,7 @@ void pcg(const std::vector<Level>& levels, std::size_t l, T* u, const std::array
   const Level& L = levels[l];
   const int nx = L.nx, ny = L.ny;
   // r = −A u over the whole grid (the fixed values act as boundary data), kept on the free nodes.
-  std::vector<T> r(L.size(), splat<T>(0.0)), p(L.size(), splat<T>(0.0)), ap(L.size(), splat<T>(0.0));
+  Scratch<T> r(L.size(), splat<T>(0.0)), p(L.size(), splat<T>(0.0)), ap(L.size(), splat<T>(0.0));
   T* z = work[l].z.data();
   L.for_runs([&](int i, int j0, int j1) {
     for (int j = j0; j < j1; ++j) {
