@@ -50,6 +50,7 @@ public:
     return offset;
   }
   const std::string& bytes() const { return bytes_; }
+  void reserve(std::size_t n) { bytes_.reserve(n); }
 
 private:
   std::string bytes_;
@@ -161,6 +162,16 @@ void write_vtu(const std::string& path, const VtuData& d) {
     check_array(a, nc, "cell");
 
   Appended app;
+  {
+    // The block's exact size up front: growing it by doubling copied tens of MB and touched fresh pages twice over.
+    constexpr std::size_t header = sizeof(std::uint64_t);
+    std::size_t total = 4 * header + 3 * np * sizeof(double) + d.connectivity.size() * sizeof(std::int64_t) +
+                        nc * (sizeof(std::int64_t) + sizeof(std::uint8_t));
+    for (const auto* list : {&d.point_data, &d.cell_data})
+      for (const auto& a : *list)
+        total += header + a.f64.size() * sizeof(double) + a.i32.size() * sizeof(std::int32_t);
+    app.reserve(total);
+  }
   std::string xml;
   xml += "<?xml version=\"1.0\"?>\n";
   xml += "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n";
