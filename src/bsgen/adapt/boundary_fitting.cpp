@@ -181,35 +181,28 @@ bool on_contour(double distance, double min_edge, const BoundaryFitOptions& o) {
   return distance <= o.on_contour_tolerance * min_edge;
 }
 
+std::vector<Vec2> points_of(std::span<const Vec2> positions, const std::vector<int>& verts) {
+  std::vector<Vec2> out(verts.size());
+  for (std::size_t i = 0; i < verts.size(); ++i)
+    out[i] = positions[verts[i]];
+  return out;
+}
+
 } // namespace
 
 BoundaryFitStats boundary_distance_stats(std::span<const Vec2> positions, const OneRings& rings,
                                          const BoundaryChains& chains, const Coastline& coast,
                                          const BoundaryFitOptions& options) {
   BoundaryFitStats st;
-  const auto& verts = chains.vertices;
-  st.boundary_vertices = static_cast<int>(verts.size());
-  // Per vertex in parallel, then reduced in chain order (a count and two maxima: the same figures).
-  std::vector<double> dist(verts.size()), rel(verts.size(), 0.0);
-  std::vector<std::uint8_t> on(verts.size());
-#pragma omp parallel
-  {
-    int seed = -1; // the previous vertex's nearest segment (speed only)
-#pragma omp for schedule(static)
-    for (std::size_t i = 0; i < verts.size(); ++i) {
-      const int v = verts[i];
-      const NearestHit hit = coast.nearest(positions[v], seed);
-      seed = hit.segment;
-      dist[i] = hit.distance;
-      on[i] = on_contour(hit.distance, min_incident_edge(positions, rings, v), options);
-      const double h = mean_incident_edge(positions, rings, v);
-      if (h > 0) rel[i] = hit.distance / h;
-    }
-  }
-  for (std::size_t i = 0; i < verts.size(); ++i) {
-    st.on_contour += on[i];
-    st.max_distance = std::max(st.max_distance, dist[i]);
-    st.max_relative = std::max(st.max_relative, rel[i]);
+  st.boundary_vertices = static_cast<int>(chains.vertices.size());
+  const std::vector<NearestHit> hits = coast.nearest(std::span<const Vec2>(points_of(positions, chains.vertices)));
+  for (std::size_t i = 0; i < chains.vertices.size(); ++i) {
+    const int v = chains.vertices[i];
+    const double d = hits[i].distance;
+    if (on_contour(d, min_incident_edge(positions, rings, v), options)) ++st.on_contour;
+    st.max_distance = std::max(st.max_distance, d);
+    const double h = mean_incident_edge(positions, rings, v);
+    if (h > 0) st.max_relative = std::max(st.max_relative, d / h);
   }
   return st;
 }
@@ -228,21 +221,30 @@ BoundaryFitStats with_distances(BoundaryFitStats st, std::span<const Vec2> posit
   return st;
 }
 
-/// The nearest coast point of each listed vertex, in parallel (seeded by the thread's previous answer; speed only).
-std::vector<NearestHit> nearest_of_chain(const Coastline& coast, std::span<const Vec2> positions,
-                                         const std::vector<int>& verts) {
-  std::vector<NearestHit> out(verts.size());
-#pragma omp parallel
-  {
-    int seed = -1;
-#pragma omp for schedule(static)
-    for (std::size_t i = 0; i < verts.size(); ++i) {
-      out[i] = coast.nearest(positions[verts[i]], seed);
-      seed = out[i].segment;
-    }
+/// The nearest coast points of the chain vertices at their starting positions, found up front with the coastline's
+/// parallel batch query. The fitting passes move one vertex per turn, so a vertex's hit stays valid until it moves;
+/// nearest() is exact, so a reused hit is the one a fresh query would give. Callers mark moves with moved().
+class ChainHits {
+public:
+  ChainHits(const Coastline& coast, std::span<const Vec2> positions, const std::vector<int>& verts)
+      : coast_(coast), positions_(positions), hits_(coast.nearest(std::span<const Vec2>(points_of(positions, verts)))),
+        slot_(positions.size(), -1), moved_(positions.size(), 0) {
+    for (std::size_t i = 0; i < verts.size(); ++i)
+      slot_[verts[i]] = static_cast<int>(i);
   }
-  return out;
-}
+  /// The nearest coast point of vertex v now (`seed` speeds up a fresh query, needed for a moved or unlisted v).
+  NearestHit at(int v, int seed) const { return unmoved(v) ? hits_[slot_[v]] : coast_.nearest(positions_[v], seed); }
+  /// v is listed and has not moved since the start.
+  bool unmoved(int v) const { return slot_[v] >= 0 && !moved_[v]; }
+  void moved(int v) { moved_[v] = 1; }
+
+private:
+  const Coastline& coast_;
+  std::span<const Vec2> positions_;
+  std::vector<NearestHit> hits_;
+  std::vector<int> slot_;
+  std::vector<std::uint8_t> moved_;
+};
 
 /// The vertices that can sit on the coast: the chain vertices, and the grid's own boundary vertices (step 1 of the
 /// adaptation moves them towards the coast, masked ones included). Ascending.
@@ -262,16 +264,12 @@ BoundaryFitStats map_boundary_to_contour(std::vector<Vec2>& positions, const One
                                          const Coastline& coast, const BoundaryFitOptions& options) {
   BoundaryFitStats st;
   OccupiedPoints occupied(positions, coast_vertices(rings, chains));
-  // A vertex moves only on its own turn, so its nearest coast point can be found for all of them up front, in
-  // parallel (nearest() is exact: the same hit as in the loop).
-  const std::vector<NearestHit> hits = nearest_of_chain(coast, positions, chains.vertices);
-  const std::vector<Vec2> start(positions.begin(), positions.end());
-  for (std::size_t i = 0; i < chains.vertices.size(); ++i) {
-    const int v = chains.vertices[i];
+  ChainHits hits(coast, positions, chains.vertices);
+  int seed = -1; // the previous vertex's nearest segment (speed only)
+  for (const int v : chains.vertices) {
     const Vec2 x = positions[v];
-    // (A vertex listed twice, at a pinch of two chains, may have moved on its first turn.)
-    const bool same = x.x == start[v].x && x.y == start[v].y;
-    const NearestHit hit = same ? hits[i] : coast.nearest(x, hits[i].segment);
+    const NearestHit hit = hits.at(v, seed);
+    seed = hit.segment;
     const double shortest = min_incident_edge(positions, rings, v);
     if (hit.segment < 0 || on_contour(hit.distance, shortest, options)) continue;
     const FanQuality before = fan_quality(positions, rings, slots, active, v, x);
@@ -282,6 +280,7 @@ BoundaryFitStats map_boundary_to_contour(std::vector<Vec2>& positions, const One
       if (acceptable(before, fan_quality(positions, rings, slots, active, v, y), options.min_quality)) {
         occupied.move(x, y);
         positions[v] = y;
+        hits.moved(v);
         ++(step == 1.0 ? st.mapped : st.partial);
         moved = true;
         break;
@@ -300,37 +299,29 @@ BoundaryFitStats smooth_boundary_on_contour(std::vector<Vec2>& positions, const 
   if (coast.empty()) return st;
   const ArcLength arc(coast);
   OccupiedPoints occupied(positions, coast_vertices(rings, chains));
-  // Nearest coast points of the starting positions, found up front in parallel: a vertex's own is still valid on
-  // its turn (only it moves then), and its neighbours' and their midpoint's are valid while those have not moved.
-  // nearest() is exact, so the reused hits equal the ones the loop would find.
-  const std::vector<Vec2> start(positions.begin(), positions.end());
-  const std::vector<NearestHit> hits = nearest_of_chain(coast, positions, chains.vertices);
-  std::vector<int> slot(positions.size(), -1);
-  for (std::size_t i = 0; i < chains.vertices.size(); ++i)
-    slot[chains.vertices[i]] = static_cast<int>(i);
-  const auto unmoved = [&](int u) { return positions[u].x == start[u].x && positions[u].y == start[u].y; };
-  const auto hit_at = [&](int u, int seed) {
-    return slot[u] >= 0 && unmoved(u) ? hits[slot[u]] : coast.nearest(positions[u], seed);
-  };
+  // The hits of the vertices, their chain neighbours and the neighbours' midpoints at the starting positions, up
+  // front (ChainHits); a midpoint's hit is reused while neither neighbour has moved.
+  ChainHits hits(coast, positions, chains.vertices);
   std::vector<Vec2> mids(chains.vertices.size());
-  std::vector<NearestHit> mid_hits(chains.vertices.size());
-#pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < chains.vertices.size(); ++i) {
     const int v = chains.vertices[i];
     mids[i] = 0.5 * (positions[chains.prev[v]] + positions[chains.next[v]]);
-    mid_hits[i] = coast.nearest(mids[i], hits[i].segment);
   }
+  const std::vector<NearestHit> mid_hits = coast.nearest(std::span<const Vec2>(mids));
+  int seed = -1; // the previous vertex's nearest segment (speed only)
   for (std::size_t i = 0; i < chains.vertices.size(); ++i) {
     const int v = chains.vertices[i];
     const Vec2 x = positions[v];
-    const NearestHit hv = unmoved(v) ? hits[i] : coast.nearest(x, hits[i].segment); // listed twice: may have moved
+    const NearestHit hv = hits.at(v, seed);
+    seed = hv.segment;
     const double shortest = min_incident_edge(positions, rings, v);
     if (!on_contour(hv.distance, shortest, options)) continue;
     const int p = chains.prev[v], n = chains.next[v];
-    const NearestHit hp = hit_at(p, hv.segment), hn = hit_at(n, hv.segment);
+    const NearestHit hp = hits.at(p, hv.segment), hn = hits.at(n, hv.segment);
     const int loop = coast.segments()[hv.segment].loop;
-    const Vec2 mid = 0.5 * (positions[p] + positions[n]);
-    Vec2 target = mid.x == mids[i].x && mid.y == mids[i].y ? mid_hits[i].point : coast.nearest(mid, hv.segment).point;
+    Vec2 target = hits.unmoved(p) && hits.unmoved(n)
+                      ? mid_hits[i].point
+                      : coast.nearest(0.5 * (positions[p] + positions[n]), hv.segment).point;
     if (coast.segments()[hp.segment].loop == loop && coast.segments()[hn.segment].loop == loop) {
       const double L = arc.loop_length[loop];
       const double sp = arc.at(coast, hp), sn = arc.at(coast, hn), sv = arc.at(coast, hv);
@@ -349,6 +340,7 @@ BoundaryFitStats smooth_boundary_on_contour(std::vector<Vec2>& positions, const 
           (after.min_active >= options.min_quality || after.min_active >= before.min_active)) {
         occupied.move(x, y);
         positions[v] = y;
+        hits.moved(v);
         ++st.smoothed;
         break;
       }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "bsgen/adapt/occupied_points.hpp"
@@ -48,29 +49,29 @@ BoundaryPullStats pull_boundary_to_coast(std::vector<Vec2>& xy, const OneRings& 
   for (const int v : boundary)
     if (v >= 0 && v < rings.n_vertices()) held.push_back(v);
   OccupiedPoints occupied(xy, held);
-  // Each vertex moves only on its own turn: its signed nearest coast point is found for all up front, in parallel
-  // (exact, so the same hit), and reused unless the vertex already moved (listed twice).
-  const std::vector<Vec2> start(xy.begin(), xy.end());
+  const auto candidate = [&](int v) {
+    return v >= 0 && v < rings.n_vertices() && rings.kind[v] == OneRings::Open && rings.fan(v).size() >= 2;
+  };
+  // Each vertex moves only on its own turn, so the signed nearest coast points are found for all up front, in
+  // parallel (exact, so the same hits); a vertex listed twice queries again once it has moved.
   std::vector<SignedHit> hits(boundary.size());
 #pragma omp parallel
   {
     int seed = -1; // the thread's previous nearest segment (speed only)
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < boundary.size(); ++i) {
-      const int v = boundary[i];
-      if (v < 0 || v >= rings.n_vertices() || rings.kind[v] != OneRings::Open || rings.fan(v).size() < 2) continue;
-      hits[i] = signed_nearest(coast, xy[v], seed);
+      if (!candidate(boundary[i])) continue;
+      hits[i] = signed_nearest(coast, xy[boundary[i]], seed);
       seed = hits[i].hit.segment;
     }
   }
+  std::vector<std::uint8_t> has_moved(xy.size(), 0);
   for (std::size_t i = 0; i < boundary.size(); ++i) {
     const int v = boundary[i];
-    if (v < 0 || v >= rings.n_vertices() || rings.kind[v] != OneRings::Open) continue;
+    if (!candidate(v)) continue;
     const auto f = rings.fan(v);
-    if (f.size() < 2) continue;
     const Vec2 x = xy[v];
-    const bool same = x.x == start[v].x && x.y == start[v].y;
-    const SignedHit sh = same ? hits[i] : signed_nearest(coast, x, hits[i].hit.segment);
+    const SignedHit sh = has_moved[v] ? signed_nearest(coast, x, hits[i].hit.segment) : hits[i];
     if (!(sh.sdf > 0.0) || !std::isfinite(sh.sdf)) continue;
     ++st.candidates;
     st.before_m += sh.sdf;
@@ -95,6 +96,7 @@ BoundaryPullStats pull_boundary_to_coast(std::vector<Vec2>& xy, const OneRings& 
       if (crosses_coast(coast, xy[f.front()], y) || crosses_coast(coast, y, xy[f.back()])) continue;
       occupied.move(x, y);
       xy[v] = y;
+      has_moved[v] = 1;
       moved = t;
       break;
     }

@@ -41,7 +41,6 @@ TextReader::TextReader(const std::string& path, char comment) : file_(path), com
     text_.resize(static_cast<std::size_t>(size));
     in.read(text_.data(), size);
     if (in.gcount() == size) return;
-    in.clear();
   }
   in.clear();
   in.seekg(0, std::ios::beg);
