@@ -2,6 +2,8 @@
 
 #include <string>
 
+#include "bsgen/core/cpu_features.hpp"
+
 namespace bsgen {
 
 OneRings build_one_rings(int n_vertices, std::span<const std::array<int, 3>> triangles) {
@@ -98,11 +100,8 @@ OneRings build_one_rings(int n_vertices, std::span<const std::array<int, 3>> tri
 namespace dmo::detail {
 
 Isa detect_isa() {
-  __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bw") &&
-      __builtin_cpu_supports("avx512dq"))
-    return Isa::Avx512;
-  if (__builtin_cpu_supports("avx2")) return Isa::Avx2;
+  if (cpu_has_avx512()) return Isa::Avx512;
+  if (cpu_has_avx2()) return Isa::Avx2;
   return Isa::Generic;
 }
 

@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 #include <immintrin.h>
 
+#include "bsgen/core/cpu_features.hpp"
 #include "bsgen/core/error.hpp"
 #include "bsgen/geometry/segment_intersection.hpp"
 
@@ -85,11 +86,6 @@ struct Wedge {
   double opp_value; ///< the corner value at opp, which does not depend on x
   bool opp_convex;
 };
-
-bool has_avx512() {
-  __builtin_cpu_init();
-  return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq");
-}
 
 // Smoother::evaluate for eight candidates at once under the Condition metric: per lane the same operations in the
 // same order (no FMA contraction here; std::min's first-of-equals rule by compare-and-blend), so every Local equals
@@ -307,7 +303,7 @@ private:
   // evaluate() for the candidates xs_[k], ys_[k], k < n, into locals_: eight at a time with AVX-512 under the
   // Condition metric (bit-identical), else one by one.
   void evaluate_all(int n) {
-    static const bool simd = has_avx512();
+    static const bool simd = cpu_has_avx512();
     if (!simd || !o_.vectorised || o_.metric != QuadCornerMetric::Condition) {
       for (int k = 0; k < n; ++k)
         locals_[k] = evaluate(fan_, {xs_[k], ys_[k]});

@@ -29,19 +29,15 @@ Quad quad_of(const TriHalfedge& m, EdgeHandle e) {
           m.to_vertex_handle(m.next_halfedge_handle(o))};
 }
 
-// corrected_valence minus the valence: 0 inside, the angle term on the boundary. Interior flips move no point and
-// change no boundary edge, so it stays fixed during a flip pass.
-int boundary_correction(const HalfedgeMesh& hm, VertexHandle v) {
-  if (!hm.mesh.is_boundary(v)) return 0;
-  const double alpha = kPi - boundary_turn_angle(hm, v); // interior angle in [0, 2π)
-  // A relative epsilon so that an exactly straight boundary (α = π up to rounding) gets its +3 reliably.
-  return static_cast<int>(std::floor((2.0 * kPi - alpha) / (kPi / 3.0) + 1e-9));
-}
-
 } // namespace
 
 int corrected_valence(const HalfedgeMesh& hm, VertexHandle v) {
-  return static_cast<int>(hm.mesh.valence(v)) + boundary_correction(hm, v);
+  const auto& m = hm.mesh;
+  const int n = static_cast<int>(m.valence(v));
+  if (!m.is_boundary(v)) return n;
+  const double alpha = kPi - boundary_turn_angle(hm, v); // interior angle in [0, 2π)
+  // A relative epsilon so that an exactly straight boundary (α = π up to rounding) gets its +3 reliably.
+  return n + static_cast<int>(std::floor((2.0 * kPi - alpha) / (kPi / 3.0) + 1e-9));
 }
 
 int valence_energy(int n1, int n2, int n3, int n4) {
@@ -80,7 +76,8 @@ std::size_t valence_flip_pass(HalfedgeMesh& hm, const FlipOptions& options) {
   std::size_t flips = 0;
   if (options.max_sweeps <= 0) return 0;
   // Corrected valences kept up to date across the flips (the same decisions as flip_reduces_irregularity, without
-  // circulating four vertices per edge and sweep: that was a third of the remeshing's time).
+  // circulating four vertices per edge and sweep: that was a third of the remeshing's time). An interior flip moves
+  // no point and changes no boundary edge, so only the valence part changes: −1 at the edge's ends, +1 opposite.
   std::vector<int> cv(m.n_vertices(), 0);
   for (auto v : m.vertices())
     if (!m.status(v).deleted()) cv[v.idx()] = corrected_valence(hm, v);
