@@ -23,20 +23,26 @@ using OpenMesh::VertexHandle;
 namespace {
 
 // One candidate operation in the heap. Lazy invalidation: an entry is live only while its version equals the
-// current version of its edge (collapse) or vertex (virtual contraction).
+// current version of its edge (collapse) or vertex (virtual contraction). 16 bytes: the kind sits in the top bit of
+// the key, so that the key orders collapses before bridges and then by handle index.
 struct Entry {
   double cost;
-  std::uint32_t id;
+  std::uint32_t key;
   std::uint32_t version;
-  bool is_virtual;
+  static constexpr std::uint32_t kVirtual = std::uint32_t{1} << 31;
+  static Entry collapse(double cost, int edge, std::uint32_t version) {
+    return {cost, static_cast<std::uint32_t>(edge), version};
+  }
+  static Entry bridge(double cost, int vertex, std::uint32_t version) {
+    return {cost, static_cast<std::uint32_t>(vertex) | kVirtual, version};
+  }
+  bool is_virtual() const { return key & kVirtual; }
+  std::uint32_t id() const { return key & ~kVirtual; }
 };
+static_assert(sizeof(Entry) == 16);
 // Min-heap order with deterministic ties: cost, then collapses before bridges, then the handle index.
 struct EntryAfter {
-  bool operator()(const Entry& a, const Entry& b) const {
-    if (a.cost != b.cost) return a.cost > b.cost;
-    if (a.is_virtual != b.is_virtual) return a.is_virtual;
-    return a.id > b.id;
-  }
+  bool operator()(const Entry& a, const Entry& b) const { return a.cost != b.cost ? a.cost > b.cost : a.key > b.key; }
 };
 
 class Simplifier {
@@ -93,7 +99,7 @@ public:
     while (faces_ > opt_.target_faces && !heap_.empty()) {
       const Entry top = heap_.top();
       heap_.pop();
-      if (top.is_virtual)
+      if (top.is_virtual())
         pop_virtual(top);
       else
         pop_edge(top);
@@ -146,31 +152,40 @@ private:
   // evaluate_edge without the heap: true with `entry` filled when e has a valid collapse. Touches only e's own
   // state (and reads the mesh), so distinct edges may be prepared concurrently.
   bool prepare_edge(EdgeHandle e, Entry& entry) {
-    const std::uint32_t version = ++eversion_[e.idx()];
+    // While an edge is live, its one valid heap entry has the cost cached in cache_ (pop_edge re-pushes with the
+    // re-planned cost). A re-evaluation that gives the same cost leaves that entry standing: a new one would have the
+    // same key, so the heap would pop the same sequence, with one more stale entry in it. Most 2-ring
+    // re-evaluations are of that kind; the heap holds a third fewer entries.
+    const bool was_live = live_[e.idx()];
+    const double live_cost = cache_[e.idx()].cost;
     live_[e.idx()] = 0;
     const CollapsePlan plan = plan_collapse(hm_, e, rules_);
-    if (!plan.valid()) return false;
-    const double cost = plan_cost(e, plan);
-    if (!std::isfinite(cost)) return false;
-    entry = {cost, static_cast<std::uint32_t>(e.idx()), version, false};
+    const double cost = plan.valid() ? plan_cost(e, plan) : std::numeric_limits<double>::infinity();
+    if (!std::isfinite(cost)) {
+      ++eversion_[e.idx()];
+      return false;
+    }
     live_[e.idx()] = 1;
+    if (was_live && cost == live_cost) return false;
+    entry = Entry::collapse(cost, e.idx(), ++eversion_[e.idx()]);
     return true;
   }
 
   void pop_edge(const Entry& top) {
-    const EdgeHandle e(static_cast<int>(top.id));
-    if (m_.status(e).deleted() || eversion_[top.id] != top.version) return;
+    const std::uint32_t id = top.id();
+    const EdgeHandle e(static_cast<int>(id));
+    if (m_.status(e).deleted() || eversion_[id] != top.version) return;
     // Re-plan: entries of 2-ring edges are kept without re-evaluation (update_around), so validity and error are
     // checked here; a higher error goes back into the heap.
-    live_[top.id] = 0;
+    live_[id] = 0;
     const CollapsePlan plan = plan_collapse(hm_, e, rules_);
     if (!plan.valid()) return;
-    live_[top.id] = 1;
+    live_[id] = 1;
     const VertexHandle v0 = m_.from_vertex_handle(plan.halfedge);
     const VertexHandle v1 = m_.to_vertex_handle(plan.halfedge);
     const double cost = plan_cost(e, plan);
     if (cost > top.cost * (1.0 + 1e-12)) {
-      heap_.push({cost, top.id, top.version, false});
+      heap_.push(Entry::collapse(cost, e.idx(), top.version));
       return;
     }
     const bool boundary_edge = m_.is_boundary(e);
@@ -326,13 +341,14 @@ private:
     }
     if (partner < 0) return;
     vpartner_[v.idx()] = partner;
-    heap_.push({best, static_cast<std::uint32_t>(v.idx()), version, true});
+    heap_.push(Entry::bridge(best, v.idx(), version));
   }
 
   void pop_virtual(const Entry& top) {
-    const VertexHandle v(static_cast<int>(top.id));
-    if (m_.status(v).deleted() || vversion_[top.id] != top.version || vpartner_[top.id] < 0) return;
-    const VertexHandle w(vpartner_[top.id]);
+    const std::uint32_t id = top.id();
+    const VertexHandle v(static_cast<int>(id));
+    if (m_.status(v).deleted() || vversion_[id] != top.version || vpartner_[id] < 0) return;
+    const VertexHandle w(vpartner_[id]);
     if (stats_.virtual_contractions >= max_bridges_ || m_.status(w).deleted()) return;
     if (index_.stale()) rebuild_index();
     const double cost = cost_at(v, w, midpoint(hm_.point(v), hm_.point(w)));
@@ -342,7 +358,7 @@ private:
       return;
     }
     if (!apply_bridge(hm_, plan)) {
-      vpartner_[top.id] = -1;
+      vpartner_[id] = -1;
       return;
     }
     faces_ += 2;
