@@ -323,6 +323,36 @@ TEST(DmoDensity, EdgeLengthsFollowTheSizeFunction) {
   EXPECT_GE(st2.min_quality_after, st2.min_quality_before);
 }
 
+// The run's per-vertex size cache (DensityMeanRatio's sweep hooks) only saves samples: hiding the hooks behind a
+// wrapper, which makes every fan sample h itself, gives the same positions bit for bit, for a free set small enough
+// to fill the cache vertex by vertex and for one large enough to fill it in parallel.
+struct HiddenHooks {
+  dmo::DensityMeanRatio<GradedSize> inner;
+  template <class T> void prepare(const dmo::FanView<T>& fan) const { inner.prepare(fan); }
+  template <class T> void operator()(const dmo::FanView<T>& fan, const T* cx, const T* cy, int m, T* q) const {
+    inner(fan, cx, cy, m, q);
+  }
+};
+
+TEST(DmoDensity, SizeCacheIsBitIdenticalToSampling) {
+  TestMesh m = grid(40, 1.0 / 39, 0.3, 5);
+  const OneRings rings = build_one_rings(int(m.pos.size()), m.tris);
+  const std::vector<int> few(m.interior.begin(), m.interior.begin() + 60);
+  for (const std::vector<int>* free : std::array<const std::vector<int>*, 2>{&few, &m.interior}) {
+    const DmoSolver solver(rings, *free);
+    DmoParams p;
+    p.max_iterations = 6;
+    const dmo::DensityMeanRatio<GradedSize> cached{GradedSize{}, 0.3};
+    std::vector<Vec2> a = m.pos, b = m.pos;
+    const DmoStats sa = solver.optimize(std::span<Vec2>(a), cached, p);
+    const DmoStats sb = solver.optimize(std::span<Vec2>(b), HiddenHooks{{GradedSize{}, 0.3}}, p);
+    EXPECT_GT(sa.moves, 0);
+    EXPECT_EQ(sa.moves, sb.moves);
+    EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec2)), 0);
+    EXPECT_FALSE(cached.cached_) << "the cache is off again after the run";
+  }
+}
+
 template <class Metric> void expect_thread_independent(const Metric& metric, bool use_float) {
   TestMesh m = grid(64, 1.0, 0.4, 21);
   const OneRings rings = build_one_rings(int(m.pos.size()), m.tris);

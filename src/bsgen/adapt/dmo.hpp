@@ -323,6 +323,7 @@ BSGEN_DMO_INLINE void sweep_range_impl(const SweepArgs<Metric, Projection>& a, c
     if (!optimize_vertex<T>(rings, a.positions, v, *a.metric, *a.projection, *a.params, ws, out)) continue;
     // Safe without locks: no vertex of this colour reads v (a proper colouring has no adjacent pair in one class).
     a.positions[v] = out.position;
+    if constexpr (requires { a.metric->vertex_moved(v, out.position); }) a.metric->vertex_moved(v, out.position);
     a.moved[v] = 1;
     ++tt.moves;
     tt.max_relative_move = std::max(tt.max_relative_move, out.relative_move);
@@ -477,6 +478,15 @@ DmoStats DmoSolver::optimize(std::span<Vec2> positions, const Metric& metric, co
   if (params.compute_stats) summarize(positions, metric, st.min_quality_before, st.mean_quality_before);
 
   const int n = rings_->n_vertices();
+  // A metric with sweep hooks (a per-vertex cache, DensityMeanRatio) is told where the run starts and when it ends.
+  struct SweepScope {
+    const Metric& m;
+    ~SweepScope() {
+      if constexpr (requires { m.end_sweeps(); }) m.end_sweeps();
+    }
+  } scope{metric};
+  if constexpr (requires { metric.begin_sweeps(positions, coloring_.vertices, rings_->offsets, rings_->ring); })
+    metric.begin_sweeps(positions, coloring_.vertices, rings_->offsets, rings_->ring);
   std::vector<std::uint8_t> active(n, 0), moved(n, 0);
   for (int v : coloring_.vertices)
     active[v] = 1;

@@ -23,7 +23,9 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <type_traits>
+#include <vector>
 
 #include "bsgen/geometry/vec2.hpp"
 
@@ -238,10 +240,44 @@ template <class SizeFn> struct DensityMeanRatio {
 
   /// scratch[k] = 1 / h̄_k in local units, per spoke k (the size samples do not depend on the candidate).
   template <class T> BSGEN_DMO_INLINE void prepare(const FanView<T>& fan) const {
+    if (cached_) {
+      const double h0 = h_at_[fan.vertex];
+      for (int i = 0; i < fan.spokes(); ++i)
+        fan.scratch[i] = T(2.0 * fan.scale / (h0 + h_at_[fan.ring[i]]));
+      return;
+    }
     const double h0 = h(fan.origin);
     for (int i = 0; i < fan.spokes(); ++i)
       fan.scratch[i] = T(2.0 * fan.scale / (h0 + h(fan.points[fan.ring[i]])));
   }
+
+  // Sweep hooks (DmoSolver::optimize): during a run h is sampled once per vertex and again when it moves, not twice
+  // per update for each of its neighbours (the float search and the double re-check each prepare the fan). The values
+  // are h at the same positions, so the run is bit-identical; at Mediterranean 4000 × 128 the samples were a fifth of
+  // the density sweeps.
+  /// Samples h at the current positions of the free vertices and their ring neighbours (CSR one-rings).
+  void begin_sweeps(std::span<const Vec2> pos, std::span<const int> free, std::span<const int> offsets,
+                    std::span<const int> ring) const {
+    h_at_.resize(pos.size());
+    const int n = static_cast<int>(pos.size());
+    if (4 * free.size() >= pos.size()) {
+#pragma omp parallel for schedule(static)
+      for (int v = 0; v < n; ++v)
+        h_at_[v] = h(pos[v]);
+    } else {
+      for (const int v : free) {
+        h_at_[v] = h(pos[v]);
+        for (int k = offsets[v]; k < offsets[v + 1]; ++k)
+          h_at_[ring[k]] = h(pos[ring[k]]);
+      }
+    }
+    cached_ = true;
+  }
+  /// v moved to p (called by the thread that moved it; no other thread reads v's entry in that colour phase).
+  void vertex_moved(int v, Vec2 p) const {
+    if (cached_) h_at_[v] = h(p);
+  }
+  void end_sweeps() const { cached_ = false; }
 
   template <class T>
   BSGEN_DMO_INLINE void operator()(const FanView<T>& fan, const T* __restrict cx, const T* __restrict cy, int m,
@@ -284,6 +320,10 @@ template <class SizeFn> struct DensityMeanRatio {
       q[c] = q[c] <= qh ? q[c] : qd;
     }
   }
+
+  // The per-vertex samples of a run in progress (a cache: the metric's value does not depend on it).
+  mutable std::vector<double> h_at_{};
+  mutable bool cached_ = false;
 };
 
 template <class SizeFn> DensityMeanRatio(SizeFn, double) -> DensityMeanRatio<SizeFn>;
