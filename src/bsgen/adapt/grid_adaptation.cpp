@@ -87,16 +87,20 @@ struct TowardsCoast {
     const double d0 = q0[0] < T(q_hat) && land_allowance
                           ? std::max(start_distance[fan.vertex], land_allowance[fan.vertex])
                           : start_distance[fan.vertex];
-    // DMO takes the first maximum; check candidates from the best down until one is admissible. The others keep
-    // their (unchecked) value but cannot win.
-    for (;;) {
-      int best = -1;
-      for (int c = 0; c < m; ++c)
-        if (q[c] > q0[0] && (best < 0 || q[c] > q[best])) best = c;
-      if (best < 0) return;
-      const Vec2 x = fan.absolute(double(cx[best]), double(cy[best]));
+    // DMO takes the first maximum; check candidates from the best down (equal values by index, as that maximum)
+    // until one is admissible; the rejected ones get −∞. The others keep their (unchecked) value but cannot win.
+    // Sorted once: the former rescan of all candidates per rejection cost as much as the coast queries (about nine
+    // per call, 4000 × 128).
+    int order[dmo::kMaxCandidates];
+    int k = 0;
+    for (int c = 0; c < m; ++c)
+      if (q[c] > q0[0]) order[k++] = c;
+    std::sort(order, order + k, [q](int a, int b) { return q[a] > q[b] || (q[a] == q[b] && a < b); });
+    for (int i = 0; i < k; ++i) {
+      const int c = order[i];
+      const Vec2 x = fan.absolute(double(cx[c]), double(cy[c]));
       if (admissible(x, d0, start_segment ? start_segment[fan.vertex] : -1)) return;
-      q[best] = -std::numeric_limits<T>::infinity();
+      q[c] = -std::numeric_limits<T>::infinity();
     }
   }
 };
