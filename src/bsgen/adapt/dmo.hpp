@@ -318,6 +318,18 @@ BSGEN_DMO_INLINE void sweep_range_impl(const SweepArgs<Metric, Projection>& a, c
   const OneRings& rings = *a.rings;
   for (int i = 0; i < count; ++i) {
     const int v = list[i];
+    // The fans of a colour class are scattered over the mesh: fetch the ring of the vertex after next and the
+    // neighbours' positions of the next one while this one computes.
+    if (i + 2 < count) {
+      const int w = list[i + 2];
+      __builtin_prefetch(rings.ring.data() + rings.offsets[w]);
+      __builtin_prefetch(a.positions + w);
+    }
+    if (i + 1 < count) {
+      const int w = list[i + 1];
+      for (int k = rings.offsets[w]; k < rings.offsets[w + 1]; ++k)
+        __builtin_prefetch(a.positions + rings.ring[k]);
+    }
     ++tt.updates;
     VertexOutcome out;
     if (!optimize_vertex<T>(rings, a.positions, v, *a.metric, *a.projection, *a.params, ws, out)) continue;
