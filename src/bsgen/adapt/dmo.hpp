@@ -522,17 +522,24 @@ DmoStats DmoSolver::optimize(std::span<Vec2> positions, const Metric& metric, co
       const int count = static_cast<int>(list.size());
       if (count == 0) continue;
       std::fill(totals.begin(), totals.end(), ThreadTotals{});
-      // Static contiguous chunks; tiny classes run on the calling thread (same result, less overhead).
+      // Contiguous chunks handed out as threads become free: on a shared VM one core is often slower, and equal
+      // static halves left the other waiting at every colour's barrier. Any assignment gives the same result (the
+      // class is an independent set; the totals are integer sums and maxima). Tiny classes run on the calling
+      // thread (same result, less overhead).
+      constexpr int kChunk = 512;
+      const int chunks = (count + kChunk - 1) / kChunk;
 #pragma omp parallel num_threads(max_threads) if (count >= 256)
       {
-        const int t = omp_get_thread_num(), nt = omp_get_num_threads();
-        const int lo = static_cast<int>(std::int64_t(count) * t / nt);
-        const int hi = static_cast<int>(std::int64_t(count) * (t + 1) / nt);
+        const int t = omp_get_thread_num();
         Workspace ws(max_fan_);
-        if (params.float_candidates)
-          sweep_range<float>(isa, args, list.data() + lo, hi - lo, ws, totals[t]);
-        else
-          sweep_range<double>(isa, args, list.data() + lo, hi - lo, ws, totals[t]);
+#pragma omp for schedule(dynamic, 1) nowait
+        for (int ch = 0; ch < chunks; ++ch) {
+          const int lo = ch * kChunk, len = std::min(kChunk, count - lo);
+          if (params.float_candidates)
+            sweep_range<float>(isa, args, list.data() + lo, len, ws, totals[t]);
+          else
+            sweep_range<double>(isa, args, list.data() + lo, len, ws, totals[t]);
+        }
       }
       for (const ThreadTotals& t : totals) {
         sweep.updates += t.updates;
