@@ -58,7 +58,7 @@ BoundaryPullStats pull_boundary_to_coast(std::vector<Vec2>& xy, const OneRings& 
 #pragma omp parallel
   {
     int seed = -1; // the thread's previous nearest segment (speed only)
-#pragma omp for schedule(static)
+#pragma omp for schedule(dynamic, 256)
     for (std::size_t i = 0; i < boundary.size(); ++i) {
       if (!candidate(boundary[i])) continue;
       hits[i] = signed_nearest(coast, xy[boundary[i]], seed);

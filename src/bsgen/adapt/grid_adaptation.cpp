@@ -140,7 +140,7 @@ AdaptResult adapt_grid(BlockGrid& grid, const Coastline& coast, const ScalarGrid
 #pragma omp parallel
     {
       int seed = -1; // the thread's previous node's nearest segment (speed only)
-#pragma omp for schedule(static)
+#pragma omp for schedule(dynamic, 4)
       for (int i = 0; i < mx; ++i)
         for (int j = 0; j < my; ++j) {
           const Vec2 p = multiplier.node(i, j);

@@ -72,7 +72,7 @@ Topo build_topo(std::size_t num_nodes, const std::vector<Tri>& tris) {
   {
     std::int64_t my_key = std::numeric_limits<std::int64_t>::max();
     int my_tri = -1;
-#pragma omp for schedule(static)
+#pragma omp for schedule(dynamic, 1024)
     for (int t = 0; t < tp.nt; ++t) {
       const Tri& v = tris[t];
       for (int k = 0; k < 3; ++k) {

@@ -362,7 +362,7 @@ std::vector<NearestHit> Coastline::nearest(std::span<const Vec2> points) const {
 #pragma omp parallel
   {
     int seed = -1;
-#pragma omp for schedule(static)
+#pragma omp for schedule(dynamic, 256)
     for (long i = 0; i < n; ++i) {
       out[i] = nearest(points[i], seed);
       seed = out[i].segment;

@@ -144,7 +144,7 @@ std::vector<double> signed_distance(const Coastline& coast, std::span<const Vec2
 #pragma omp parallel
   {
     int seed = -1;
-#pragma omp for schedule(static)
+#pragma omp for schedule(dynamic, 256)
     for (long i = 0; i < n; ++i) {
       const NearestHit hit = coast.nearest(points[i], seed);
       seed = hit.segment;

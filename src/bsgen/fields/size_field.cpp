@@ -37,7 +37,7 @@ std::vector<double> vertex_mean_edge_length(const OceanMesh& mesh) {
 #pragma omp parallel
   {
     std::vector<int> nb;
-#pragma omp for schedule(static)
+#pragma omp for schedule(dynamic, 1024)
     for (std::ptrdiff_t v = 0; v < static_cast<std::ptrdiff_t>(nv); ++v) {
       nb.clear();
       for (int k = start[v]; k < start[v + 1]; ++k)

@@ -107,7 +107,7 @@ TriangleLocation TriangleLocator::locate_barycentric(Vec2 p) const {
 std::vector<int> TriangleLocator::locate(std::span<const Vec2> points) const {
   std::vector<int> out(points.size(), -1);
   const long n = static_cast<long>(points.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, 256)
   for (long i = 0; i < n; ++i)
     out[i] = locate(points[i]);
   return out;

@@ -47,7 +47,7 @@ DistanceSummary summarise(std::vector<Sample>& s) {
 DistanceSummary sample_distances(const Coastline& from, const Coastline& to, const ScalarGrid& size) {
   const auto& segs = from.segments();
   std::vector<Sample> s(segs.size() * 2);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t i = 0; i < segs.size(); ++i) {
     const Vec2 points[2] = {segs[i].a, 0.5 * (segs[i].a + segs[i].b)};
     for (int k = 0; k < 2; ++k) {
