@@ -240,15 +240,11 @@ template <class SizeFn> struct DensityMeanRatio {
 
   /// scratch[k] = 1 / h̄_k in local units, per spoke k (the size samples do not depend on the candidate).
   template <class T> BSGEN_DMO_INLINE void prepare(const FanView<T>& fan) const {
-    if (cached_) {
-      const double h0 = h_at_[fan.vertex];
-      for (int i = 0; i < fan.spokes(); ++i)
-        fan.scratch[i] = T(2.0 * fan.scale / (h0 + h_at_[fan.ring[i]]));
-      return;
-    }
-    const double h0 = h(fan.origin);
+    // h at ring vertex w, from the run's cache when there is one (see the sweep hooks below).
+    const auto h_of = [this, &fan](int w) { return cached_ ? h_at_[w] : h(fan.points[w]); };
+    const double h0 = cached_ ? h_at_[fan.vertex] : h(fan.origin);
     for (int i = 0; i < fan.spokes(); ++i)
-      fan.scratch[i] = T(2.0 * fan.scale / (h0 + h(fan.points[fan.ring[i]])));
+      fan.scratch[i] = T(2.0 * fan.scale / (h0 + h_of(fan.ring[i])));
   }
 
   // Sweep hooks (DmoSolver::optimize): during a run h is sampled once per vertex and again when it moves, not twice

@@ -149,13 +149,14 @@ private:
     if (prepare_edge(e, entry)) heap_.push(entry);
   }
 
-  // evaluate_edge without the heap: true with `entry` filled when e has a valid collapse. Touches only e's own
-  // state (and reads the mesh), so distinct edges may be prepared concurrently.
+  // evaluate_edge without the heap: true with `entry` filled when e needs a new heap entry (it has a valid collapse
+  // and no live entry of the same cost). Touches only e's own state (and reads the mesh), so distinct edges may be
+  // prepared concurrently.
   bool prepare_edge(EdgeHandle e, Entry& entry) {
     // While an edge is live, its one valid heap entry has the cost cached in cache_ (pop_edge re-pushes with the
     // re-planned cost). A re-evaluation that gives the same cost leaves that entry standing: a new one would have the
     // same key, so the heap would pop the same sequence, with one more stale entry in it. Most 2-ring
-    // re-evaluations are of that kind; the heap holds a third fewer entries.
+    // re-evaluations are of that kind: a quarter fewer pops (Mediterranean 4000: 788k → 583k).
     const bool was_live = live_[e.idx()];
     const double live_cost = cache_[e.idx()].cost;
     live_[e.idx()] = 0;
