@@ -367,10 +367,23 @@ AdaptResult adapt_grid(BlockGrid& grid, const Coastline& coast, const ScalarGrid
     step("release", [&] {
       std::vector<std::uint8_t> mark(nv, 0);
       refresh_slot_active(); // clipping may have masked ears
-      for (std::size_t t = 0; t < tris.size(); ++t)
-        if (active_below(t, options.release_quality))
-          for (const int v : tris[t])
-            mark[v] = on_chain[v];
+      // A poor triangle's coast vertices; for one without any (its vertices are inside, hemmed in by fans that
+      // reach the coast: the Danube delta at 8000 × 32, q 0.349), also its own vertices and the coast vertices of
+      // their rings, since the polish could not lift it with the coast held.
+      for (std::size_t t = 0; t < tris.size(); ++t) {
+        if (!active_below(t, options.release_quality)) continue;
+        const auto& tr = tris[t];
+        if (on_chain[tr[0]] || on_chain[tr[1]] || on_chain[tr[2]]) {
+          for (const int v : tr)
+            mark[v] = mark[v] || on_chain[v];
+          continue;
+        }
+        for (const int v : tr) {
+          mark[v] = mark[v] || rings.kind[v] == OneRings::Closed;
+          for (const int w : rings.fan(v))
+            mark[w] = mark[w] || on_chain[w];
+        }
+      }
       std::vector<int> free;
       for (int v = 0; v < nv; ++v)
         if (mark[v]) free.push_back(v);

@@ -122,7 +122,8 @@ struct AdaptOptions {
   /// Last resort for active triangles still below this after clipping (a triangle across a channel narrower than an
   /// element, its apex on the far coast): their boundary vertices may leave the contour, by at most a quarter of
   /// their ring, to raise the mean ratio (the paper: non-degenerate triangles matter more than boundary vertices
-  /// placed perfectly). 0 keeps every boundary vertex on the contour; so does masks = false, where the grid boundary
+  /// placed perfectly). A triangle without a boundary vertex frees its own vertices and the boundary vertices of
+  /// their rings instead. 0 keeps every boundary vertex on the contour; so does masks = false, where the grid boundary
   /// is the domain boundary.
   double release_quality = 0.35;
   /// The mean-ratio DMO of released boundary vertices (no projection; masked triangles only kept untangled).
@@ -143,7 +144,7 @@ struct AdaptReport {
   DmoStats masked;
   int polish_rounds = 0;              ///< polish rounds run
   int polish_vertices = 0;            ///< distinct vertices polished (all rounds)
-  int released_vertices = 0;          ///< boundary vertices allowed off the contour (release_quality)
+  int released_vertices = 0;          ///< vertices freed by release_quality (boundary ones may leave the contour)
   int boundary_vertices = 0;          ///< of the active region
   int boundary_on_contour = 0;        ///< of them, on the coastline at the end
   double boundary_max_distance = 0.0; ///< metres, largest distance of an active-boundary vertex to the coast

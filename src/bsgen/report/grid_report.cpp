@@ -113,7 +113,7 @@ nlohmann::json report_json(const GridReport& r, const GeneratedGrid& g) {
               {"density_final", dmo_json(a.density_final)},
               {"masked", dmo_json(a.masked)},
               {"polish", {{"rounds", a.polish_rounds}, {"vertices", a.polish_vertices}}},
-              {"released_boundary_vertices", a.released_vertices},
+              {"released_vertices", a.released_vertices},
               {"pull",
                {{"candidates", a.pull.candidates},
                 {"pulled", a.pull.pulled},
