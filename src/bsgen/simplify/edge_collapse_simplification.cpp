@@ -1,17 +1,21 @@
 #include "bsgen/simplify/edge_collapse_simplification.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <queue>
+#include <utility>
 #include <vector>
 
 #include "bsgen/core/error.hpp"
+#include "bsgen/core/side_by_side.hpp"
 #include "bsgen/metrics/quality.hpp"
 #include "bsgen/simplify/channel_closing.hpp"
 #include "bsgen/simplify/collapse_rules.hpp"
+#include "bsgen/simplify/mesh_halves.hpp"
 #include "bsgen/simplify/virtual_contraction.hpp"
 
 namespace bsgen {
@@ -45,10 +49,19 @@ struct EntryAfter {
   bool operator()(const Entry& a, const Entry& b) const { return a.cost != b.cost ? a.cost > b.cost : a.key > b.key; }
 };
 
+/// How a Simplifier run fits into a partitioned simplification (simplify_mesh): a half with frozen cut vertices, or
+/// the run that finishes the joined halves.
+struct RunRole {
+  const std::vector<std::uint8_t>* frozen = nullptr; ///< per vertex: never collapsed, moved, bridged or closed over
+  std::vector<std::vector<Vec2>> vc;                 ///< initial V_c per vertex (empty: each vertex's own point)
+  bool bridges_from_start = false; ///< queue bridges before the first collapse (continuing an earlier run)
+  bool finish = true;              ///< garbage-collect and check the mesh at the end
+};
+
 class Simplifier {
 public:
-  Simplifier(HalfedgeMesh& hm, const ScalarGrid& size, const SimplifyOptions& opt)
-      : hm_(hm), m_(hm.mesh), size_(size), opt_(opt) {
+  Simplifier(HalfedgeMesh& hm, const ScalarGrid& size, const SimplifyOptions& opt, RunRole role = {})
+      : hm_(hm), m_(hm.mesh), size_(size), opt_(opt), role_(std::move(role)) {
     rules_.min_mean_ratio = opt.min_mean_ratio;
     rules_.convex_angle_deg = opt.convex_angle_deg;
     rules_.max_turn_sum_deg = opt.max_turn_sum_deg;
@@ -59,9 +72,10 @@ public:
     for (auto f : m_.faces())
       if (!m_.status(f).deleted()) ++faces_;
     stats_.input_faces = faces_;
+    vc_ = std::move(role_.vc);
     vc_.resize(m_.n_vertices());
     for (auto v : m_.vertices())
-      if (!m_.status(v).deleted()) vc_[v.idx()] = {hm_.point(v)};
+      if (!m_.status(v).deleted() && vc_[v.idx()].empty()) vc_[v.idx()] = {hm_.point(v)};
     vversion_.assign(m_.n_vertices(), 0);
     vcversion_.assign(m_.n_vertices(), 0);
     vpartner_.assign(m_.n_vertices(), -1);
@@ -89,7 +103,8 @@ public:
     if (opt_.virtual_contractions) {
       rebuild_index();
       // max_bridges_ is still 0 here, so no bridge is queued before the first collapse: bridges enter through
-      // update_around.
+      // update_around. A run that continues earlier ones queues them now.
+      if (role_.bridges_from_start) max_bridges_ = index_.size();
       for (auto v : m_.vertices())
         if (!m_.status(v).deleted() && m_.is_boundary(v)) evaluate_virtual(v);
     }
@@ -105,6 +120,11 @@ public:
         pop_edge(top);
     }
 
+    stats_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!role_.finish) {
+      stats_.faces = faces_;
+      return stats_;
+    }
     m_.garbage_collection();
     stats_.faces = m_.n_faces();
     stats_.vertices = m_.n_vertices();
@@ -115,6 +135,9 @@ public:
     stats_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return stats_;
   }
+
+  /// V_c per vertex index (after run() with role.finish false, which keeps the indices).
+  std::vector<std::vector<Vec2>> take_vc() { return std::move(vc_); }
 
 private:
   // ρ summed over V_c(a) ∪ V_c(b) at x (Eq. 6–8), h̄ the mean of `size_samples` field values along p→x (Eq. 4).
@@ -144,6 +167,12 @@ private:
     return c.cost;
   }
 
+  bool frozen(VertexHandle v) const { return role_.frozen && (*role_.frozen)[v.idx()]; }
+  // A bridge's quad at a cut vertex would give it faces the other half does not know of.
+  bool touches_frozen(const BridgePlan& plan) const {
+    return std::any_of(plan.quad.begin(), plan.quad.end(), [this](VertexHandle u) { return frozen(u); });
+  }
+
   void evaluate_edge(EdgeHandle e) {
     Entry entry;
     if (prepare_edge(e, entry)) heap_.push(entry);
@@ -160,6 +189,13 @@ private:
     const bool was_live = live_[e.idx()];
     const double live_cost = cache_[e.idx()].cost;
     live_[e.idx()] = 0;
+    if (role_.frozen) {
+      const HalfedgeHandle h = m_.halfedge_handle(e, 0);
+      if (frozen(m_.from_vertex_handle(h)) || frozen(m_.to_vertex_handle(h))) {
+        ++eversion_[e.idx()];
+        return false;
+      }
+    }
     const CollapsePlan plan = plan_collapse(hm_, e, rules_);
     const double cost = plan.valid() ? plan_cost(e, plan) : std::numeric_limits<double>::infinity();
     if (!std::isfinite(cost)) {
@@ -250,6 +286,7 @@ private:
     const HalfedgeHandle h2 = m_.next_halfedge_handle(h1);
     if (m_.to_vertex_handle(h2) != v) return false;
     const VertexHandle a = v, b = m_.to_vertex_handle(h0), c = m_.to_vertex_handle(h1);
+    if (frozen(a) || frozen(b) || frozen(c)) return false;
     if (!(orient2d(hm_.point(a), hm_.point(b), hm_.point(c)) > 0.0)) return false;
     const auto f = m_.add_face(a, b, c);
     if (!f.is_valid()) return false;
@@ -319,7 +356,7 @@ private:
   void evaluate_virtual(VertexHandle v) {
     const std::uint32_t version = ++vversion_[v.idx()];
     vpartner_[v.idx()] = -1;
-    if (!m_.is_boundary(v) || stats_.virtual_contractions >= max_bridges_) return;
+    if (!m_.is_boundary(v) || frozen(v) || stats_.virtual_contractions >= max_bridges_) return;
     if (index_.stale()) rebuild_index();
     const Vec2 pv = hm_.point(v);
     // A virtual contraction is taken only when it is cheaper than v's best edge collapse (§3.1, after [30]); the
@@ -329,14 +366,16 @@ private:
       if (live_[e.idx()]) best = std::min(best, cache_[e.idx()].cost);
     int partner = -1;
     for (VertexHandle w : index_.nearest(pv, opt_.virtual_candidates + 1)) {
-      if (w == v || m_.status(w).deleted() || !m_.is_boundary(w) || m_.find_halfedge(v, w).is_valid()) continue;
+      if (w == v || m_.status(w).deleted() || !m_.is_boundary(w) || frozen(w) || m_.find_halfedge(v, w).is_valid())
+        continue;
       const Vec2 pw = hm_.point(w);
       const double hbar = size_.mean_along(pv, pw, opt_.size_samples);
       if (!(hbar > 0.0) || distance(pv, pw) > opt_.virtual_max_relative_distance * hbar) continue;
       // The paper's virtual edge merges v and w at the midpoint; that is the error this bridge stands for.
       const double cost = cost_at(v, w, midpoint(pv, pw));
       if (!(cost < best)) continue;
-      if (!plan_bridge(hm_, v, w, index_, opt_.min_mean_ratio).valid) continue;
+      const BridgePlan bp = plan_bridge(hm_, v, w, index_, opt_.min_mean_ratio);
+      if (!bp.valid || touches_frozen(bp)) continue;
       best = cost;
       partner = w.idx();
     }
@@ -354,7 +393,7 @@ private:
     if (index_.stale()) rebuild_index();
     const double cost = cost_at(v, w, midpoint(hm_.point(v), hm_.point(w)));
     const BridgePlan plan = plan_bridge(hm_, v, w, index_, opt_.min_mean_ratio);
-    if (!plan.valid || cost > top.cost * (1.0 + 1e-12)) {
+    if (!plan.valid || touches_frozen(plan) || cost > top.cost * (1.0 + 1e-12)) {
       evaluate_virtual(v);
       return;
     }
@@ -382,6 +421,7 @@ private:
   TriHalfedge& m_;
   const ScalarGrid& size_;
   const SimplifyOptions& opt_;
+  RunRole role_;
   CollapseRules rules_;
   SimplifyStats stats_;
   std::size_t faces_ = 0;
@@ -403,6 +443,70 @@ private:
   std::size_t max_bridges_ = 0;
 };
 
+/// Σ area / h² over the live faces: proportional to the number of faces of size h that cover them.
+double size_measure(const HalfedgeMesh& hm, const ScalarGrid& size) {
+  const auto& m = hm.mesh;
+  double sum = 0.0;
+  for (auto f : m.faces()) {
+    if (m.status(f).deleted()) continue;
+    Vec2 p[3];
+    int k = 0;
+    for (auto v : m.fv_range(f))
+      p[k++] = hm.point(v);
+    const double h = size.value((p[0] + p[1] + p[2]) / 3.0);
+    if (h > 0.0) sum += 0.5 * std::fabs(orient2d(p[0], p[1], p[2])) / (h * h);
+  }
+  return sum;
+}
+
+/// The halves side by side with their cut frozen, each to split_slack × its share of the target; then the joined
+/// mesh, with the halves' V_c, to the target. `hm` becomes the result.
+SimplifyStats simplify_in_halves(HalfedgeMesh& hm, MeshHalves& halves, const ScalarGrid& size,
+                                 const SimplifyOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const double w0 = size_measure(halves.part[0], size), w1 = size_measure(halves.part[1], size);
+  const double total = w0 + w1 > 0.0 ? w0 + w1 : 1.0;
+  std::array<SimplifyOptions, 2> half_options{options, options};
+  half_options[0].target_faces = static_cast<std::size_t>(
+      std::ceil(options.split_slack * double(options.target_faces) * (w0 > 0.0 ? w0 / total : 0.5)));
+  half_options[1].target_faces = static_cast<std::size_t>(
+      std::ceil(options.split_slack * double(options.target_faces) * (w1 > 0.0 ? w1 / total : 0.5)));
+  std::array<SimplifyStats, 2> half_stats;
+  std::array<std::vector<std::vector<Vec2>>, 2> vc;
+  const auto half = [&](int p) {
+    half_options[p].target_faces = std::max<std::size_t>(half_options[p].target_faces, 1);
+    RunRole role;
+    role.frozen = &halves.frozen[p];
+    role.finish = false;
+    Simplifier s(halves.part[p], size, half_options[p], std::move(role));
+    half_stats[p] = s.run();
+    vc[p] = s.take_vc();
+  };
+  run_side_by_side([&] { half(0); }, [&] { half(1); });
+
+  std::vector<std::pair<int, int>> origin_of;
+  HalfedgeMesh joined = stitch_halves(halves, origin_of);
+  RunRole role;
+  role.vc.resize(origin_of.size());
+  for (std::size_t i = 0; i < origin_of.size(); ++i)
+    role.vc[i] = std::move(vc[origin_of[i].first][origin_of[i].second]);
+  role.bridges_from_start = true;
+  SimplifyStats st = Simplifier(joined, size, options, std::move(role)).run();
+  hm = joined; // a copy (OpenMesh has no move), but of the small result
+  st.input_faces = halves.faces[0] + halves.faces[1];
+  st.cut_vertices = halves.cut_vertices;
+  for (const SimplifyStats& h : half_stats) {
+    st.collapses += h.collapses;
+    st.boundary_collapses += h.boundary_collapses;
+    st.virtual_contractions += h.virtual_contractions;
+    st.islands_removed += h.islands_removed;
+    st.index_rebuilds += h.index_rebuilds;
+    st.poor_closures += h.poor_closures;
+  }
+  st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return st;
+}
+
 } // namespace
 
 SimplifyStats simplify_mesh(HalfedgeMesh& hm, const ScalarGrid& size, const SimplifyOptions& options) {
@@ -410,7 +514,20 @@ SimplifyStats simplify_mesh(HalfedgeMesh& hm, const ScalarGrid& size, const Simp
   if (options.size_samples < 1) throw OptionError("simplification needs at least one size-field sample");
   if (!(options.min_mean_ratio >= 0.0 && options.min_mean_ratio < 1.0))
     throw OptionError("simplification min mean ratio must lie in [0, 1)");
+  if (!(options.split_slack >= 1.0)) throw OptionError("simplification split_slack must be ≥ 1");
   if (size.empty()) throw OptionError("simplification needs a size field");
+  if (options.split_min_faces > 0) {
+    std::size_t faces = 0;
+    for (auto f : hm.mesh.faces())
+      faces += !hm.mesh.status(f).deleted();
+    if (faces >= options.split_min_faces && faces >= 4 * options.target_faces) {
+      MeshHalves halves;
+      // The joined mesh must be able to coarsen the band along the cut: archipelago with 47 cut vertices, at 200
+      // faces half of them survived, at 400 a tenth (as many as elsewhere).
+      if (split_in_halves(hm, halves) && 8 * halves.cut_vertices <= options.target_faces)
+        return simplify_in_halves(hm, halves, size, options);
+    }
+  }
   Simplifier s(hm, size, options);
   return s.run();
 }

@@ -44,6 +44,19 @@ struct SimplifyOptions {
   /// (channel_closing.hpp; not in the paper): a canal much narrower than a block would otherwise become a chain of
   /// sliver blocks. 0 disables. Needs block_edge_elements.
   double close_channels_elements = 1.0;
+  /// Inputs with at least this many faces, at least 4 · target_faces, and a cut of at most target_faces / 8 vertices
+  /// are simplified in two halves side by side
+  /// (not in the paper): the mesh is cut at the median x of its faces (simplify/mesh_halves.hpp), each half is
+  /// simplified on its own core with the cut vertices frozen, and the joined halves are then simplified to the target
+  /// as one mesh, which also coarsens the band along the cut. The split depends only on the mesh, never on the thread
+  /// count. The heap is sequential and memory-bound, so this is the way to give it the second core (Mediterranean,
+  /// 134k faces → 8000: 1.1–1.5 s per half side by side, 0.04 s for the joined mesh, against 2.2–2.5 s in one piece;
+  /// the grids differ, their quality does not). 0 disables.
+  std::size_t split_min_faces = 20000;
+  /// Each half stops at split_slack × its share of target_faces (shares by Σ area / h², the number of faces each half
+  /// would get), so that the run on the joined mesh still has a tenth or more of the collapses to even out the cut.
+  /// Must be ≥ 1.
+  double split_slack = 1.25;
   /// Set by the pipeline: elements per block edge (n − 1 for n nodes). With target_faces = 2·N_B it gives the local
   /// element size c·h(x)/(n − 1), c chosen so that 2·N_B equilateral triangles of edge c·h cover the domain.
   /// 0 (unknown) disables channel closing.
@@ -61,6 +74,7 @@ struct SimplifyStats {
   std::size_t channel_triangles = 0;    ///< input triangles of dead-end channels removed before simplifying
   double channel_area = 0.0;            ///< their area (square metres)
   std::size_t index_rebuilds = 0;       ///< kd-tree rebuilds
+  std::size_t cut_vertices = 0;         ///< frozen vertices on the cut of a two-half run (0: simplified in one piece)
   std::size_t poor_closures = 0;        ///< closing triangles below min_mean_ratio that no edge flip could repair
   std::size_t below_quality = 0;        ///< triangles of the result below min_mean_ratio
   bool reached_target = false;          ///< faces ≤ target_faces (false: no valid collapse was left)
@@ -75,7 +89,9 @@ struct SimplifyResult {
 
 /// Simplifies `hm` in place (see the file comment); each vertex starts with V_c = {its current position}. Elements
 /// are garbage-collected at the end. `size` is the size field h in the units of the mesh coordinates.
-/// Throws OptionError for target_faces == 0, size_samples < 1, min_mean_ratio outside [0, 1), or an empty field.
+/// Large inputs are simplified in two halves side by side (split_min_faces); the result depends only on the input
+/// and the options. Throws OptionError for target_faces == 0, size_samples < 1, min_mean_ratio outside [0, 1),
+/// split_slack < 1, or an empty field.
 /// Precondition: a manifold mesh with CCW triangles (the OceanMesh invariants).
 SimplifyStats simplify_mesh(HalfedgeMesh& hm, const ScalarGrid& size, const SimplifyOptions& options);
 
