@@ -3,6 +3,8 @@
 // the link condition. Depth, boundary kinds and the origin of each vertex travel as OpenMesh properties, so they
 // survive every edit. Convert from/to the indexed OceanMesh at stage borders.
 
+#include <array>
+
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 
 #include "bsgen/mesh/ocean_mesh.hpp"
@@ -47,6 +49,15 @@ HalfedgeMesh to_halfedge(const OceanMesh& mesh);
 /// Converts back to indexed form (deleted elements skipped, order of surviving vertices and faces kept), with one
 /// Derived segment per run of equal boundary kind (segments_from_edges). Does not modify `hm`.
 OceanMesh to_ocean_mesh(const HalfedgeMesh& hm);
+
+/// The corners of triangle f in OpenMesh's order (counter-clockwise for the meshes here).
+inline std::array<Vec2, 3> face_points(const HalfedgeMesh& hm, OpenMesh::FaceHandle f) {
+  std::array<Vec2, 3> p;
+  int k = 0;
+  for (auto v : hm.mesh.fv_range(f))
+    p[k++] = hm.point(v);
+  return p;
+}
 
 /// A boundary halfedge leaving v (the one whose face is missing), or an invalid handle when v is interior.
 inline OpenMesh::HalfedgeHandle boundary_out(const TriHalfedge& m, OpenMesh::VertexHandle v) {

@@ -44,10 +44,7 @@ void triangle_quality_summary(const HalfedgeMesh& hm, double& min_q, double& mea
   std::size_t n = 0;
   for (auto f : m.faces()) {
     if (m.status(f).deleted()) continue;
-    Vec2 p[3];
-    int k = 0;
-    for (auto v : m.fv_range(f))
-      p[k++] = hm.point(v);
+    const auto p = face_points(hm, f);
     const double q = mean_ratio(p[0], p[1], p[2]);
     lo = std::min(lo, q);
     sum += q;

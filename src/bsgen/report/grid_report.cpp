@@ -154,7 +154,8 @@ nlohmann::json report_json(const GridReport& r, const GeneratedGrid& g) {
                          {"islands_closed", sim.islands_removed},
                          {"channel_triangles_removed", sim.channel_triangles},
                          {"channel_area_removed_km2", sim.channel_area * 1e-6},
-                         {"channels_reopened", g.blocks.channels_reopened}};
+                         {"channels_reopened", g.blocks.channels_reopened},
+                         {"cut_vertices", sim.cut_vertices}};
   j["refinement"] = {{"rotated", g.refinement.rotated_blocks},
                      {"repaired", g.refinement.repaired_blocks},
                      {"nonconvex", g.refinement.nonconvex_blocks}};

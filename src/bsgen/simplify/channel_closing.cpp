@@ -43,10 +43,7 @@ ChannelClosingStats close_dead_end_channels(HalfedgeMesh& hm, const Coastline& c
   std::vector<double> longest(nf, 0.0), radius(nf, 0.0);
   for (auto f : m.faces()) {
     if (!live(f)) continue;
-    std::array<Vec2, 3> p;
-    int k = 0;
-    for (auto v : m.fv_range(f))
-      p[k++] = hm.point(v);
+    const auto p = face_points(hm, f);
     centroid[f.idx()] = (p[0] + p[1] + p[2]) / 3.0;
     for (int i = 0; i < 3; ++i)
       longest[f.idx()] = std::max(longest[f.idx()], distance(p[i], p[(i + 1) % 3]));

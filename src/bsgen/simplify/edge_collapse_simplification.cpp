@@ -449,10 +449,7 @@ double size_measure(const HalfedgeMesh& hm, const ScalarGrid& size) {
   double sum = 0.0;
   for (auto f : m.faces()) {
     if (m.status(f).deleted()) continue;
-    Vec2 p[3];
-    int k = 0;
-    for (auto v : m.fv_range(f))
-      p[k++] = hm.point(v);
+    const auto p = face_points(hm, f);
     const double h = size.value((p[0] + p[1] + p[2]) / 3.0);
     if (h > 0.0) sum += 0.5 * std::fabs(orient2d(p[0], p[1], p[2])) / (h * h);
   }
@@ -574,10 +571,7 @@ MeshCheck check_mesh(const HalfedgeMesh& hm, double min_mean_ratio) {
   for (auto f : m.faces()) {
     if (m.status(f).deleted()) continue;
     ++c.faces;
-    Vec2 p[3];
-    int k = 0;
-    for (auto v : m.fv_range(f))
-      p[k++] = hm.point(v);
+    const auto p = face_points(hm, f);
     const double q = mean_ratio(p[0], p[1], p[2]);
     c.min_quality = std::fmin(c.min_quality, q);
     if (q <= 0.0) ++c.inverted;
