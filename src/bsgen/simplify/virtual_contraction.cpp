@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <utility>
+#include <vector>
 
 #include <nanoflann.hpp>
 
@@ -98,7 +100,7 @@ std::vector<VertexHandle> BoundaryIndex::nearest(Vec2 p, int k) const {
   return out;
 }
 
-std::vector<VertexHandle> BoundaryIndex::within(Vec2 p, double r) const {
+std::vector<VertexHandle> BoundaryIndex::within(Vec2 p, double r, bool ordered) const {
   std::vector<VertexHandle> out;
   const auto& I = *impl_;
   if (!I.tree) return out;
@@ -108,7 +110,7 @@ std::vector<VertexHandle> BoundaryIndex::within(Vec2 p, double r) const {
   nanoflann::SearchParams params;
   params.sorted = false;
   I.tree->radiusSearch(q, rr * rr * (1.0 + 1e-9), found, params);
-  std::sort(found.begin(), found.end()); // index order: deterministic
+  if (ordered) std::sort(found.begin(), found.end()); // index order: deterministic
   for (const auto& f : found)
     out.push_back(I.handles[f.first]);
   return out;
@@ -134,12 +136,75 @@ BridgePlan plan_bridge(const HalfedgeMesh& hm, VertexHandle v, VertexHandle w, c
   if (!ov.is_valid() || !ow.is_valid()) return best;
   const HalfedgeHandle at_v[2] = {ov, m.prev_halfedge_handle(ov)};
   const HalfedgeHandle at_w[2] = {ow, m.prev_halfedge_handle(ow)};
+  const auto corners = [&m](HalfedgeHandle hv, HalfedgeHandle hw) {
+    return std::array<VertexHandle, 4>{m.from_vertex_handle(hv), m.to_vertex_handle(hv), m.from_vertex_handle(hw),
+                                       m.to_vertex_handle(hw)};
+  };
+  // A candidate quad's disc: centred at its corners' mean, through the farthest corner (it holds the quad).
+  const auto disc = [&hm](const std::array<VertexHandle, 4>& q) {
+    const Vec2 centre = (hm.point(q[0]) + hm.point(q[1]) + hm.point(q[2]) + hm.point(q[3])) * 0.25;
+    double radius = 0.0;
+    for (const VertexHandle c : q)
+      radius = std::max(radius, distance(centre, hm.point(c)));
+    return std::pair{centre, radius};
+  };
+
+  // The boundary vertices near the candidates, with their two boundary edges, from one index query whose disc
+  // covers every candidate's disc. The clearance test of a candidate gives the same answer over this superset as
+  // over its own disc's query: a vertex beyond its disc by more than the index slack (the longest boundary edge plus
+  // the largest displacement) is not in the quad, and neither are its edges, which reach at most the longest
+  // boundary edge from it. Before, each of up to eight candidates queried and walked its own (nearly equal) set.
+  struct Near {
+    VertexHandle z;
+    Vec2 p;
+    VertexHandle a[2], b[2]; ///< z's boundary edges a[k] → b[k]
+    Vec2 pa[2], pb[2];
+    BBox box; ///< of z and its edges: a quad whose box misses it can neither hold z nor meet its edges
+  };
+  std::vector<Near> near;
+  bool queried = false;
+  const auto query = [&] {
+    queried = true;
+    std::pair<Vec2, double> d[4];
+    Vec2 centre{0.0, 0.0};
+    int k = 0;
+    for (HalfedgeHandle hv : at_v)
+      for (HalfedgeHandle hw : at_w) {
+        d[k] = disc(corners(hv, hw));
+        centre = centre + d[k].first;
+        ++k;
+      }
+    centre = centre * 0.25;
+    double radius = 0.0;
+    for (const auto& [c, r] : d)
+      radius = std::max(radius, distance(centre, c) + r);
+    // Any order: the test's answer is whether some vertex fails it.
+    for (VertexHandle z : index.within(centre, radius, false)) {
+      if (m.status(z).deleted() || !m.is_boundary(z)) continue;
+      const HalfedgeHandle oz = boundary_out(m, z), iz = m.prev_halfedge_handle(oz);
+      Near n{z,
+             hm.point(z),
+             {m.from_vertex_handle(oz), m.from_vertex_handle(iz)},
+             {m.to_vertex_handle(oz), m.to_vertex_handle(iz)},
+             {},
+             {},
+             {}};
+      n.box.add(n.p);
+      for (int e = 0; e < 2; ++e) {
+        n.pa[e] = hm.point(n.a[e]);
+        n.pb[e] = hm.point(n.b[e]);
+        n.box.add(n.pa[e]);
+        n.box.add(n.pb[e]);
+      }
+      near.push_back(n);
+    }
+  };
+
   for (HalfedgeHandle hv : at_v) {
     for (HalfedgeHandle hw : at_w) {
       if (!is_wall(m.property(hm.kind, m.edge_handle(hv))) || !is_wall(m.property(hm.kind, m.edge_handle(hw))))
         continue;
-      const std::array<VertexHandle, 4> q = {m.from_vertex_handle(hv), m.to_vertex_handle(hv), m.from_vertex_handle(hw),
-                                             m.to_vertex_handle(hw)};
+      const std::array<VertexHandle, 4> q = corners(hv, hw);
       if (q[0] == q[2] || q[0] == q[3] || q[1] == q[2] || q[1] == q[3]) continue;
       if (m.find_halfedge(q[1], q[2]).is_valid() || m.find_halfedge(q[3], q[0]).is_valid()) continue;
       const Vec2 p[4] = {hm.point(q[0]), hm.point(q[1]), hm.point(q[2]), hm.point(q[3])};
@@ -151,33 +216,32 @@ BridgePlan plan_bridge(const HalfedgeMesh& hm, VertexHandle v, VertexHandle w, c
             std::min(mean_ratio(p[t1[0]], p[t1[1]], p[t1[2]]), mean_ratio(p[t2[0]], p[t2[1]], p[t2[2]]));
         if (!(qual >= min_mean_ratio) || (best.valid && qual <= best.quality)) continue;
         // The quad must lie outside the domain: no foreign boundary vertex in it, no boundary edge meeting a new edge.
-        const Vec2 centre = (p[0] + p[1] + p[2] + p[3]) * 0.25;
-        double radius = 0.0;
+        if (!queried) query();
+        BBox quad_box;
         for (const Vec2& c : p)
-          radius = std::max(radius, distance(centre, c));
+          quad_box.add(c);
         const std::array<std::pair<int, int>, 3> fresh = {std::pair{1, 2}, std::pair{3, 0},
                                                           d02 ? std::pair{0, 2} : std::pair{1, 3}};
         bool clear = true;
-        for (VertexHandle z : index.within(centre, radius)) {
-          if (m.status(z).deleted() || !m.is_boundary(z)) continue;
-          const Vec2 pz = hm.point(z);
-          const bool corner = z == q[0] || z == q[1] || z == q[2] || z == q[3];
-          if (!corner && (in_closed_triangle(pz, p[t1[0]], p[t1[1]], p[t1[2]]) ||
-                          in_closed_triangle(pz, p[t2[0]], p[t2[1]], p[t2[2]]))) {
+        for (const Near& n : near) {
+          if (n.box.hi.x < quad_box.lo.x || n.box.lo.x > quad_box.hi.x || n.box.hi.y < quad_box.lo.y ||
+              n.box.lo.y > quad_box.hi.y)
+            continue;
+          const bool corner = n.z == q[0] || n.z == q[1] || n.z == q[2] || n.z == q[3];
+          if (!corner && (in_closed_triangle(n.p, p[t1[0]], p[t1[1]], p[t1[2]]) ||
+                          in_closed_triangle(n.p, p[t2[0]], p[t2[1]], p[t2[2]]))) {
             clear = false;
             break;
           }
-          const HalfedgeHandle oz = boundary_out(m, z);
-          for (HalfedgeHandle hz : {oz, m.prev_halfedge_handle(oz)}) {
-            const VertexHandle za = m.from_vertex_handle(hz), zb = m.to_vertex_handle(hz);
+          for (int e = 0; e < 2 && clear; ++e) {
+            const VertexHandle za = n.a[e], zb = n.b[e];
             for (auto [i, j] : fresh) {
               if (za == q[i] || za == q[j] || zb == q[i] || zb == q[j]) continue;
-              if (segments_meet(hm.point(za), hm.point(zb), p[i], p[j])) {
+              if (segments_meet(n.pa[e], n.pb[e], p[i], p[j])) {
                 clear = false;
                 break;
               }
             }
-            if (!clear) break;
           }
           if (!clear) break;
         }

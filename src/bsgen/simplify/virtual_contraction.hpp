@@ -34,8 +34,8 @@ public:
   void rebuild(const HalfedgeMesh& hm);
   /// Up to k indexed vertices nearest to p (by indexed position), nearest first; the caller re-checks liveness.
   std::vector<OpenMesh::VertexHandle> nearest(Vec2 p, int k) const;
-  /// Indexed vertices within r + slack() of p (indexed positions), in index order.
-  std::vector<OpenMesh::VertexHandle> within(Vec2 p, double r) const;
+  /// Indexed vertices within r + slack() of p (indexed positions), in index order unless `ordered` is false.
+  std::vector<OpenMesh::VertexHandle> within(Vec2 p, double r, bool ordered = true) const;
   /// A vertex moved to `now`; a vertex that is not indexed makes the index stale.
   void note_moved(OpenMesh::VertexHandle v, Vec2 now);
   /// A boundary edge of this length was created.
