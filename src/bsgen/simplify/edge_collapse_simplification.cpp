@@ -240,8 +240,9 @@ private:
     if (opt_.virtual_contractions && m_.is_boundary(v1)) {
       index_.note_moved(v1, plan.position);
       const HalfedgeHandle out = boundary_out(m_, v1);
-      index_.note_edge_length(distance(hm_.point(v1), hm_.point(m_.to_vertex_handle(out))));
-      index_.note_edge_length(distance(hm_.point(v1), hm_.point(m_.from_vertex_handle(m_.prev_halfedge_handle(out)))));
+      const VertexHandle next = m_.to_vertex_handle(out), prev = m_.from_vertex_handle(m_.prev_halfedge_handle(out));
+      index_.note_edge(v1, next, distance(hm_.point(v1), hm_.point(next)));
+      index_.note_edge(prev, v1, distance(hm_.point(prev), hm_.point(v1)));
       if (++since_rebuild_ > std::max<std::size_t>(256, index_.size() / 4)) rebuild_index();
     }
     std::vector<VertexHandle> touched = {v1};
@@ -407,8 +408,8 @@ private:
     // No rebuild: a bridge moves no vertex and adds none to the boundary; its two new boundary edges only widen the
     // index slack.
     const auto& q = plan.quad;
-    index_.note_edge_length(distance(hm_.point(q[1]), hm_.point(q[2])));
-    index_.note_edge_length(distance(hm_.point(q[3]), hm_.point(q[0])));
+    index_.note_edge(q[1], q[2], distance(hm_.point(q[1]), hm_.point(q[2])));
+    index_.note_edge(q[3], q[0], distance(hm_.point(q[3]), hm_.point(q[0])));
     std::vector<VertexHandle> touched(plan.quad.begin(), plan.quad.end());
     if (opt_.close_small_holes)
       for (VertexHandle u : plan.quad)

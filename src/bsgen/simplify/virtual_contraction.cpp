@@ -72,14 +72,34 @@ void BoundaryIndex::rebuild(const HalfedgeMesh& hm) {
   I.cloud.pts.clear();
   I.handles.clear();
   I.slot.assign(m.n_vertices(), -1);
-  max_edge_ = 0.0;
+  // Each boundary edge once, as the outgoing boundary halfedge of its tail.
+  struct Edge {
+    double length;
+    VertexHandle a, b;
+  };
+  std::vector<Edge> edges;
   for (auto v : m.vertices()) {
     if (m.status(v).deleted() || !m.is_boundary(v)) continue;
     I.slot[v.idx()] = static_cast<int>(I.handles.size());
     I.handles.push_back(v);
     I.cloud.pts.push_back(hm.point(v));
-    if (auto h = boundary_out(m, v); h.is_valid())
-      max_edge_ = std::max(max_edge_, distance(hm.point(v), hm.point(m.to_vertex_handle(h))));
+    if (auto h = boundary_out(m, v); h.is_valid()) {
+      const VertexHandle b = m.to_vertex_handle(h);
+      edges.push_back({distance(hm.point(v), hm.point(b)), v, b});
+    }
+  }
+  long_.clear();
+  edge_bound_ = 0.0;
+  if (!edges.empty()) {
+    // The kLongEdges longest (ties by handle) are long; the next length bounds the rest.
+    const auto longer = [](const Edge& x, const Edge& y) {
+      return x.length != y.length ? x.length > y.length : x.a.idx() < y.a.idx();
+    };
+    const std::size_t k = std::min(kLongEdges, edges.size() - 1);
+    std::nth_element(edges.begin(), edges.begin() + static_cast<std::ptrdiff_t>(k), edges.end(), longer);
+    edge_bound_ = edges[k].length;
+    for (std::size_t i = 0; i < k; ++i)
+      if (edges[i].length > edge_bound_) long_.push_back({edges[i].a, edges[i].b});
   }
   max_displacement_ = 0.0;
   I.tree.reset();
@@ -125,7 +145,9 @@ void BoundaryIndex::note_moved(VertexHandle v, Vec2 now) {
   max_displacement_ = std::max(max_displacement_, distance(I.cloud.pts[I.slot[v.idx()]], now));
 }
 
-void BoundaryIndex::note_edge_length(double length) { max_edge_ = std::max(max_edge_, length); }
+void BoundaryIndex::note_edge(VertexHandle a, VertexHandle b, double length) {
+  if (length > edge_bound_) long_.push_back({a, b});
+}
 
 BridgePlan plan_bridge(const HalfedgeMesh& hm, VertexHandle v, VertexHandle w, const BoundaryIndex& index,
                        double min_mean_ratio) {
@@ -151,9 +173,10 @@ BridgePlan plan_bridge(const HalfedgeMesh& hm, VertexHandle v, VertexHandle w, c
 
   // The boundary vertices near the candidates, with their two boundary edges, from one index query whose disc
   // covers every candidate's disc. The clearance test of a candidate gives the same answer over this superset as
-  // over its own disc's query: a vertex beyond its disc by more than the index slack (the longest boundary edge plus
-  // the largest displacement) is not in the quad, and neither are its edges, which reach at most the longest
-  // boundary edge from it. Before, each of up to eight candidates queried and walked its own (nearly equal) set.
+  // over its own disc's query: a vertex beyond its disc by more than the index slack (the edge bound plus the
+  // largest displacement) is not in the quad, and neither are its edges: they reach at most the edge bound from it,
+  // or are long and tested on their own. Before, each of up to eight candidates queried and walked its own (nearly
+  // equal) set.
   struct Near {
     VertexHandle z;
     Vec2 p;
@@ -162,6 +185,7 @@ BridgePlan plan_bridge(const HalfedgeMesh& hm, VertexHandle v, VertexHandle w, c
     BBox box; ///< of z and its edges: a quad whose box misses it can neither hold z nor meet its edges
   };
   std::vector<Near> near;
+  std::vector<std::array<VertexHandle, 2>> long_edges;
   bool queried = false;
   const auto query = [&] {
     queried = true;
@@ -197,6 +221,12 @@ BridgePlan plan_bridge(const HalfedgeMesh& hm, VertexHandle v, VertexHandle w, c
         n.box.add(n.pb[e]);
       }
       near.push_back(n);
+    }
+    // The long boundary edges that still exist (the slack does not cover them).
+    for (const auto& e : index.long_edges()) {
+      if (m.status(e[0]).deleted() || m.status(e[1]).deleted()) continue;
+      const HalfedgeHandle h = m.find_halfedge(e[0], e[1]);
+      if (h.is_valid() && m.is_boundary(m.edge_handle(h))) long_edges.push_back(e);
     }
   };
 
@@ -244,6 +274,16 @@ BridgePlan plan_bridge(const HalfedgeMesh& hm, VertexHandle v, VertexHandle w, c
             }
           }
           if (!clear) break;
+        }
+        for (std::size_t l = 0; l < long_edges.size() && clear; ++l) {
+          const VertexHandle za = long_edges[l][0], zb = long_edges[l][1];
+          for (auto [i, j] : fresh) {
+            if (za == q[i] || za == q[j] || zb == q[i] || zb == q[j]) continue;
+            if (segments_meet(hm.point(za), hm.point(zb), p[i], p[j])) {
+              clear = false;
+              break;
+            }
+          }
         }
         if (!clear) continue;
         best.quad = q;

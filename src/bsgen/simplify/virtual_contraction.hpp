@@ -21,16 +21,22 @@
 namespace bsgen {
 
 /// kd-tree (nanoflann) over the boundary vertices of a mesh, rebuilt on demand. Between rebuilds vertices may move
-/// and boundary edges may grow; the index tracks both (note_moved, note_edge_length) so that within() stays
-/// conservative: it returns every indexed vertex that can be an endpoint of a boundary edge meeting the disc.
+/// and boundary edges may grow; the index tracks both (note_moved, note_edge) so that it stays conservative: every
+/// boundary edge meeting a disc either has an endpoint that within() returns for it, or is in long_edges().
 class BoundaryIndex {
 public:
+  /// Boundary edges that count as long at a rebuild: the longest ones, up to this many. Their length would
+  /// otherwise set every query's slack: on the Mediterranean one edge of 65 km made each query return about 450
+  /// vertices.
+  static constexpr std::size_t kLongEdges = 64;
+
   BoundaryIndex();
   ~BoundaryIndex();
   BoundaryIndex(const BoundaryIndex&) = delete;
   BoundaryIndex& operator=(const BoundaryIndex&) = delete;
 
-  /// Indexes every live boundary vertex at its current position; resets the slack to the longest boundary edge.
+  /// Indexes every live boundary vertex at its current position; lists the kLongEdges longest boundary edges as long
+  /// and bounds the others by the next length (edge_bound()).
   void rebuild(const HalfedgeMesh& hm);
   /// Up to k indexed vertices nearest to p (by indexed position), nearest first; the caller re-checks liveness.
   std::vector<OpenMesh::VertexHandle> nearest(Vec2 p, int k) const;
@@ -38,18 +44,24 @@ public:
   std::vector<OpenMesh::VertexHandle> within(Vec2 p, double r, bool ordered = true) const;
   /// A vertex moved to `now`; a vertex that is not indexed makes the index stale.
   void note_moved(OpenMesh::VertexHandle v, Vec2 now);
-  /// A boundary edge of this length was created.
-  void note_edge_length(double length);
-  /// Longest boundary edge at rebuild or since, plus the largest displacement of an indexed vertex since rebuild.
-  double slack() const { return max_edge_ + max_displacement_; }
+  /// The boundary edge a–b now has this length (created, or an endpoint moved): listed as long beyond edge_bound().
+  void note_edge(OpenMesh::VertexHandle a, OpenMesh::VertexHandle b, double length);
+  /// Boundary edges longer than edge_bound() at rebuild or since, by their endpoints. An entry may have been
+  /// collapsed, bridged or closed since: callers re-check that it is still a boundary edge.
+  const std::vector<std::array<OpenMesh::VertexHandle, 2>>& long_edges() const { return long_; }
+  /// No boundary edge outside long_edges() is longer.
+  double edge_bound() const { return edge_bound_; }
+  /// edge_bound() plus the largest displacement of an indexed vertex since rebuild.
+  double slack() const { return edge_bound_ + max_displacement_; }
   bool stale() const { return stale_; }
   std::size_t size() const;
 
 private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
-  double max_edge_ = 0.0;
+  double edge_bound_ = 0.0;
   double max_displacement_ = 0.0;
+  std::vector<std::array<OpenMesh::VertexHandle, 2>> long_;
   bool stale_ = true;
 };
 
