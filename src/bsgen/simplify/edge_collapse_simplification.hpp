@@ -50,7 +50,8 @@ struct SimplifyOptions {
   /// simplified on its own core with the cut vertices frozen, and the joined halves are then simplified to the target
   /// as one mesh, which also coarsens the band along the cut. The split depends only on the mesh, never on the thread
   /// count. The heap is sequential and memory-bound, so this is the way to give it the second core (Mediterranean,
-  /// 134k faces → 8000: 1.1–1.5 s per half side by side, 0.04 s for the joined mesh, against 2.2–2.5 s in one piece;
+  /// 134k faces → 8000, measured before the tighter bridge query: 1.1–1.5 s per half side by side, 0.04 s for the
+  /// joined mesh, against 2.2–2.5 s in one piece;
   /// the grids differ, their quality does not). 0 disables.
   std::size_t split_min_faces = 20000;
   /// Each half stops at split_slack × its share of target_faces (shares by Σ area / h², the number of faces each half
