@@ -462,17 +462,16 @@ double size_measure(const HalfedgeMesh& hm, const ScalarGrid& size) {
 SimplifyStats simplify_in_halves(HalfedgeMesh& hm, MeshHalves& halves, const ScalarGrid& size,
                                  const SimplifyOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
-  const double w0 = size_measure(halves.part[0], size), w1 = size_measure(halves.part[1], size);
-  const double total = w0 + w1 > 0.0 ? w0 + w1 : 1.0;
+  const double w[2] = {size_measure(halves.part[0], size), size_measure(halves.part[1], size)};
+  const double total = w[0] + w[1] > 0.0 ? w[0] + w[1] : 1.0;
   std::array<SimplifyOptions, 2> half_options{options, options};
-  half_options[0].target_faces = static_cast<std::size_t>(
-      std::ceil(options.split_slack * double(options.target_faces) * (w0 > 0.0 ? w0 / total : 0.5)));
-  half_options[1].target_faces = static_cast<std::size_t>(
-      std::ceil(options.split_slack * double(options.target_faces) * (w1 > 0.0 ? w1 / total : 0.5)));
+  for (int p = 0; p < 2; ++p)
+    half_options[p].target_faces =
+        std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(options.split_slack * double(options.target_faces) *
+                                                                    (w[p] > 0.0 ? w[p] / total : 0.5))));
   std::array<SimplifyStats, 2> half_stats;
   std::array<std::vector<std::vector<Vec2>>, 2> vc;
   const auto half = [&](int p) {
-    half_options[p].target_faces = std::max<std::size_t>(half_options[p].target_faces, 1);
     RunRole role;
     role.frozen = &halves.frozen[p];
     role.finish = false;

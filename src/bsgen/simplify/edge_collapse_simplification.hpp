@@ -45,14 +45,13 @@ struct SimplifyOptions {
   /// sliver blocks. 0 disables. Needs block_edge_elements.
   double close_channels_elements = 1.0;
   /// Inputs with at least this many faces, at least 4 · target_faces, and a cut of at most target_faces / 8 vertices
-  /// are simplified in two halves side by side
-  /// (not in the paper): the mesh is cut at the median x of its faces (simplify/mesh_halves.hpp), each half is
-  /// simplified on its own core with the cut vertices frozen, and the joined halves are then simplified to the target
-  /// as one mesh, which also coarsens the band along the cut. The split depends only on the mesh, never on the thread
-  /// count. The heap is sequential and memory-bound, so this is the way to give it the second core (Mediterranean,
-  /// 134k faces → 8000, measured before the tighter bridge query: 1.1–1.5 s per half side by side, 0.04 s for the
-  /// joined mesh, against 2.2–2.5 s in one piece;
-  /// the grids differ, their quality does not). 0 disables.
+  /// are simplified in two halves side by side (not in the paper): the mesh is cut at the median x of its faces
+  /// (simplify/mesh_halves.hpp), each half is simplified on its own core with the cut vertices frozen, and the joined
+  /// halves are then simplified to the target as one mesh, which also coarsens the band along the cut. The split
+  /// depends only on the mesh, never on the thread count. The heap is sequential and memory-bound, so this is the way
+  /// to give it the second core (Mediterranean, 134k faces → 8000, measured before the tighter bridge query: 1.1–1.5 s
+  /// per half side by side, 0.04 s for the joined mesh, against 2.2–2.5 s in one piece; the grids differ, their quality
+  /// does not). 0 disables.
   std::size_t split_min_faces = 20000;
   /// Each half stops at split_slack × its share of target_faces (shares by Σ area / h², the number of faces each half
   /// would get), so that the run on the joined mesh still has a tenth or more of the collapses to even out the cut.

@@ -120,7 +120,7 @@ std::vector<VertexHandle> BoundaryIndex::nearest(Vec2 p, int k) const {
   return out;
 }
 
-std::vector<VertexHandle> BoundaryIndex::within(Vec2 p, double r, bool ordered) const {
+std::vector<VertexHandle> BoundaryIndex::within(Vec2 p, double r) const {
   std::vector<VertexHandle> out;
   const auto& I = *impl_;
   if (!I.tree) return out;
@@ -130,7 +130,6 @@ std::vector<VertexHandle> BoundaryIndex::within(Vec2 p, double r, bool ordered) 
   nanoflann::SearchParams params;
   params.sorted = false;
   I.tree->radiusSearch(q, rr * rr * (1.0 + 1e-9), found, params);
-  if (ordered) std::sort(found.begin(), found.end()); // index order: deterministic
   for (const auto& f : found)
     out.push_back(I.handles[f.first]);
   return out;
@@ -203,7 +202,7 @@ BridgePlan plan_bridge(const HalfedgeMesh& hm, VertexHandle v, VertexHandle w, c
     for (const auto& [c, r] : d)
       radius = std::max(radius, distance(centre, c) + r);
     // Any order: the test's answer is whether some vertex fails it.
-    for (VertexHandle z : index.within(centre, radius, false)) {
+    for (VertexHandle z : index.within(centre, radius)) {
       if (m.status(z).deleted() || !m.is_boundary(z)) continue;
       const HalfedgeHandle oz = boundary_out(m, z), iz = m.prev_halfedge_handle(oz);
       Near n{z,
@@ -252,6 +251,12 @@ BridgePlan plan_bridge(const HalfedgeMesh& hm, VertexHandle v, VertexHandle w, c
           quad_box.add(c);
         const std::array<std::pair<int, int>, 3> fresh = {std::pair{1, 2}, std::pair{3, 0},
                                                           d02 ? std::pair{0, 2} : std::pair{1, 3}};
+        // A boundary edge za–zb crossing one of the new edges (one that shares a corner with it does not count).
+        const auto crosses = [&](VertexHandle za, VertexHandle zb, Vec2 pa, Vec2 pb) {
+          for (auto [i, j] : fresh)
+            if (za != q[i] && za != q[j] && zb != q[i] && zb != q[j] && segments_meet(pa, pb, p[i], p[j])) return true;
+          return false;
+        };
         bool clear = true;
         for (const Near& n : near) {
           if (n.box.hi.x < quad_box.lo.x || n.box.lo.x > quad_box.hi.x || n.box.hi.y < quad_box.lo.y ||
@@ -263,28 +268,13 @@ BridgePlan plan_bridge(const HalfedgeMesh& hm, VertexHandle v, VertexHandle w, c
             clear = false;
             break;
           }
-          for (int e = 0; e < 2 && clear; ++e) {
-            const VertexHandle za = n.a[e], zb = n.b[e];
-            for (auto [i, j] : fresh) {
-              if (za == q[i] || za == q[j] || zb == q[i] || zb == q[j]) continue;
-              if (segments_meet(n.pa[e], n.pb[e], p[i], p[j])) {
-                clear = false;
-                break;
-              }
-            }
-          }
-          if (!clear) break;
-        }
-        for (std::size_t l = 0; l < long_edges.size() && clear; ++l) {
-          const VertexHandle za = long_edges[l][0], zb = long_edges[l][1];
-          for (auto [i, j] : fresh) {
-            if (za == q[i] || za == q[j] || zb == q[i] || zb == q[j]) continue;
-            if (segments_meet(hm.point(za), hm.point(zb), p[i], p[j])) {
-              clear = false;
-              break;
-            }
+          if (crosses(n.a[0], n.b[0], n.pa[0], n.pb[0]) || crosses(n.a[1], n.b[1], n.pa[1], n.pb[1])) {
+            clear = false;
+            break;
           }
         }
+        for (std::size_t l = 0; l < long_edges.size() && clear; ++l)
+          clear = !crosses(long_edges[l][0], long_edges[l][1], hm.point(long_edges[l][0]), hm.point(long_edges[l][1]));
         if (!clear) continue;
         best.quad = q;
         best.diagonal02 = d02;

@@ -40,8 +40,9 @@ public:
   void rebuild(const HalfedgeMesh& hm);
   /// Up to k indexed vertices nearest to p (by indexed position), nearest first; the caller re-checks liveness.
   std::vector<OpenMesh::VertexHandle> nearest(Vec2 p, int k) const;
-  /// Indexed vertices within r + slack() of p (indexed positions), in index order unless `ordered` is false.
-  std::vector<OpenMesh::VertexHandle> within(Vec2 p, double r, bool ordered = true) const;
+  /// Indexed vertices within r + slack() of p (indexed positions), in the kd-tree's order (the same for the same
+  /// index and query).
+  std::vector<OpenMesh::VertexHandle> within(Vec2 p, double r) const;
   /// A vertex moved to `now`; a vertex that is not indexed makes the index stale.
   void note_moved(OpenMesh::VertexHandle v, Vec2 now);
   /// The boundary edge a–b now has this length (created, or an endpoint moved): listed as long beyond edge_bound().
