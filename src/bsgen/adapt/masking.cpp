@@ -109,24 +109,34 @@ Topo build_topo(std::size_t num_nodes, const std::vector<Tri>& tris) {
   return tp;
 }
 
+/// Edge-connected components of the active triangles, labelled in order of their smallest triangle (the order a
+/// search from each unlabelled triangle in index order gives); −1 for masked ones. Returns their number. Two scans
+/// with a union-find whose roots are the smallest indices: most neighbours lie in the same block, a few indices
+/// away, where a depth-first search jumped across the grid (5 ms a call at 4000 × 128, about 30 calls a masking).
 int components(const Topo& tp, const std::vector<std::uint8_t>& active, std::vector<int>& comp) {
+  std::vector<int> parent(tp.nt, -1);
+  const auto find = [&parent](int x) {
+    while (parent[x] != x) {
+      parent[x] = parent[parent[x]];
+      x = parent[x];
+    }
+    return x;
+  };
+  for (int t = 0; t < tp.nt; ++t) {
+    if (!active[t]) continue;
+    parent[t] = t;
+    for (const int n : tp.nbr[t]) {
+      if (n < 0 || n > t || !active[n]) continue; // later neighbours join when they are scanned
+      const int a = find(n), b = find(t);
+      if (a != b) parent[std::max(a, b)] = std::min(a, b);
+    }
+  }
   comp.assign(tp.nt, -1);
   int nc = 0;
-  std::vector<int> stack;
-  for (int s = 0; s < tp.nt; ++s) {
-    if (!active[s] || comp[s] >= 0) continue;
-    comp[s] = nc;
-    stack.push_back(s);
-    while (!stack.empty()) {
-      const int t = stack.back();
-      stack.pop_back();
-      for (int n : tp.nbr[t])
-        if (n >= 0 && active[n] && comp[n] < 0) {
-          comp[n] = nc;
-          stack.push_back(n);
-        }
-    }
-    ++nc;
+  for (int t = 0; t < tp.nt; ++t) {
+    if (!active[t]) continue;
+    const int r = find(t); // r ≤ t: labelled already, or t itself
+    comp[t] = r == t ? nc++ : comp[r];
   }
   return nc;
 }
@@ -204,6 +214,12 @@ struct Masker {
   std::vector<int> body;
   int num_bodies = 1;
   int restored_total = 0;
+
+  /// The components of the current active set, kept from the last restore() for the next apply()'s `before`; only
+  /// valid while `components_current` (anything else that changes `active` clears it). A full labelling of the grid
+  /// per call was most of masking's sequential time (about 30 calls at 4000 × 128).
+  std::vector<int> current_components;
+  bool components_current = false;
 
   std::vector<double> dist;       ///< Dijkstra scratch (reset through `touched`)
   std::vector<std::uint8_t> mark; ///< bounded-search scratch of stays_connected (all zero between calls)
@@ -340,14 +356,25 @@ struct Masker {
       restored += round;
       if (round == 0) break; // nothing joinable (cannot happen: the just-masked triangles of K reconnect K)
     }
+    // Either exit leaves `comp` labelling the current active set (no split, or nothing changed in the last round).
+    current_components = std::move(comp);
+    components_current = true;
     return restored;
   }
 
   /// Masks the listed triangles (skipping locked or masked ones) as one rule step, then applies rule 6. Returns the
   /// net number masked.
   int apply(const std::vector<int>& to_mask) {
+    const bool changes = std::any_of(to_mask.begin(), to_mask.end(), [&](int t) { return active[t] && !locked[t]; });
+    if (!changes) return 0;
     std::vector<int> before;
-    if (opt.keep_straits) components(tp, active, before);
+    if (opt.keep_straits) {
+      if (components_current)
+        before = std::move(current_components);
+      else
+        components(tp, active, before);
+      components_current = false;
+    }
     int masked = 0;
     for (int t : to_mask)
       if (active[t] && !locked[t]) {
@@ -431,6 +458,7 @@ struct Masker {
   }
 
   void manifold(MaskCounts& counts) {
+    components_current = false; // it masks and unmasks on its own
     // Only a vertex with both active and masked triangles can be non-manifold, and only one whose triangles changed
     // since its last check can have become so: each pass visits those, in index order, and decides exactly as a full
     // scan would (a full scan of fans per pass was half the masking time at 4000 × 128).
@@ -631,7 +659,7 @@ MaskResult mask_grid(const std::vector<Vec2>& nodes, const std::vector<std::arra
   };
 
   Masker mk{tp, nodes, coast, opt, {}, {}, {}, {}, {}, std::max<int>(1, static_cast<int>(loop_body.size())),
-            0,  {},    {},    {},  {}};
+            0,  {},    false, {},  {}, {}, {}};
   mk.active.assign(nt, 1);
   mk.locked.assign(nt, 0);
   mk.just.assign(nt, 0);
@@ -746,14 +774,27 @@ MaskResult mask_grid(const std::vector<Vec2>& nodes, const std::vector<std::arra
   if (opt.zigzag_rule) {
     std::vector<std::uint8_t> bvert, bedges;
     mk.boundary_flags(bvert, &bedges);
-    std::vector<int> list;
-    for (int t = 0; t < nt; ++t) {
-      const Tri& v = triangles[t];
-      if (!mk.active[t] || mk.locked[t] || bedges[t] < 2 || !bvert[v[0]] || !bvert[v[1]] || !bvert[v[2]]) continue;
-      const Vec2 a = coast.nearest(nodes[v[0]]).point, b = coast.nearest(nodes[v[1]]).point,
-                 c = coast.nearest(nodes[v[2]]).point;
-      if (mean_ratio(a, b, c) < opt.zigzag_quality) list.push_back(t);
+    // Three nearest-coast queries per candidate: flagged in parallel, listed in index order.
+    std::vector<std::uint8_t> zigzag(nt, 0);
+#pragma omp parallel
+    {
+      int seed = -1; // the thread's previous answer (speed only; nearest() is exact)
+#pragma omp for schedule(dynamic, 1024)
+      for (int t = 0; t < nt; ++t) {
+        const Tri& v = triangles[t];
+        if (!mk.active[t] || mk.locked[t] || bedges[t] < 2 || !bvert[v[0]] || !bvert[v[1]] || !bvert[v[2]]) continue;
+        Vec2 q[3];
+        for (int k = 0; k < 3; ++k) {
+          const NearestHit hit = coast.nearest(nodes[v[k]], seed);
+          seed = hit.segment;
+          q[k] = hit.point;
+        }
+        zigzag[t] = mean_ratio(q[0], q[1], q[2]) < opt.zigzag_quality;
+      }
     }
+    std::vector<int> list;
+    for (int t = 0; t < nt; ++t)
+      if (zigzag[t]) list.push_back(t);
     res.counts.zigzag = mk.apply(list);
     mk.manifold(res.counts);
   }
@@ -764,8 +805,14 @@ MaskResult mask_grid(const std::vector<Vec2>& nodes, const std::vector<std::arra
   res.body = std::move(mk.body);
   res.active_triangles = static_cast<int>(std::count(res.active.begin(), res.active.end(), 1));
   res.masked_fraction = nt > 0 ? static_cast<double>(nt - res.active_triangles) / nt : 0.0;
-  for (int v = 0; v < nv; ++v)
-    res.non_manifold_vertices += fans_at(tp, v, res.active, true).size() > 1;
+  int non_manifold = 0;
+#pragma omp parallel for schedule(dynamic, 4096) reduction(+ : non_manifold)
+  for (int v = 0; v < nv; ++v) {
+    const auto inc = tp.tris_of(v);
+    if (std::any_of(inc.begin(), inc.end(), [&](int t) { return res.active[t] != 0; }))
+      non_manifold += fans_at(tp, v, res.active, true).size() > 1;
+  }
+  res.non_manifold_vertices = non_manifold;
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;
 }
