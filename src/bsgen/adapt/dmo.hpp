@@ -525,8 +525,9 @@ DmoStats DmoSolver::optimize(std::span<Vec2> positions, const Metric& metric, co
       // Contiguous chunks handed out as threads become free: on a shared VM one core is often slower, and equal
       // static halves left the other waiting at every colour's barrier. Any assignment gives the same result (the
       // class is an independent set; the totals are integer sums and maxima). Tiny classes run on the calling
-      // thread (same result, less overhead).
-      constexpr int kChunk = 512;
+      // thread (same result, less overhead). Chunks of 512, or an eighth of a smaller class (down to 64): the
+      // remesher's classes of about 600 vertices made one chunk of 512 and a rest, so one core did nearly all.
+      const int kChunk = std::clamp((count + 7) / 8, 64, 512);
       const int chunks = (count + kChunk - 1) / kChunk;
 #pragma omp parallel num_threads(max_threads) if (count >= 256)
       {
