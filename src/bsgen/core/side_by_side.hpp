@@ -1,7 +1,11 @@
 #pragma once
-// Two independent jobs at once, one per core, for stages that have exactly two big independent parts.
+// Two independent jobs at once, one per core, for stages that have exactly two big independent parts; or a list of
+// jobs handed to whichever thread is free.
 
 #include <exception>
+#include <functional>
+#include <span>
+#include <vector>
 
 namespace bsgen {
 
@@ -23,6 +27,24 @@ template <class A, class B> void run_side_by_side(A&& a, B&& b) {
       b();
     } catch (...) {
       error[1] = std::current_exception();
+    }
+  }
+  for (const auto& e : error)
+    if (e) std::rethrow_exception(e);
+}
+
+/// Runs independent jobs on the available threads, each taken by whichever thread is free, in list order (put the
+/// longest first). An exception may not leave an OpenMP region, so each is caught there and the first in list order
+/// is rethrown after all have finished. The jobs must not touch the same data.
+inline void run_jobs(std::span<const std::function<void()>> jobs) {
+  std::vector<std::exception_ptr> error(jobs.size());
+  const long n = static_cast<long>(jobs.size());
+#pragma omp parallel for schedule(dynamic, 1)
+  for (long i = 0; i < n; ++i) {
+    try {
+      jobs[i]();
+    } catch (...) {
+      error[i] = std::current_exception();
     }
   }
   for (const auto& e : error)

@@ -69,39 +69,19 @@ std::vector<std::string> write_generated_grid(const std::filesystem::path& dir, 
                                               const GridReport& r, nlohmann::json report,
                                               const OutputContext& context) {
   std::filesystem::create_directories(dir);
-  // The files do not depend on each other: two sections, one per core. The VTU, UGRID and ExaStencils files in
-  // one; the ADCIRC files and the pictures in the other (the two took about equal times on the Mediterranean runs;
-  // with all mesh files in one section the second core idled 0.4 s at 4000 × 128). Each file is written atomically
-  // on its own; the list keeps the sequential order.
-  std::vector<std::string> vtu_files, adcirc_files, later_files, picture_files;
-  run_side_by_side(
+  // The files do not depend on each other: jobs taken by whichever core is free, longest first (at 4000 × 128: the
+  // pictures 0.25 s, the overview most of it; grid.14 0.2 s; the VTU 0.19 s; the UGRID and ExaStencils files 0.07 s
+  // each). Two fixed sections, one per core, left the overview alone on one core for 0.2 s, and one core of these VMs
+  // is often slower. Each file is written atomically on its own; the list keeps the sequential order.
+  std::vector<std::string> vtu_files, adcirc_files, ugrid_files, exastencils_files, picture_files;
+  const std::vector<std::function<void()>> jobs{
       [&] {
-        write_vtu((dir / "grid.vtu").string(), grid_vtu(g, r));
-        vtu_files.push_back("grid.vtu");
-        write_ugrid((dir / "grid.nc").string(), g, g.partition.rank, r.quality, &context.input_crs);
-        later_files.push_back("grid.nc");
-        if (exastencils_compatible(g.grid.n)) {
-          const auto written = write_exastencils(dir / "exastencils", exastencils_data(g, context.name));
-          for (const auto& f : written)
-            later_files.push_back(std::filesystem::path(f).lexically_relative(dir).string());
-          report["exastencils"] = {{"written", true}, {"folder", "exastencils"}, {"coordinates", "metres"}};
-        } else {
-          report["exastencils"] = {
-              {"written", false},
-              {"reason", fmt::format("n = {} nodes per block edge: ExaStencils needs n − 1 a power of two", g.grid.n)}};
-        }
-      },
-      [&] {
-        std::vector<int> grid_node_of;
-        const OceanMesh active = active_mesh(g, context.input_crs, &grid_node_of);
-        write_grid14((dir / "grid.14").string(), active);
-        adcirc_files.push_back("grid.14");
-        if (context.fort15) {
-          write_grid15((dir / "grid.15").string(), *context.fort15, active, g.forcing, grid_node_of);
-          adcirc_files.push_back("grid.15");
-        }
         PictureStyle style;
         style.zoom = context.zoom;
+        render_grid_png((dir / "overview.png").string(), g.grid, g.adapt.active, g.partition.rank, &g.coast, style,
+                        fmt::format("{}: {} blocks × {} triangles on {} rank{}, {} active (μ {:.1f} %)", context.name,
+                                    r.blocks, r.elements_per_block, g.partition.ranks,
+                                    g.partition.ranks == 1 ? "" : "s", r.active_triangles, 100.0 * r.masked_fraction));
         render_histogram_png((dir / "quality.png").string(), r.active_quality.histogram,
                              fmt::format("{}: mean ratio of the {} active triangles (min {:.3f})", context.name,
                                          r.active_triangles, r.active_quality.min));
@@ -127,14 +107,41 @@ std::vector<std::string> write_generated_grid(const std::filesystem::path& dir, 
               fmt::format("{}: CFL quotient Δx/√H, {:.1f} – {:.1f}", context.name, r.active_cfl.min, r.active_cfl.max));
           picture_files.push_back("cfl.png");
         }
-        render_grid_png((dir / "overview.png").string(), g.grid, g.adapt.active, g.partition.rank, &g.coast, style,
-                        fmt::format("{}: {} blocks × {} triangles on {} rank{}, {} active (μ {:.1f} %)", context.name,
-                                    r.blocks, r.elements_per_block, g.partition.ranks,
-                                    g.partition.ranks == 1 ? "" : "s", r.active_triangles, 100.0 * r.masked_fraction));
         picture_files.push_back("overview.png");
-      });
+      },
+      [&] {
+        std::vector<int> grid_node_of;
+        const OceanMesh active = active_mesh(g, context.input_crs, &grid_node_of);
+        write_grid14((dir / "grid.14").string(), active);
+        adcirc_files.push_back("grid.14");
+        if (context.fort15) {
+          write_grid15((dir / "grid.15").string(), *context.fort15, active, g.forcing, grid_node_of);
+          adcirc_files.push_back("grid.15");
+        }
+      },
+      [&] {
+        write_vtu((dir / "grid.vtu").string(), grid_vtu(g, r));
+        vtu_files.push_back("grid.vtu");
+      },
+      [&] {
+        write_ugrid((dir / "grid.nc").string(), g, g.partition.rank, r.quality, &context.input_crs);
+        ugrid_files.push_back("grid.nc");
+      },
+      [&] {
+        if (exastencils_compatible(g.grid.n)) {
+          const auto written = write_exastencils(dir / "exastencils", exastencils_data(g, context.name));
+          for (const auto& f : written)
+            exastencils_files.push_back(std::filesystem::path(f).lexically_relative(dir).string());
+          report["exastencils"] = {{"written", true}, {"folder", "exastencils"}, {"coordinates", "metres"}};
+        } else {
+          report["exastencils"] = {
+              {"written", false},
+              {"reason", fmt::format("n = {} nodes per block edge: ExaStencils needs n − 1 a power of two", g.grid.n)}};
+        }
+      }};
+  run_jobs(jobs);
   std::vector<std::string> files = vtu_files;
-  for (const auto* part : {&adcirc_files, &later_files, &picture_files})
+  for (const auto* part : {&adcirc_files, &ugrid_files, &exastencils_files, &picture_files})
     files.insert(files.end(), part->begin(), part->end());
   if (!context.config_toml.empty()) {
     write_text_atomically(dir / "config.toml", context.config_toml);
