@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 
 #include "bsgen/adapt/sliver_clipping.hpp"
@@ -137,23 +138,43 @@ AdaptResult adapt_grid(BlockGrid& grid, const Coastline& coast, const ScalarGrid
     const int my = std::clamp(static_cast<int>(target / mx), 2, size.ny());
     multiplier = ScalarGrid(box, mx, my, 1.0);
     const double f = options.outside_size_factor - 1.0;
+    // Most nodes need no query: |sdf| is 1-Lipschitz, so the last queried node of the column bounds sdf here within
+    // the distance walked since. A node surely in the water keeps 1; one surely at least κ·h onto land gets 1 + f,
+    // since its land holds a disc of radius ≥ κ·h, so an island there has an area ≥ π κ² h² = max(π, spared) h² and
+    // is not spared. The margin covers the rounding of the computed distances; the values are those of a query.
+    const double kappa = std::max(1.0, std::sqrt(options.spared_island_area / std::numbers::pi));
 #pragma omp parallel
     {
       int seed = -1; // the thread's previous node's nearest segment (speed only)
 #pragma omp for schedule(dynamic, 4)
-      for (int i = 0; i < mx; ++i)
+      for (int i = 0; i < mx; ++i) {
+        double known = std::numeric_limits<double>::quiet_NaN(), walked = 0.0; // last queried sdf, distance since
+        Vec2 previous = multiplier.node(i, 0);
         for (int j = 0; j < my; ++j) {
           const Vec2 p = multiplier.node(i, j);
+          walked += distance(p, previous);
+          previous = p;
+          const double hv = size.value(p);
+          if (!(hv > 0)) continue;
+          const double slack = walked * (1.0 + 1e-9) + 1e-9 * std::fabs(known);
+          if (known + slack <= 0.0) continue;
+          if (known - slack >= kappa * hv) {
+            multiplier.at(i, j) = 1.0 + f;
+            continue;
+          }
           const SignedHit sh = signed_nearest(coast, p, seed);
           seed = sh.hit.segment;
-          const double s = sh.sdf, hv = size.value(p);
-          if (!(s > 0 && hv > 0)) continue;
+          known = sh.sdf;
+          walked = 0.0;
+          const double s = sh.sdf;
+          if (!(s > 0)) continue;
           // A land point's nearest coast is its own land's: spare small islands, whose inflated elements would no
           // longer resolve them.
           const CoastLoop& loop = coast.loops()[coast.segments()[sh.hit.segment].loop];
           if (loop.is_island() && -loop.signed_area < options.spared_island_area * hv * hv) continue;
           multiplier.at(i, j) = 1.0 + f * std::min(1.0, s / hv);
         }
+      }
     }
   }
   const auto h_in = [&size, &multiplier](Vec2 p) {
