@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numbers>
 #include <stdexcept>
 
+#include "bsgen/adapt/land_multiplier.hpp"
 #include "bsgen/adapt/sliver_clipping.hpp"
 #include "bsgen/core/error.hpp"
 #include "bsgen/fields/signed_distance.hpp"
@@ -16,6 +16,8 @@ namespace bsgen {
 void AdaptOptions::validate() const {
   if (!(outside_size_factor >= 1.0 && outside_size_factor <= 100.0))
     throw OptionError("adapt: outside_size_factor must be in [1, 100]");
+  if (!(spared_island_area >= 0.0) || !std::isfinite(spared_island_area))
+    throw OptionError("adapt: spared_island_area must be ≥ 0");
   if (!(q_hat >= 0.0 && q_hat < 1.0)) throw OptionError("adapt: q_hat must be in [0, 1)");
   if (!(slide_q_hat >= 0.0 && slide_q_hat < 1.0)) throw OptionError("adapt: slide_q_hat must be in [0, 1)");
   if (fit_rounds < 0) throw OptionError("adapt: fit_rounds must be ≥ 0");
@@ -127,56 +129,10 @@ AdaptResult adapt_grid(BlockGrid& grid, const Coastline& coast, const ScalarGrid
   };
   const auto h = [&size](Vec2 p) { return size.value(p); };
   const dmo::DensityMeanRatio density{h, options.q_hat};
-  // The land multiplier lives on its own grid of about 4 nodes per grid vertex: it only has to resolve the block
-  // grid's elements, and one signed distance per size-field node cost more than the DMO itself on fine fields.
+  // The land multiplier lives on its own grid of about 4 nodes per grid vertex (adapt/land_multiplier.hpp).
   ScalarGrid multiplier;
-  if (options.outside_size_factor > 1.0 && !coast.empty()) {
-    const BBox box = size.box();
-    const double w = box.hi.x - box.lo.x, hgt = box.hi.y - box.lo.y;
-    const double target = std::clamp(4.0 * nv, 1024.0, double(size.nx()) * size.ny());
-    const int mx = std::clamp(static_cast<int>(std::sqrt(target * w / std::max(hgt, 1e-300))), 2, size.nx());
-    const int my = std::clamp(static_cast<int>(target / mx), 2, size.ny());
-    multiplier = ScalarGrid(box, mx, my, 1.0);
-    const double f = options.outside_size_factor - 1.0;
-    // Most nodes need no query: |sdf| is 1-Lipschitz, so the last queried node of the column bounds sdf here within
-    // the distance walked since. A node surely in the water keeps 1; one surely at least κ·h onto land gets 1 + f,
-    // since its land holds a disc of radius ≥ κ·h, so an island there has an area ≥ π κ² h² = max(π, spared) h² and
-    // is not spared. The margin covers the rounding of the computed distances; the values are those of a query.
-    const double kappa = std::max(1.0, std::sqrt(options.spared_island_area / std::numbers::pi));
-#pragma omp parallel
-    {
-      int seed = -1; // the thread's previous node's nearest segment (speed only)
-#pragma omp for schedule(dynamic, 4)
-      for (int i = 0; i < mx; ++i) {
-        double known = std::numeric_limits<double>::quiet_NaN(), walked = 0.0; // last queried sdf, distance since
-        Vec2 previous = multiplier.node(i, 0);
-        for (int j = 0; j < my; ++j) {
-          const Vec2 p = multiplier.node(i, j);
-          walked += distance(p, previous);
-          previous = p;
-          const double hv = size.value(p);
-          if (!(hv > 0)) continue;
-          const double slack = walked * (1.0 + 1e-9) + 1e-9 * std::fabs(known);
-          if (known + slack <= 0.0) continue;
-          if (known - slack >= kappa * hv) {
-            multiplier.at(i, j) = 1.0 + f;
-            continue;
-          }
-          const SignedHit sh = signed_nearest(coast, p, seed);
-          seed = sh.hit.segment;
-          known = sh.sdf;
-          walked = 0.0;
-          const double s = sh.sdf;
-          if (!(s > 0)) continue;
-          // A land point's nearest coast is its own land's: spare small islands, whose inflated elements would no
-          // longer resolve them.
-          const CoastLoop& loop = coast.loops()[coast.segments()[sh.hit.segment].loop];
-          if (loop.is_island() && -loop.signed_area < options.spared_island_area * hv * hv) continue;
-          multiplier.at(i, j) = 1.0 + f * std::min(1.0, s / hv);
-        }
-      }
-    }
-  }
+  if (options.outside_size_factor > 1.0 && !coast.empty())
+    multiplier = land_multiplier(size, coast, options.outside_size_factor, options.spared_island_area, 4.0 * nv);
   const auto h_in = [&size, &multiplier](Vec2 p) {
     return multiplier.empty() ? size.value(p) : size.value(p) * multiplier.value(p);
   };
