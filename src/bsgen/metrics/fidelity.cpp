@@ -98,21 +98,24 @@ Fidelity measure_fidelity(std::span<const Vec2> nodes, std::span<const std::arra
   }
   act.depth.assign(act.xy.size(), 0.0);
   if (act.triangles.empty() || coast.empty()) return f;
-  const Coastline grid_coast = build_coastline(act);
-
-  f.grid_to_coast = sample_distances(grid_coast, coast, size);
-  f.coast_to_grid = sample_distances(coast, grid_coast, size);
-  f.hausdorff = std::max(f.grid_to_coast.max, f.coast_to_grid.max);
-  f.hausdorff_relative = std::max(f.grid_to_coast.max_relative, f.coast_to_grid.max_relative);
-
-  // Islands.
+  // The active boundary and its distances, and two spatial indexes of 10⁵–10⁶ triangles each: three independent
+  // jobs, taken by whichever core is free.
   OceanMesh full;
   full.xy.assign(nodes.begin(), nodes.end());
   full.triangles.assign(triangles.begin(), triangles.end());
   full.depth.assign(full.xy.size(), 0.0);
-  // Two independent spatial indexes of 10⁵–10⁶ triangles each: built side by side.
   std::optional<TriangleLocator> all_index, covered_index;
-  run_side_by_side([&] { all_index.emplace(full); }, [&] { covered_index.emplace(act); });
+  const std::vector<std::function<void()>> jobs{[&] {
+                                                  const Coastline grid_coast = build_coastline(act);
+                                                  f.grid_to_coast = sample_distances(grid_coast, coast, size);
+                                                  f.coast_to_grid = sample_distances(coast, grid_coast, size);
+                                                },
+                                                [&] { all_index.emplace(full); }, [&] { covered_index.emplace(act); }};
+  run_jobs(jobs);
+  f.hausdorff = std::max(f.grid_to_coast.max, f.coast_to_grid.max);
+  f.hausdorff_relative = std::max(f.grid_to_coast.max_relative, f.coast_to_grid.max_relative);
+
+  // Islands.
   const TriangleLocator &all = *all_index, &covered = *covered_index;
   const auto& loops = coast.loops();
   std::vector<int> state(loops.size(), 0); // 0 not an island, 1 too small, 2 visible, 3 missing
