@@ -71,7 +71,7 @@ std::string config_error(const std::string& config, const std::string& message) 
 /// glibc hands blocks above a dynamic threshold (128 KiB at first) to mmap and returns freed heap tops to the kernel,
 /// so each stage's fresh arrays (meshes, grids, per-node fields of 1–30 MB) page-faulted in again: about 80,000 faults
 /// at 4000 × 128, which on these VMs cost 0.2–0.4 s of a 6–9 s run. Below 32 MiB (glibc's largest threshold) blocks
-/// now come from the heap, and freed memory stays for the next stage: half the faults, 30–60 MB more peak memory.
+/// now come from the heap, and freed memory stays for the next stage: half the faults, 10–30 MB more peak memory.
 void keep_freed_memory() {
 #ifdef __GLIBC__
   mallopt(M_MMAP_THRESHOLD, 32 << 20);

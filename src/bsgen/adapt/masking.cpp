@@ -114,28 +114,17 @@ Topo build_topo(std::size_t num_nodes, const std::vector<Tri>& tris) {
 /// with a union-find whose roots are the smallest indices: most neighbours lie in the same block, a few indices
 /// away, where a depth-first search jumped across the grid (5 ms a call at 4000 × 128, about 30 calls a masking).
 int components(const Topo& tp, const std::vector<std::uint8_t>& active, std::vector<int>& comp) {
-  std::vector<int> parent(tp.nt, -1);
-  const auto find = [&parent](int x) {
-    while (parent[x] != x) {
-      parent[x] = parent[parent[x]];
-      x = parent[x];
-    }
-    return x;
-  };
+  UnionFind sets(static_cast<std::size_t>(tp.nt));
   for (int t = 0; t < tp.nt; ++t) {
     if (!active[t]) continue;
-    parent[t] = t;
-    for (const int n : tp.nbr[t]) {
-      if (n < 0 || n > t || !active[n]) continue; // later neighbours join when they are scanned
-      const int a = find(n), b = find(t);
-      if (a != b) parent[std::max(a, b)] = std::min(a, b);
-    }
+    for (const int n : tp.nbr[t])
+      if (n >= 0 && n < t && active[n]) sets.unite(n, t); // later neighbours join when they are scanned
   }
   comp.assign(tp.nt, -1);
   int nc = 0;
   for (int t = 0; t < tp.nt; ++t) {
     if (!active[t]) continue;
-    const int r = find(t); // r ≤ t: labelled already, or t itself
+    const int r = sets.find(t); // the smallest index of t's set, r ≤ t: labelled already, or t itself
     comp[t] = r == t ? nc++ : comp[r];
   }
   return nc;
