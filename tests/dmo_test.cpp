@@ -353,6 +353,61 @@ TEST(DmoDensity, SizeCacheIsBitIdenticalToSampling) {
   }
 }
 
+// The SIMD kernels (one pass over the ring for the mean ratio and, for density, the relative spoke lengths compared
+// squared) against the definitions evaluated candidate by candidate in double: for a closed fan (whose last ring
+// entry repeats the first spoke) and an open one, in float and in double.
+template <class T> void expect_kernels_match_definition() {
+  TestMesh m = grid(5, 0.1, 0.3, 11);
+  const OneRings rings = build_one_rings(int(m.pos.size()), m.tris);
+  const GradedSize h;
+  const dmo::DensityMeanRatio<GradedSize> density{h, 0.3};
+  std::mt19937 rng(3);
+  for (const int v : {m.id(2, 2), m.id(2, 0)}) {
+    const bool closed = rings.kind[v] == OneRings::Closed;
+    ASSERT_EQ(closed, v == m.id(2, 2));
+    const auto fan_ids = rings.fan(v);
+    const Vec2 o = m.pos[v];
+    const double scale = 0.1;
+    dmo::detail::Workspace ws(int(fan_ids.size()));
+    auto fan = dmo::detail::make_fan<T>(rings, m.pos.data(), v, o, scale, ws);
+    dmo::prepare_fan(density, fan);
+    constexpr int kM = 64;
+    std::vector<T> cx(kM), cy(kM), qd(kM), qm(kM);
+    for (int c = 0; c < kM; ++c) {
+      cx[c] = T(0.4 * jitter(rng));
+      cy[c] = T(0.4 * jitter(rng));
+    }
+    density(fan, cx.data(), cy.data(), kM, qd.data());
+    dmo::MeanRatio{}(fan, cx.data(), cy.data(), kM, qm.data());
+    const int spokes = closed ? int(fan_ids.size()) - 1 : int(fan_ids.size());
+    for (int c = 0; c < kM; ++c) {
+      const Vec2 x{o.x + scale * double(cx[c]), o.y + scale * double(cy[c])};
+      double mr = INFINITY, rmin = INFINITY, rmax = 0;
+      for (std::size_t k = 0; k + 1 < fan_ids.size(); ++k)
+        mr = std::min(mr, reference_mean_ratio(x, m.pos[fan_ids[k]], m.pos[fan_ids[k + 1]]));
+      for (int k = 0; k < spokes; ++k) {
+        const Vec2 w = m.pos[fan_ids[k]];
+        const double r = distance(x, w) / (0.5 * (h(o) + h(w)));
+        rmin = std::min(rmin, r);
+        rmax = std::max(rmax, r);
+      }
+      const double want = mr <= 0.3 ? mr : 0.3 + 1.0 / (rmax - rmin + 1.0);
+      const double tol = std::is_same_v<T, float> ? 2e-5 : 1e-12;
+      EXPECT_NEAR(double(qm[c]), mr, tol) << "vertex " << v << " candidate " << c;
+      EXPECT_NEAR(double(qd[c]), want, tol) << "vertex " << v << " candidate " << c;
+      // The single-candidate path (start positions, tails) gives the same values.
+      T one;
+      density(fan, &cx[c], &cy[c], 1, &one);
+      EXPECT_NEAR(double(one), want, tol);
+    }
+  }
+}
+
+TEST(DmoDensity, SimdKernelsMatchTheDefinition) {
+  expect_kernels_match_definition<float>();
+  expect_kernels_match_definition<double>();
+}
+
 template <class Metric> void expect_thread_independent(const Metric& metric, bool use_float) {
   TestMesh m = grid(64, 1.0, 0.4, 21);
   const OneRings rings = build_one_rings(int(m.pos.size()), m.tris);

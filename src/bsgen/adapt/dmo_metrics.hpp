@@ -131,7 +131,14 @@ template <class T> inline constexpr int kBlock = 64 / static_cast<int>(sizeof(T)
 
 namespace detail {
 
-template <class T> BSGEN_DMO_INLINE void min_mean_ratio_simd(const FanView<T>& fan, const T* cx, const T* cy, T* q) {
+/// The fan's minimum mean ratio for one SIMD block of candidates (the squared spoke length of each triangle's second
+/// vertex is carried over as the next one's first). With kDensity, also the density term's relative spoke lengths
+/// r_i = |v_i − x|·√w[i] (w: squared weights): their minimum and maximum are returned in rmin/rmax, from the same
+/// squared lengths in the same pass over the ring.
+template <class T, bool kDensity>
+BSGEN_DMO_INLINE void mean_ratio_pass_simd(const FanView<T>& fan, const T* cx, const T* cy, const T* __restrict w,
+                                           typename Simd<T>::type& q, typename Simd<T>::type& rmin,
+                                           typename Simd<T>::type& rmax) {
   using V = typename Simd<T>::type;
   V px, py;
   __builtin_memcpy(&px, cx, sizeof(V));
@@ -140,20 +147,51 @@ template <class T> BSGEN_DMO_INLINE void min_mean_ratio_simd(const FanView<T>& f
   // instead of a division per triangle and candidate (the division's throughput bounded the sweep).
   V num = px * T(0) + T(1), den = num;
   const T tiny = std::numeric_limits<T>::min();
+  V dax = fan.x[0] - px, day = fan.y[0] - py;
+  V la = dax * dax + day * day; // |v_0 − x|²
+  if constexpr (kDensity) {
+    rmin = px * T(0) + std::numeric_limits<T>::max();
+    rmax = px * T(0);
+    const V r2 = la * w[0];
+    rmin = r2 < rmin ? r2 : rmin;
+    rmax = r2 > rmax ? r2 : rmax;
+  }
+  const int spokes = fan.spokes();
   for (int t = 0; t + 1 < fan.n; ++t) {
     const T ax = fan.x[t], ay = fan.y[t], bx = fan.x[t + 1], by = fan.y[t + 1];
     const T lab = (bx - ax) * (bx - ax) + (by - ay) * (by - ay);
-    const V dax = ax - px, day = ay - py, dbx = bx - px, dby = by - py;
+    const V dbx = bx - px, dby = by - py;
+    const V bxx = dbx * dbx, byy = dby * dby;
     const V a2 = dax * dby - day * dbx;
-    V s = dax * dax + day * day + dbx * dbx + dby * dby + lab;
+    V s = la + bxx + byy + lab;
     s = s > tiny ? s : tiny; // only a duplicate ring vertex under the candidate gives 0/0; it yields quality 0
     const auto smaller = a2 * den < num * s;
     num = smaller ? a2 : num;
     den = smaller ? s : den;
+    la = bxx + byy;
+    if constexpr (kDensity) {
+      if (t + 1 < spokes) { // a closed fan's last entry repeats spoke 0
+        const V r2 = la * w[t + 1];
+        rmin = r2 < rmin ? r2 : rmin;
+        rmax = r2 > rmax ? r2 : rmax;
+      }
+    }
+    dax = dbx;
+    day = dby;
+  }
+  if constexpr (kDensity) {
+    // √ is monotonic: two square roots per candidate instead of one per spoke.
+    newton_sqrt_v<T>(rmin);
+    newton_sqrt_v<T>(rmax);
   }
   // a2/s ≤ 1/(2√3) < 1 for every triangle, so the first one always replaces the initial 1/1.
-  const V q_out = num / den * T(3.4641016151377545870548926830117447); // 2√3 for the doubled area a2
-  __builtin_memcpy(q, &q_out, sizeof(V));
+  q = num / den * T(3.4641016151377545870548926830117447); // 2√3 for the doubled area a2
+}
+
+template <class T> BSGEN_DMO_INLINE void min_mean_ratio_simd(const FanView<T>& fan, const T* cx, const T* cy, T* q) {
+  typename Simd<T>::type qv, unused_min, unused_max;
+  mean_ratio_pass_simd<T, false>(fan, cx, cy, nullptr, qv, unused_min, unused_max);
+  __builtin_memcpy(q, &qv, sizeof(qv));
 }
 
 template <class T> BSGEN_DMO_INLINE T min_mean_ratio_one(const FanView<T>& fan, T px, T py) {
@@ -238,13 +276,16 @@ template <class SizeFn> struct DensityMeanRatio {
   SizeFn h;
   double q_hat = 0.3;
 
-  /// scratch[k] = 1 / h̄_k in local units, per spoke k (the size samples do not depend on the candidate).
+  /// scratch[k] = 1 / h̄_k² in local units, per spoke k (the size samples do not depend on the candidate; squared, as
+  /// the kernel compares squared relative lengths and takes the root of the extremes only).
   template <class T> BSGEN_DMO_INLINE void prepare(const FanView<T>& fan) const {
     // h at ring vertex w, from the run's cache when there is one (see the sweep hooks below).
     const auto h_of = [this, &fan](int w) { return cached_ ? h_at_[w] : h(fan.points[w]); };
     const double h0 = cached_ ? h_at_[fan.vertex] : h(fan.origin);
-    for (int i = 0; i < fan.spokes(); ++i)
-      fan.scratch[i] = T(2.0 * fan.scale / (h0 + h_of(fan.ring[i])));
+    for (int i = 0; i < fan.spokes(); ++i) {
+      const double w = 2.0 * fan.scale / (h0 + h_of(fan.ring[i]));
+      fan.scratch[i] = T(w * w);
+    }
   }
 
   // Sweep hooks (DmoSolver::optimize): during a run h is sampled once per vertex and again when it moves, not twice
@@ -278,41 +319,30 @@ template <class SizeFn> struct DensityMeanRatio {
   template <class T>
   BSGEN_DMO_INLINE void operator()(const FanView<T>& fan, const T* __restrict cx, const T* __restrict cy, int m,
                                    T* __restrict q) const {
-    fan_min_mean_ratio(fan, cx, cy, m, q);
     const int k = fan.spokes();
     if (!fan.prepared) prepare(fan);
-    const T* __restrict w = fan.scratch; // per spoke: 1 / h̄_k in local units
+    const T* __restrict w = fan.scratch; // per spoke: 1 / h̄_k² in local units
     const T qh = T(q_hat);
     constexpr int B = kBlock<T>;
     int c = 0;
     for (; c + B <= m; c += B) {
       using V = typename detail::Simd<T>::type;
-      V px, py, qm;
-      __builtin_memcpy(&px, cx + c, sizeof(V));
-      __builtin_memcpy(&py, cy + c, sizeof(V));
-      __builtin_memcpy(&qm, q + c, sizeof(V));
-      V rmin = px * T(0) + std::numeric_limits<T>::max(), rmax = px * T(0);
-      for (int i = 0; i < k; ++i) {
-        const V dx = fan.x[i] - px, dy = fan.y[i] - py;
-        V r = dx * dx + dy * dy;
-        detail::newton_sqrt_v<T>(r);
-        r = r * w[i];
-        rmin = r < rmin ? r : rmin;
-        rmax = r > rmax ? r : rmax;
-      }
+      V qm, rmin, rmax;
+      detail::mean_ratio_pass_simd<T, true>(fan, cx + c, cy + c, w, qm, rmin, rmax);
       const V qd = qh + T(1) / (rmax - rmin + T(1));
       const V out = qm <= qh ? qm : qd;
       __builtin_memcpy(q + c, &out, sizeof(V));
     }
     for (; c < m; ++c) {
+      q[c] = detail::min_mean_ratio_one(fan, cx[c], cy[c]);
       T rmin = std::numeric_limits<T>::max(), rmax = T(0);
       for (int i = 0; i < k; ++i) {
         const T dx = fan.x[i] - cx[c], dy = fan.y[i] - cy[c];
-        const T r = detail::newton_sqrt(dx * dx + dy * dy) * w[i];
-        rmin = std::min(rmin, r);
-        rmax = std::max(rmax, r);
+        const T r2 = (dx * dx + dy * dy) * w[i];
+        rmin = std::min(rmin, r2);
+        rmax = std::max(rmax, r2);
       }
-      const T qd = qh + T(1) / (rmax - rmin + T(1));
+      const T qd = qh + T(1) / (detail::newton_sqrt(rmax) - detail::newton_sqrt(rmin) + T(1));
       q[c] = q[c] <= qh ? q[c] : qd;
     }
   }
