@@ -81,6 +81,10 @@ struct AdaptOptions {
   int pull_rounds = 4;
   BoundaryPullOptions pull;
   DmoParams pull_relax_dmo = {.max_iterations = 1, .tolerance = 2e-2, .compute_stats = false};
+  /// The pull's relax sweep covers the interior vertices within this many rings of the grid boundary (ring_band);
+  /// −1: the whole interior. Farther in, the pulled boundary is not felt within one sweep, and the sweep was only an
+  /// extra density sweep there. Mediterranean 8000 × 32 / 4000 × 128 / 2000 × 128: 40–50 % of the interior.
+  int pull_relax_rings = 6;
   /// Grid-boundary vertices before masking: mean ratio, only towards the coast from outside.
   DmoParams boundary_dmo = {.max_iterations = 5, .compute_stats = false};
   /// Masking rules and thresholds.
@@ -97,6 +101,10 @@ struct AdaptOptions {
   double unmasked_min_quality = 0.1;
   /// Mean-ratio DMO sweeps of the active interior per round (the authors: 5).
   int relax_iterations = 3;
+  /// These sweeps cover the active interior vertices within this many rings of the active boundary (ring_band); −1:
+  /// the whole active interior. Farther in, they only traded the density optimum for the mean ratio, which the final
+  /// density pass undid. Mediterranean: 75–90 % of the active interior.
+  int fit_relax_rings = 6;
   /// q̂ of the slide metric: above it boundary vertices spread by density, below it they only improve the mean ratio.
   /// Higher than q_hat because boundary triangles are the ones mapping has already distorted.
   double slide_q_hat = 0.5;
