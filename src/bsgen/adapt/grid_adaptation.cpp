@@ -1,11 +1,13 @@
 #include "bsgen/adapt/grid_adaptation.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
 #include "bsgen/adapt/land_multiplier.hpp"
+#include "bsgen/adapt/ring_band.hpp"
 #include "bsgen/adapt/sliver_clipping.hpp"
 #include "bsgen/core/error.hpp"
 #include "bsgen/fields/signed_distance.hpp"
@@ -25,6 +27,8 @@ void AdaptOptions::validate() const {
   if (!(unmasked_min_quality >= 0.0 && unmasked_min_quality < 1.0))
     throw OptionError("adapt: unmasked_min_quality must be in [0, 1)");
   if (relax_iterations < 0) throw OptionError("adapt: relax_iterations must be ≥ 0");
+  if (pull_relax_rings < -1) throw OptionError("adapt: pull_relax_rings must be ≥ −1");
+  if (fit_relax_rings < -1) throw OptionError("adapt: fit_relax_rings must be ≥ −1");
   if (pull_rounds < 0) throw OptionError("adapt: pull_rounds must be ≥ 0");
   if (!(pull.min_quality >= 0.0 && pull.min_quality < 1.0))
     throw OptionError("adapt: pull.min_quality must be in [0, 1)");
@@ -55,8 +59,8 @@ void accumulate(BoundaryFitStats& total, const BoundaryFitStats& s) {
 
 /// The authors' SdfConstrainedMeanRatio: the fan's mean ratio where the candidate is not inside the water and not
 /// farther from the coast than the vertex was at the start of the sweep; −∞ elsewhere. The coast is queried only for
-/// the best candidates, from the top down until one is admissible (DMO keeps only the maximum): 1–3 queries per
-/// level instead of one per candidate.
+/// the best candidates, from the top down until one is admissible (DMO keeps only the maximum), and not for those
+/// that an earlier query already shows to be too far.
 struct TowardsCoast {
   const Coastline* coast = nullptr;
   const double* start_distance = nullptr; ///< per vertex, refreshed before each sweep
@@ -68,11 +72,9 @@ struct TowardsCoast {
   const double* land_allowance = nullptr;
   double q_hat = 0.0;
 
-  /// Not inside the water and not farther than d0 from the coast. When the closest contour point is inside a segment,
-  /// the side of that segment decides inside/outside exactly; at a contour vertex the exact crossing test does.
-  bool admissible(Vec2 x, double d0, int seed) const {
-    const NearestHit hit = coast->nearest(x, seed);
-    if (hit.distance > d0) return false;
+  /// Whether x, whose nearest contour point `hit` is no farther than d0, is not inside the water. When that point is
+  /// inside a segment, the side of that segment decides exactly; at a contour vertex the exact crossing test does.
+  bool not_in_water(Vec2 x, const NearestHit& hit) const {
     if (hit.distance == 0.0) return true;
     if (hit.t > 0.0 && hit.t < 1.0) {
       const CoastSegment& sg = coast->segments()[hit.segment];
@@ -90,19 +92,40 @@ struct TowardsCoast {
     const double d0 = q0[0] < T(q_hat) && land_allowance
                           ? std::max(start_distance[fan.vertex], land_allowance[fan.vertex])
                           : start_distance[fan.vertex];
+    const int seed = start_segment ? start_segment[fan.vertex] : -1;
     // DMO takes the first maximum; check candidates from the best down (equal values by index, as that maximum)
     // until one is admissible; the rejected ones get −∞. The others keep their (unchecked) value but cannot win.
-    // Sorted once: the former rescan of all candidates per rejection cost as much as the coast queries (about nine
-    // per call, 4000 × 128).
+    // Sorted once: the former rescan of all candidates per rejection cost as much as the coast queries.
     int order[dmo::kMaxCandidates];
     int k = 0;
     for (int c = 0; c < m; ++c)
       if (q[c] > q0[0]) order[k++] = c;
     std::sort(order, order + k, [q](int a, int b) { return q[a] > q[b] || (q[a] == q[b] && a < b); });
+    // Nearly all rejections are for the distance (the best shapes lie away from the coast: Mediterranean 8000 × 32,
+    // 4.5 of 4.7 million queries, ten per call). The distance to the coast is 1-Lipschitz, so a candidate closer than
+    // D − d0 to a queried one at distance D > d0 is farther than d0 too: rejected without a query, the same decision
+    // (`slack` keeps it clear of rounding).
+    struct Far {
+      Vec2 x;
+      double reach;
+    };
+    std::array<Far, 16> far;
+    int n_far = 0;
     for (int i = 0; i < k; ++i) {
       const int c = order[i];
       const Vec2 x = fan.absolute(double(cx[c]), double(cy[c]));
-      if (admissible(x, d0, start_segment ? start_segment[fan.vertex] : -1)) return;
+      bool known_far = false;
+      for (int j = 0; j < n_far && !known_far; ++j)
+        known_far = distance(x, far[j].x) < far[j].reach;
+      if (!known_far) {
+        const NearestHit hit = coast->nearest(x, seed);
+        if (!(hit.distance > d0)) {
+          if (not_in_water(x, hit)) return;
+        } else if (n_far < static_cast<int>(far.size())) {
+          const double slack = 1e-12 * (std::fabs(x.x) + std::fabs(x.y) + hit.distance);
+          far[n_far++] = {x, hit.distance - d0 - slack};
+        }
+      }
       q[c] = -std::numeric_limits<T>::infinity();
     }
   }
@@ -148,7 +171,8 @@ AdaptResult adapt_grid(BlockGrid& grid, const Coastline& coast, const ScalarGrid
   });
   step("boundary", [&] {
     if (outer.empty() || coast.empty()) return;
-    if (options.masks) {
+    if (options.masks && options.pull_rounds > 0) {
+      const DmoSolver pull_relax_solver(rings, ring_band(rings, outer, interior, options.pull_relax_rings));
       for (int r = 0; r < options.pull_rounds; ++r) {
         const BoundaryPullStats ps = pull_boundary_to_coast(xy, rings, outer, coast, options.pull);
         if (r == 0) {
@@ -159,7 +183,7 @@ AdaptResult adapt_grid(BlockGrid& grid, const Coastline& coast, const ScalarGrid
         rep.pull.reached += ps.reached;
         rep.pull.after_m = ps.after_m; // vertices that reached the coast earlier are no longer candidates
         if (ps.pulled == 0) break;
-        interior_solver.optimize(std::span<Vec2>(xy), density_in, options.pull_relax_dmo);
+        pull_relax_solver.optimize(std::span<Vec2>(xy), density_in, options.pull_relax_dmo);
       }
     }
     const DmoSolver outer_solver(rings, outer);
@@ -245,11 +269,13 @@ AdaptResult adapt_grid(BlockGrid& grid, const Coastline& coast, const ScalarGrid
       BoundaryFitOptions fit = options.fit;
       if (!options.masks) fit.min_quality = std::min(fit.min_quality, options.unmasked_min_quality);
       const int rounds = options.masks ? options.fit_rounds : options.max_fit_rounds;
+      const DmoSolver fit_relax_solver(rings,
+                                       ring_band(rings, chains.vertices, active_interior, options.fit_relax_rings));
       for (int r = 0; r < rounds; ++r) {
         const BoundaryFitStats m = map_boundary_to_contour(xy, rings, slots, res.active, chains, coast, fit);
         accumulate(rep.fit, m);
         accumulate(rep.fit, smooth_boundary_on_contour(xy, rings, slots, res.active, chains, coast, fit));
-        if (relax.max_iterations > 0) active_solver.optimize(std::span<Vec2>(xy), dmo::MeanRatio{}, relax);
+        if (relax.max_iterations > 0) fit_relax_solver.optimize(std::span<Vec2>(xy), dmo::MeanRatio{}, relax);
         if (progress) progress->update(double(r + 1) / rounds);
         if (r + 1 >= options.fit_rounds && (m.on_contour == m.boundary_vertices || m.mapped + m.partial == 0)) break;
       }
