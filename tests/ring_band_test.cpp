@@ -6,20 +6,12 @@
 
 #include <gtest/gtest.h>
 
+#include "test_support.hpp"
+
 namespace bsgen {
 namespace {
 
-// n × n lattice of unit squares, each split along the same diagonal (a → c): vertex (i, j) has index j·n + i.
-std::vector<std::array<int, 3>> lattice(int n) {
-  std::vector<std::array<int, 3>> tris;
-  for (int j = 0; j + 1 < n; ++j)
-    for (int i = 0; i + 1 < n; ++i) {
-      const int a = j * n + i, b = a + 1, c = a + n + 1, d = a + n;
-      tris.push_back({a, b, c});
-      tris.push_back({a, c, d});
-    }
-  return tris;
-}
+using test::lattice_triangles;
 
 // Ring steps on this lattice: the diagonal joins (i, j) and (i+1, j+1), so the distance is max(|di|, |dj|) when
 // di and dj have the same sign and |di| + |dj| otherwise.
@@ -29,7 +21,7 @@ int lattice_steps(int di, int dj) {
 
 TEST(RingBand, MatchesTheRingDistanceOnALattice) {
   const int n = 15;
-  const auto tris = lattice(n);
+  const auto tris = lattice_triangles(n);
   const OneRings rings = build_one_rings(n * n, tris);
   std::vector<int> all(n * n);
   for (int v = 0; v < n * n; ++v)
@@ -46,7 +38,7 @@ TEST(RingBand, MatchesTheRingDistanceOnALattice) {
 
 TEST(RingBand, KeepsTheCandidatesOrderAndStepsThroughOtherVertices) {
   const int n = 10;
-  const OneRings rings = build_one_rings(n * n, lattice(n));
+  const OneRings rings = build_one_rings(n * n, lattice_triangles(n));
   // Seeds: the left column. Candidates: every vertex of row 5, right to left, plus a duplicate.
   std::vector<int> seeds, candidates;
   for (int j = 0; j < n; ++j)
@@ -61,7 +53,7 @@ TEST(RingBand, KeepsTheCandidatesOrderAndStepsThroughOtherVertices) {
 }
 
 TEST(RingBand, RejectsIndicesOutsideTheMesh) {
-  const OneRings rings = build_one_rings(9, lattice(3));
+  const OneRings rings = build_one_rings(9, lattice_triangles(3));
   EXPECT_THROW(ring_band(rings, std::vector<int>{9}, std::vector<int>{0}, 1), std::invalid_argument);
   EXPECT_THROW(ring_band(rings, std::vector<int>{0}, std::vector<int>{-1}, 1), std::invalid_argument);
 }

@@ -159,4 +159,15 @@ OceanMesh load_metric(const std::string& path, std::optional<CppProjection> cent
   return om;
 }
 
+std::vector<std::array<int, 3>> lattice_triangles(int n) {
+  std::vector<std::array<int, 3>> t;
+  for (int j = 0; j + 1 < n; ++j)
+    for (int i = 0; i + 1 < n; ++i) {
+      const int a = j * n + i, b = a + 1, c = a + n + 1, d = a + n;
+      t.push_back({a, b, c});
+      t.push_back({a, c, d});
+    }
+  return t;
+}
+
 } // namespace bsgen::test

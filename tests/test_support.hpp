@@ -45,6 +45,7 @@ int run_command(const std::string& command, std::string* output = nullptr);
   if (var.empty())                                                                                                     \
   GTEST_SKIP() << "shared mesh " << (name) << " not found in " << ::bsgen::test::mesh_dir() << " (set BSGEN_MESH_DIR)"
 
+#include <array>
 #include <optional>
 #include <vector>
 
@@ -72,4 +73,8 @@ OceanMesh load_metric(const std::string& path, std::optional<CppProjection> cent
 
 /// A QuadMesh of nx × ny squares of side `h` with lower-left corner `origin`, all boundary sides Land.
 QuadMesh square_quads(Vec2 origin, int nx, int ny, double h = 1.0);
+
+/// The triangles of an n × n vertex lattice (vertex (i, j) is j·n + i), each cell split along the same diagonal
+/// (i, j)–(i+1, j+1), CCW: valence 6 inside.
+std::vector<std::array<int, 3>> lattice_triangles(int n);
 } // namespace bsgen::test

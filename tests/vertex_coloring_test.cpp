@@ -5,21 +5,12 @@
 #include <gtest/gtest.h>
 
 #include "bsgen/adapt/dmo.hpp"
+#include "test_support.hpp"
 
 namespace bsgen {
 namespace {
 
-// n×n vertex lattice, each cell split along the same diagonal (valence 6 inside).
-std::vector<std::array<int, 3>> lattice_triangles(int n) {
-  std::vector<std::array<int, 3>> t;
-  for (int j = 0; j + 1 < n; ++j)
-    for (int i = 0; i + 1 < n; ++i) {
-      const int a = j * n + i, b = a + 1, c = a + n + 1, d = a + n;
-      t.push_back({a, b, c});
-      t.push_back({a, c, d});
-    }
-  return t;
-}
+using test::lattice_triangles;
 
 TEST(VertexColoring, GreedyIsProperAndDeterministicOnLattice) {
   const int n = 20;
