@@ -218,7 +218,9 @@ TEST(Coastline, NearestClusterEqualsNearest) {
         pts[i * 8 + j] = centres[k] + Vec2{w * (j / 7.0 - 0.5), w * (i / 7.0 - 0.5)};
     // Snap a few members onto the contour: ties between two segments at a shared vertex.
     pts[0] = c.segments()[k % c.size()].a;
-    c.nearest_cluster(pts, hits, static_cast<int>(k % 3 == 0 ? -1 : k % c.size()));
+    // No seed, a good one (the centre's own segment: the gathering radius comes from it) or an arbitrary one.
+    const int seed = k % 3 == 0 ? -1 : k % 3 == 1 ? c.nearest(centres[k]).segment : static_cast<int>(k % c.size());
+    c.nearest_cluster(pts, hits, seed);
     for (int i = 0; i < 64; ++i) {
       const NearestHit h = c.nearest(pts[i]);
       ASSERT_EQ(hits[i].segment, h.segment) << k << " " << i;

@@ -103,11 +103,12 @@ public:
   /// nearest() for many points, OpenMP-parallel (each thread seeds with its previous answer); deterministic.
   std::vector<NearestHit> nearest(std::span<const Vec2> points) const;
   /// The nearest contour points of a cluster of points (e.g. one DMO level's candidates): out[i].point and
-  /// out[i].segment equal nearest(points[i]) bit for bit (distance, t and kind are filled too). One nearest() query at
-  /// the cluster's centre c and one radius query gather every segment that can be nearest to a point of the cluster
-  /// (within d(c) + 2·max|p − c| of c, by the triangle inequality); the points are then matched against those only.
-  /// A cluster too spread for that (more than 64 such segments) falls back to one query per point. Sequential;
-  /// `seed` as for nearest(). Precondition: out.size() == points.size(), every point finite.
+  /// out[i].segment equal nearest(points[i]) bit for bit (distance, t and kind are filled too). One radius query
+  /// gathers every segment that can be nearest to a point of the cluster (within D + 2·max|p − c| of the cluster's
+  /// centre c, by the triangle inequality, where D ≥ d(c) is the distance from c to the seed segment, or without a
+  /// seed to the nearest one, found by one nearest() query); the points are then matched against those only. A
+  /// cluster too spread for that (more than 64 such segments) falls back to one query per point. Sequential; `seed`
+  /// only speeds it up (a segment near the cluster). Precondition: out.size() == points.size(), every point finite.
   void nearest_cluster(std::span<const Vec2> points, std::span<NearestHit> out, int seed = -1) const;
 
   /// nearest(p) with the vertex tie rule applied: when the closest point is a vertex shared by two segments, the
