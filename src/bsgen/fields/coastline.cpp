@@ -432,8 +432,8 @@ void Coastline::nearest_cluster(std::span<const Vec2> points, std::span<NearestH
   // cluster: one tree query less per call, and the radius below only grows by the seed's excess over d(c)); else
   // the nearest segment's.
   const bool seeded = seed >= 0 && seed < static_cast<int>(segments_.size());
-  const int fallback_seed = seeded ? seed : nearest(c, seed).segment;
-  const double dc = std::sqrt(segment_distance2(c, segments_[fallback_seed].a, segments_[fallback_seed].b));
+  const int bound_segment = seeded ? seed : nearest(c, seed).segment;
+  const double dc = std::sqrt(segment_distance2(c, segments_[bound_segment].a, segments_[bound_segment].b));
   // Every segment within r of c (closed), in leaf order; the slack covers the rounding of the distances compared.
   const double r = (dc + 2.0 * std::sqrt(reach2)) * (1.0 + 1e-9) + tol_ + 1e-12 * (std::fabs(c.x) + std::fabs(c.y));
   constexpr int kMaxLocal = 64;
@@ -452,7 +452,7 @@ void Coastline::nearest_cluster(std::span<const Vec2> points, std::span<NearestH
   for (std::size_t i = 0; i < points.size(); ++i) {
     const Vec2 p = points[i];
     if (n > kMaxLocal) {
-      out[i] = nearest(p, fallback_seed);
+      out[i] = nearest(p, bound_segment);
       continue;
     }
     // The same (distance², id) minimum as nearest(), over the gathered segments.
