@@ -1,4 +1,3 @@
-#include <charconv>
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -146,14 +145,20 @@ Action add_generate_command(CLI::App& app, const Common& common) {
       ->check(CLI::Range(1.0, 100.0))
       ->group(adv);
   gen->add_option("--density-iterations", o.adapt.density_dmo.max_iterations,
-                  "DMO sweeps with the density metric, at most (both passes)")
+                  "DMO sweeps with the density metric on the grid before masking, at most")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber)
-      ->each([&o](const std::string& v) { // both passes; a value CLI11 rejects is left to its error message
-        int n = 0;
-        if (std::from_chars(v.data(), v.data() + v.size(), n).ec == std::errc{})
-          o.adapt.density_final_dmo.max_iterations = n;
-      })
+      ->group(adv);
+  gen->add_option("--coarse-levels", o.adapt.density_coarse_levels,
+                  "coarser grid levels (every second node per block edge) whose density sweeps start the first "
+                  "pass (0 = the paper's single level)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 8))
+      ->group(adv);
+  gen->add_option("--final-density-iterations", o.adapt.density_final_dmo.max_iterations,
+                  "DMO sweeps with the density metric over the active interior after fitting, at most")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber)
       ->group(adv);
   gen->add_option("--fit-rounds", o.adapt.fit_rounds, "boundary-fitting rounds (map, smooth, relax)")
       ->capture_default_str()

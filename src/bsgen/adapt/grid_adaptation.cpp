@@ -6,6 +6,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "bsgen/adapt/coarse_level_start.hpp"
 #include "bsgen/adapt/land_multiplier.hpp"
 #include "bsgen/adapt/ring_band.hpp"
 #include "bsgen/adapt/sliver_clipping.hpp"
@@ -39,8 +40,9 @@ void AdaptOptions::validate() const {
   if (polish_rounds < 0) throw OptionError("adapt: polish_rounds must be ≥ 0");
   if (!(clip_quality >= 0.0 && clip_quality < 1.0)) throw OptionError("adapt: clip_quality must be in [0, 1)");
   if (!(release_quality >= 0.0 && release_quality < 1.0)) throw OptionError("adapt: release_quality must be in [0, 1)");
-  for (const DmoParams* p : {&density_dmo, &density_final_dmo, &pull_relax_dmo, &wiggle_dmo, &boundary_dmo, &slide_dmo,
-                             &masked_dmo, &polish_dmo, &release_dmo})
+  if (density_coarse_levels < 0) throw OptionError("adapt: density_coarse_levels must be ≥ 0");
+  for (const DmoParams* p : {&density_dmo, &density_coarse_dmo, &density_final_dmo, &pull_relax_dmo, &wiggle_dmo,
+                             &boundary_dmo, &slide_dmo, &masked_dmo, &polish_dmo, &release_dmo})
     dmo::detail::check_params(*p);
 }
 
@@ -167,6 +169,8 @@ AdaptResult adapt_grid(BlockGrid& grid, const Coastline& coast, const ScalarGrid
     (rings.kind[v] == OneRings::Closed ? interior : outer).push_back(v);
   const DmoSolver interior_solver(rings, interior);
   step("density", [&] {
+    rep.density_coarse =
+        start_from_coarse_levels(grid, rings, options.density_coarse_levels, options.density_coarse_dmo, density_in);
     rep.density_before_mask = interior_solver.optimize(std::span<Vec2>(xy), density_in, options.density_dmo);
   });
   step("boundary", [&] {

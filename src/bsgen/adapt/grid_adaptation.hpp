@@ -3,11 +3,12 @@
 // that element size follows the input mesh and the active triangles follow the true coastline.
 //
 //  1. Interior repositioning (§4.1): DMO on the interior vertices with the density metric q_d,mrm (relative spoke
-//     lengths against the input size field h, mean-ratio floor q̂), then one mean-ratio sweep against wiggles.
-//     Outside the water h is inflated (outside_size_factor), which pulls elements from land into the water.
-//     The grid-boundary vertices move with the mean ratio under the constraint "sdf stays ≥ 0 and does not grow"
-//     (the authors' SdfConstrainedMeanRatio): they only approach the coast from outside, which straightens block
-//     corners of 180° without uncovering water.
+//     lengths against the input size field h, mean-ratio floor q̂), then one mean-ratio sweep against wiggles. The
+//     density sweeps start from their own result on a coarser level of the grid (density_coarse_levels). Outside the
+//     water h is inflated (outside_size_factor), which pulls elements from land into the water. The grid-boundary
+//     vertices move with the mean ratio under the constraint "sdf stays ≥ 0 and does not grow" (the authors'
+//     SdfConstrainedMeanRatio): they only approach the coast from outside, which straightens block corners of 180°
+//     without uncovering water.
 //  2. Masking (§4.2, adapt/masking.hpp), skipped with masks = false (all triangles stay active).
 //  3. Boundary adaptation (§4.3, adapt/boundary_fitting.hpp), `fit_rounds` times: map the active-boundary vertices
 //     to the contour, smooth them along it, relax the active interior with `relax_iterations` mean-ratio sweeps.
@@ -34,6 +35,7 @@
 
 #include "bsgen/adapt/boundary_fitting.hpp"
 #include "bsgen/adapt/boundary_pull.hpp"
+#include "bsgen/adapt/coarse_level_start.hpp"
 #include "bsgen/adapt/dmo.hpp"
 #include "bsgen/adapt/masking.hpp"
 #include "bsgen/core/progress.hpp"
@@ -65,13 +67,21 @@ struct AdaptOptions {
   double spared_island_area = 10.0;
   /// Interior repositioning by density (§4.1), before masking and again at the end. The authors run 100 sweeps; 10
   /// reach the same minimum quality and CFL range on the shared meshes (40 gave q_min 0.351 / CFL min 23.6 on Gulf
-  /// of Mexico 300×128, 10 gave 0.369 / 25.0) at a quarter of the time.
-  DmoParams density_dmo = {.max_iterations = 10, .tolerance = 2e-2, .compute_stats = false};
+  /// of Mexico 300×128, 10 gave 0.369 / 25.0) at a quarter of the time. After the coarse level's start (below), 5
+  /// on the grid itself do what 10 did from the refinement (Mediterranean: 3 cost q_min, down to 0.350).
+  DmoParams density_dmo = {.max_iterations = 5, .tolerance = 2e-2, .compute_stats = false};
+  /// Nested iteration (not in the paper, adapt/coarse_level_start.hpp): the first density pass starts from its own
+  /// result on up to this many coarser levels of the grid (every second node per fragment edge), coarsest first. 0:
+  /// the paper's single level. Two levels raised μ at Mediterranean 8000 × 32 to 5.03 % and lowered the mean quality.
+  int density_coarse_levels = 1;
+  /// The density sweeps on each coarse level (6 or 8 lost islands at 4000 × 128: 260 → 255–258).
+  DmoParams density_coarse_dmo = {.max_iterations = 10, .tolerance = 2e-2, .compute_stats = false};
   /// The final density pass over the active interior (step 4). It starts from the first pass's result, so a vertex
   /// that moves less than 5 % of its spokes stops re-activating its neighbours: a quarter fewer updates at
   /// Mediterranean 4000 × 128 for the same q_min, islands and coast distance, CFL min 4.4 → 5.6 at 8000 × 32 (at
-  /// 10 % half the updates, but CFL min 1.9 → 1.7 at 4000 × 128).
-  DmoParams density_final_dmo = {.max_iterations = 10, .tolerance = 5e-2, .compute_stats = false};
+  /// 10 % half the updates, but CFL min 1.9 → 1.7 at 4000 × 128). Since the coarse-level start, 7 sweeps give what 10
+  /// gave (q_min, μ, islands within one).
+  DmoParams density_final_dmo = {.max_iterations = 7, .tolerance = 5e-2, .compute_stats = false};
   /// The mean-ratio sweeps that remove density wiggles (§4.1: "one iteration").
   DmoParams wiggle_dmo = {.max_iterations = 1, .compute_stats = false};
   /// With masks, before the boundary DMO: rounds of pulling the grid-boundary vertices on land straight towards the
@@ -142,7 +152,8 @@ struct AdaptOptions {
 };
 
 struct AdaptReport {
-  DmoStats density_before_mask; ///< step 1 interior
+  CoarseStartStats density_coarse; ///< step 1, the coarse levels' start
+  DmoStats density_before_mask;    ///< step 1 interior
   DmoStats boundary_before_mask;
   BoundaryPullStats pull; ///< summed over the rounds (candidates and before_m of the first round)
   BoundaryFitStats fit;   ///< after the last round (mapped/partial/rejected/smoothed summed over rounds)

@@ -108,6 +108,10 @@ nlohmann::json report_json(const GridReport& r, const GeneratedGrid& g) {
         {"iterations", d.iterations}, {"updates", d.updates}, {"moves", d.moves}, {"converged", d.converged}};
   };
   j["dmo"] = {{"density", dmo_json(a.density_before_mask)},
+              {"density_coarse",
+               {{"levels", a.density_coarse.levels},
+                {"prolongated", a.density_coarse.prolongated},
+                {"updates", a.density_coarse.updates}}},
               {"boundary", dmo_json(a.boundary_before_mask)},
               {"slide", dmo_json(a.slide)},
               {"density_final", dmo_json(a.density_final)},
