@@ -79,9 +79,9 @@ struct AdaptOptions {
   /// The final density pass over the active interior (step 4). It starts from the first pass's result, so a vertex
   /// that moves less than 5 % of its spokes stops re-activating its neighbours: a quarter fewer updates at
   /// Mediterranean 4000 × 128 for the same q_min, islands and coast distance, CFL min 4.4 → 5.6 at 8000 × 32 (at
-  /// 10 % half the updates, but CFL min 1.9 → 1.7 at 4000 × 128). Since the coarse-level start, 7 sweeps give what 10
+  /// 10 % half the updates, but CFL min 1.9 → 1.7 at 4000 × 128). Since the coarse-level start, 6 sweeps give what 10
   /// gave (q_min, μ, islands within one).
-  DmoParams density_final_dmo = {.max_iterations = 7, .tolerance = 5e-2, .compute_stats = false};
+  DmoParams density_final_dmo = {.max_iterations = 6, .tolerance = 5e-2, .compute_stats = false};
   /// The mean-ratio sweeps that remove density wiggles (§4.1: "one iteration").
   DmoParams wiggle_dmo = {.max_iterations = 1, .compute_stats = false};
   /// With masks, before the boundary DMO: rounds of pulling the grid-boundary vertices on land straight towards the
@@ -119,8 +119,10 @@ struct AdaptOptions {
   /// Higher than q_hat because boundary triangles are the ones mapping has already distorted.
   double slide_q_hat = 0.5;
   /// Sliding of the boundary vertices along the contour (DMO with projection onto the coast).
-  /// 4×4 candidates: projected onto the coast they collapse to a curve, where 8×8 buys nothing.
-  DmoParams slide_dmo = {.grid_size = 4, .max_iterations = 5, .compute_stats = false};
+  /// 4×4 candidates: projected onto the coast they collapse to a curve, where 8×8 buys nothing. 3 sweeps give the
+  /// same q_min, μ, islands and coast distances as 5 on the Mediterranean and the Gulf of Mexico (2 lowered q_min at
+  /// 4000 × 128 to 0.350), for 0.1–0.2 s less.
+  DmoParams slide_dmo = {.grid_size = 4, .max_iterations = 3, .compute_stats = false};
   /// Mean-ratio DMO of the vertices that have only masked triangles.
   DmoParams masked_dmo = {.max_iterations = 10, .compute_stats = false};
   /// Polish (step 5): the vertices of active triangles below this mean ratio, and their ring neighbours, are moved by
