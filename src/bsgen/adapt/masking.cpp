@@ -640,8 +640,13 @@ MaskResult mask_grid(const std::vector<Vec2>& nodes, const std::vector<std::arra
   }
 
   const std::vector<int> loop_body = water_body_of_loops(coast);
+  // One water body (a single outer coast, all islands inside it: the Mediterranean, the Gulf of Mexico) names every
+  // wet point without a nearest-coast query; that was one query per wet triangle, half of this classification.
+  const bool one_body =
+      !loop_body.empty() && std::all_of(loop_body.begin(), loop_body.end(), [&](int b) { return b == loop_body[0]; });
   // `seed`: the thread's previous answer, a segment near p (speed only; nearest() is exact).
   auto body_of = [&](Vec2 p, int& seed) {
+    if (one_body) return loop_body[0];
     const int s = coast.nearest(p, seed).segment;
     if (s >= 0) seed = s;
     return s < 0 ? -1 : loop_body[coast.segments()[s].loop];
