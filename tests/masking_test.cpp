@@ -154,6 +154,28 @@ TEST(Masking, IslandAndThinStrait) {
             << r.counts.manifold_unmasked << "/" << r.counts.zigzag << ", " << secs << " s\n";
 }
 
+TEST(Masking, SeparateWaterBodiesStaySeparate) {
+  // Two basins with their own outer coasts under one grid: the land between them is masked, and rule 6 (which
+  // reopens a water body that masking split) must not join them, as it would with a single body.
+  StraitCase c = strait_case(0.6);
+  c.coast = Coastline::from_loops(
+      {PolylineLoop{{{0, 0}, {4, 0}, {4, 4}, {0, 4}}, {}}, PolylineLoop{{{6, 0}, {10, 0}, {10, 4}, {6, 4}}, {}}});
+  ASSERT_EQ(water_body_of_loops(c.coast), (std::vector<int>{0, 1}));
+  const MaskResult r = mask_grid(c.grid.xy, c.tris, c.coast);
+  EXPECT_FALSE(basins_connected(c, r.active));
+  EXPECT_EQ(r.counts.strait_restored, 0);
+  int left = 0, right = 0;
+  for (std::size_t t = 0; t < c.tris.size(); ++t) {
+    if (!r.active[t]) continue;
+    const double x = centroid(c.grid.xy, c.tris[t]).x;
+    left += x < 4.0;
+    right += x > 6.0;
+    EXPECT_FALSE(x > 4.25 && x < 5.75) << "active triangle " << t << " on the land between the basins";
+  }
+  EXPECT_GT(left, 400);
+  EXPECT_GT(right, 400);
+}
+
 TEST(Masking, VertexRuleOnIslandsOnlyByDefault) {
   // Rule 3 masks a boundary vertex farther from the coast than all its active neighbours. By default it applies only
   // near islands (where it opens the island's hole); the paper applies it on every coast.
