@@ -70,7 +70,7 @@ std::vector<std::string> write_generated_grid(const std::filesystem::path& dir, 
                                               const OutputContext& context) {
   std::filesystem::create_directories(dir);
   // The files do not depend on each other: jobs taken by whichever core is free, longest first (at 4000 × 128: the
-  // pictures 0.25 s, the overview most of it; grid.14 0.2 s; the VTU 0.19 s; the UGRID and ExaStencils files 0.07 s
+  // pictures 0.2 s, the overview most of it; grid.14 0.12 s; the VTU 0.08 s; the UGRID and ExaStencils files 0.06 s
   // each). Two fixed sections, one per core, left the overview alone on one core for 0.2 s, and one core of these VMs
   // is often slower. Each file is written atomically on its own; the list keeps the sequential order.
   std::vector<std::string> vtu_files, adcirc_files, ugrid_files, exastencils_files, picture_files;

@@ -1,8 +1,10 @@
 #include "bsgen/io/vtu.hpp"
 
+#include <algorithm>
 #include <bit>
-#include <cstring>
+#include <cstdint>
 #include <stdexcept>
+#include <string_view>
 
 #include "bsgen/io/atomic_file.hpp"
 
@@ -25,35 +27,44 @@ std::string xml_escape(const std::string& s) {
   return out;
 }
 
-// Appends `n` values of type T in little-endian byte order, whatever the host.
-template <class T> void append_le(std::string& buf, const T* v, std::size_t n) {
-  const std::size_t at = buf.size();
-  buf.resize(at + n * sizeof(T));
-  if (n) std::memcpy(buf.data() + at, v, n * sizeof(T));
-  if constexpr (std::endian::native == std::endian::big && sizeof(T) > 1) {
-    for (std::size_t i = 0; i < n; ++i) {
-      char* p = buf.data() + at + i * sizeof(T);
-      for (std::size_t a = 0, b = sizeof(T) - 1; a < b; ++a, --b)
-        std::swap(p[a], p[b]);
-    }
-  }
-}
-
-// The appended block and the XML that points into it, built together so offsets always agree.
+// The appended block and the XML that points into it, built together so offsets always agree. The arrays are not
+// copied into one block: each is written straight from its vector (the block of a 500k-triangle grid is 40 MB).
 class Appended {
 public:
   template <class T> std::uint64_t add(const T* v, std::size_t n) {
-    const std::uint64_t offset = bytes_.size();
-    const std::uint64_t size = n * sizeof(T);
-    append_le(bytes_, &size, 1);
-    append_le(bytes_, v, n);
+    const std::uint64_t offset = size_;
+    pieces_.push_back({reinterpret_cast<const char*>(v), n * sizeof(T), sizeof(T)});
+    size_ += sizeof(std::uint64_t) + n * sizeof(T);
     return offset;
   }
-  const std::string& bytes() const { return bytes_; }
-  void reserve(std::size_t n) { bytes_.reserve(n); }
+  /// Each array as its byte count (UInt64) and its values, little-endian whatever the host.
+  void write_to(AtomicFile& file) const {
+    std::string swapped;
+    for (const Piece& p : pieces_) {
+      const std::uint64_t size = p.bytes;
+      file.write(little_endian(reinterpret_cast<const char*>(&size), sizeof(size), sizeof(size), swapped));
+      file.write(little_endian(p.data, p.bytes, p.element, swapped));
+    }
+  }
 
 private:
-  std::string bytes_;
+  struct Piece {
+    const char* data;
+    std::size_t bytes, element;
+  };
+  static std::string_view little_endian(const char* data, std::size_t bytes, std::size_t element, std::string& buffer) {
+    if constexpr (std::endian::native == std::endian::little) {
+      return {data, bytes};
+    } else {
+      buffer.assign(data, bytes);
+      for (std::size_t i = 0; element > 1 && i < bytes; i += element)
+        std::reverse(buffer.begin() + static_cast<std::ptrdiff_t>(i),
+                     buffer.begin() + static_cast<std::ptrdiff_t>(i + element));
+      return buffer;
+    }
+  }
+  std::vector<Piece> pieces_;
+  std::uint64_t size_ = 0;
 };
 
 void check_array(const VtuArray& a, std::size_t count, const char* where) {
@@ -162,16 +173,6 @@ void write_vtu(const std::string& path, const VtuData& d) {
     check_array(a, nc, "cell");
 
   Appended app;
-  {
-    // The block's exact size up front: growing it by doubling copied tens of MB and touched fresh pages twice over.
-    constexpr std::size_t header = sizeof(std::uint64_t);
-    std::size_t total = 4 * header + 3 * np * sizeof(double) + d.connectivity.size() * sizeof(std::int64_t) +
-                        nc * (sizeof(std::int64_t) + sizeof(std::uint8_t));
-    for (const auto* list : {&d.point_data, &d.cell_data})
-      for (const auto& a : *list)
-        total += header + a.f64.size() * sizeof(double) + a.i32.size() * sizeof(std::int32_t);
-    app.reserve(total);
-  }
   std::string xml;
   xml += "<?xml version=\"1.0\"?>\n";
   xml += "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n";
@@ -203,7 +204,7 @@ void write_vtu(const std::string& path, const VtuData& d) {
 
   AtomicFile file(path);
   file.write(xml);
-  file.write(app.bytes());
+  app.write_to(file);
   file.write("\n  </AppendedData>\n</VTKFile>\n");
   file.commit();
 }
