@@ -134,6 +134,25 @@ TEST(Generate, NorthSeaWithoutMasksKeepsBoundaryVerticesApart) {
   EXPECT_GT(c.g.adapt.report.slide_returned, 0);
 }
 
+TEST(GenerateSlowNoMasks, WnatLiftsABlockCornerFlatOnTheCoast) {
+  // The sweep's case: without masks a block corner on a straight stretch of coast made a triangle with its three
+  // vertices on the coast (mean ratio 0.0012 after fitting, however they slid). The release step frees such a
+  // triangle's boundary vertices (three sweeps of a quarter of their ring each at most): a few leave the coast.
+  BSGEN_REQUIRE_MESH(path, "wnat_east.14");
+  Diagnostics diag;
+  const auto lm = io::load_mesh(path.string(), {}, diag);
+  const Case c = run(lm.metric, 1171, 9, false);
+  expect_valid_grid(c, 1171, 9);
+  EXPECT_EQ(c.r.active_triangles, c.r.triangles);
+  EXPECT_GE(c.r.active_quality.min, 0.1); // 0.148; the mapping floor without masks is 0.1
+  const AdaptReport& a = c.g.adapt.report;
+  EXPECT_GT(a.released_vertices, 0);
+  EXPECT_LE(a.released_vertices, 20);
+  EXPECT_GE(a.boundary_on_contour, a.boundary_vertices * 99 / 100);
+  EXPECT_LT(a.boundary_max_relative, 2.0); // within two mean edge lengths of the coast
+  EXPECT_LT(c.r.fidelity.grid_to_coast.p95_relative, 0.05);
+}
+
 /// The four real cases with masks, and without.
 struct RealCase {
   const char* mesh;

@@ -370,7 +370,11 @@ AdaptResult adapt_grid(BlockGrid& grid, const Coastline& coast, const ScalarGrid
     });
   }
 
-  if (options.masks && options.release_quality > 0.0 && !coast.empty() && !chains.vertices.empty()) {
+  // Without masks the grid boundary is the domain boundary: only near-degenerate triangles (below the mapping floor
+  // of that mode) free it.
+  const double release_below =
+      options.masks ? options.release_quality : std::min(options.release_quality, options.unmasked_min_quality);
+  if (release_below > 0.0 && !coast.empty() && !chains.vertices.empty()) {
     step("release", [&] {
       std::vector<std::uint8_t> mark(nv, 0);
       refresh_slot_active(); // clipping may have masked ears
@@ -378,7 +382,7 @@ AdaptResult adapt_grid(BlockGrid& grid, const Coastline& coast, const ScalarGrid
       // reach the coast: the Danube delta at 8000 × 32, q 0.349), also its own vertices and the coast vertices of
       // their rings, since the polish could not lift it with the coast held.
       for (std::size_t t = 0; t < tris.size(); ++t) {
-        if (!active_below(t, options.release_quality)) continue;
+        if (!active_below(t, release_below)) continue;
         const auto& tr = tris[t];
         if (on_chain[tr[0]] || on_chain[tr[1]] || on_chain[tr[2]]) {
           for (const int v : tr)

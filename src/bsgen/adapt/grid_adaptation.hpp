@@ -23,7 +23,8 @@
 //     above q̂, and the final density pass runs after the slide, so without this the worst triangles sit at q̂.
 //  6. Sliver ears (not in the paper, with masks): active triangles with two edges on the active boundary and a mean
 //     ratio below `clip_quality` are masked (adapt/sliver_clipping.hpp). The boundary vertices of triangles still
-//     below `release_quality` then move off the contour by mean ratio, a fraction of an element at most.
+//     below `release_quality` then move off the contour by mean ratio, a fraction of an element at most (without
+//     masks only those of near-degenerate triangles).
 //
 // Every move is quality-monotone for the moving vertex (DMO accepts only improvements; boundary moves keep the whole
 // fan positively oriented), so no triangle of the grid, masked or active, is ever inverted.
@@ -143,8 +144,11 @@ struct AdaptOptions {
   /// element, its apex on the far coast): their boundary vertices may leave the contour, by at most a quarter of
   /// their ring, to raise the mean ratio (the paper: non-degenerate triangles matter more than boundary vertices
   /// placed perfectly). A triangle without a boundary vertex frees its own vertices and the boundary vertices of
-  /// their rings instead. 0 keeps every boundary vertex on the contour; so does masks = false, where the grid boundary
-  /// is the domain boundary.
+  /// their rings instead. 0 keeps every boundary vertex on the contour. Without masks, where the grid boundary is the
+  /// domain boundary, only triangles below min(this, unmasked_min_quality) free their boundary vertices: a block
+  /// corner on a straight stretch of coast makes a triangle with its three vertices on the coast, flat however they
+  /// slide (the sweep's worst without masks: 0.0012 → 0.148 at WNAT 1171 × 128, 3 vertices released; the full
+  /// threshold released hundreds on fractal coasts).
   double release_quality = 0.35;
   /// The mean-ratio DMO of released boundary vertices (no projection; masked triangles only kept untangled).
   DmoParams release_dmo = {.initial_scale = 0.25, .max_iterations = 3, .compute_stats = false};
