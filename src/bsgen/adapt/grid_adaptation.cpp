@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 
 #include "bsgen/adapt/coarse_level_start.hpp"
@@ -176,7 +177,11 @@ AdaptResult adapt_grid(BlockGrid& grid, const Coastline& coast, const ScalarGrid
   step("boundary", [&] {
     if (outer.empty() || coast.empty()) return;
     if (options.masks && options.pull_rounds > 0) {
-      const DmoSolver pull_relax_solver(rings, ring_band(rings, outer, interior, options.pull_relax_rings));
+      std::optional<DmoSolver> band; // with rings = −1 the band is the whole interior: its solver as it is
+      const DmoSolver& pull_relax_solver =
+          options.pull_relax_rings < 0
+              ? interior_solver
+              : band.emplace(rings, ring_band(rings, outer, interior, options.pull_relax_rings));
       for (int r = 0; r < options.pull_rounds; ++r) {
         const BoundaryPullStats ps = pull_boundary_to_coast(xy, rings, outer, coast, options.pull);
         if (r == 0) {
@@ -273,8 +278,11 @@ AdaptResult adapt_grid(BlockGrid& grid, const Coastline& coast, const ScalarGrid
       BoundaryFitOptions fit = options.fit;
       if (!options.masks) fit.min_quality = std::min(fit.min_quality, options.unmasked_min_quality);
       const int rounds = options.masks ? options.fit_rounds : options.max_fit_rounds;
-      const DmoSolver fit_relax_solver(rings,
-                                       ring_band(rings, chains.vertices, active_interior, options.fit_relax_rings));
+      std::optional<DmoSolver> band; // with rings = −1 the band is the whole active interior: its solver as it is
+      const DmoSolver& fit_relax_solver =
+          options.fit_relax_rings < 0
+              ? active_solver
+              : band.emplace(rings, ring_band(rings, chains.vertices, active_interior, options.fit_relax_rings));
       for (int r = 0; r < rounds; ++r) {
         const BoundaryFitStats m = map_boundary_to_contour(xy, rings, slots, res.active, chains, coast, fit);
         accumulate(rep.fit, m);
