@@ -193,29 +193,35 @@ ScalarGrid build_field(const OceanMesh& mesh, const std::vector<double>& values,
   return grid;
 }
 
-MeshFields build_fields(const OceanMesh& mesh, const FieldOptions& options) {
+RasterisedFields rasterise_fields(const OceanMesh& mesh, const FieldOptions& options) {
   if (mesh.crs.kind == CoordinateKind::Geographic)
     throw OptionError("background fields need metric coordinates; project the geographic mesh first");
   const std::vector<double> h = vertex_mean_edge_length(mesh);
   const ScalarGrid geometry = field_grid(mesh, h, options);
-  MeshFields f{ScalarGrid(geometry.box(), geometry.nx(), geometry.ny()),
-               ScalarGrid(geometry.box(), geometry.nx(), geometry.ny())};
-  // One rasterisation for both fields (same triangles, same barycentrics), then the two extensions. Each solve is
-  // serial and the pair solve gives bit-identical fields, so the result does not depend on the thread count: with two
-  // threads one field each (no fine-grained barriers, which cost a scheduler slice each on a loaded machine), with
-  // one thread both fields in one SIMD solve.
-  std::vector<std::uint8_t> fixed;
+  RasterisedFields r{{ScalarGrid(geometry.box(), geometry.nx(), geometry.ny()),
+                      ScalarGrid(geometry.box(), geometry.nx(), geometry.ny())},
+                     {}};
+  // One rasterisation for both fields (same triangles, same barycentrics).
   const std::array<const std::vector<double>*, 2> values{&h, &mesh.depth};
-  const std::array<ScalarGrid*, 2> grids{&f.size, &f.depth};
-  if (rasterise_k<2>(mesh, values, grids, fixed) == 0) fix_nearest_nodes<2>(mesh, values, grids, fixed);
+  const std::array<ScalarGrid*, 2> grids{&r.fields.size, &r.fields.depth};
+  if (rasterise_k<2>(mesh, values, grids, r.fixed) == 0) fix_nearest_nodes<2>(mesh, values, grids, r.fixed);
+  return r;
+}
+
+MeshFields build_fields(const OceanMesh& mesh, const FieldOptions& options) {
+  RasterisedFields r = rasterise_fields(mesh, options);
+  MeshFields& f = r.fields;
+  // Each solve is serial and the pair solve gives bit-identical fields, so the result does not depend on the thread
+  // count: with two threads one field each (no fine-grained barriers, which cost a scheduler slice each on a loaded
+  // machine), with one thread both fields in one SIMD solve.
   if (omp_get_max_threads() >= 2) {
 #pragma omp parallel for num_threads(2) schedule(static, 1)
     for (int which = 0; which < 2; ++which)
-      harmonic_extension(which == 0 ? f.size : f.depth, fixed, options.harmonic);
+      harmonic_extension(which == 0 ? f.size : f.depth, r.fixed, options.harmonic);
   } else {
-    harmonic_extension_pair(f.size, f.depth, fixed, options.harmonic);
+    harmonic_extension_pair(f.size, f.depth, r.fixed, options.harmonic);
   }
-  return f;
+  return std::move(r.fields);
 }
 
 } // namespace bsgen

@@ -58,6 +58,16 @@ struct MeshFields {
   ScalarGrid depth; ///< vertex depth, metres (negative on dry land)
 };
 
+/// The two fields of build_fields before their harmonic extension: both grids hold the rasterised vertex values where
+/// fixed[k] != 0 (the free nodes are 0). harmonic_extension(fields.size, fixed, options.harmonic) and the same for
+/// depth complete them bit for bit as build_fields does, in either order and on any thread, so that a caller can run
+/// each extension beside other work. Same errors as build_fields.
+struct RasterisedFields {
+  MeshFields fields;
+  std::vector<std::uint8_t> fixed;
+};
+RasterisedFields rasterise_fields(const OceanMesh& metric_mesh, const FieldOptions& options = {});
+
 /// Size and depth field of a metric mesh on one common grid (field_grid), built concurrently (two OpenMP threads,
 /// one per field; the result does not depend on the thread count). Throws OptionError if the mesh is
 /// Geographic (project it first) or has no triangles.

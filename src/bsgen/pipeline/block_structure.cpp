@@ -2,11 +2,14 @@
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
+#include <memory>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
 #include "bsgen/core/error.hpp"
+#include "bsgen/core/side_by_side.hpp"
 #include "bsgen/core/stage_clock.hpp"
 #include "bsgen/metrics/quad_quality.hpp"
 #include "bsgen/metrics/relative_length.hpp"
@@ -31,19 +34,11 @@ void Options::validate() const {
 
 namespace {
 
-/// §3.1–3.3 from the input to the smoothed quads, into `out` (fields already there).
-void build_quads(BlockStructure& out, const OceanMesh& metric_mesh, const Coastline* coast, const Options& options,
-                 const SimplifyOptions& so, Progress* progress) {
+/// §3.2–3.3: the simplified `hm` remeshed to exactly 2·N_B triangles, then paired into the smoothed quads.
+void remesh_and_pair(BlockStructure& out, HalfedgeMesh& hm, const Options& options, Progress* progress) {
   const int target = 2 * options.blocks;
   const MeshFields& fields = out.fields;
-  StageClock simplify_clock(progress, out.timings, "simplify");
-  SimplifyResult simplified = simplify_to_faces(metric_mesh, fields.size, so, coast);
-  out.simplify = simplified.stats;
-  out.simplified = to_ocean_mesh(simplified.mesh);
-  simplify_clock.done(fmt::format("{} → {} triangles", metric_mesh.num_triangles(), out.simplified.num_triangles()));
-
   StageClock remesh_clock(progress, out.timings, "remesh");
-  HalfedgeMesh& hm = simplified.mesh;
   try {
     out.remesh = remesh_to_faces(hm, fields.size, target, options.remesh);
   } catch (const FeasibilityError& e) {
@@ -83,6 +78,25 @@ void build_quads(BlockStructure& out, const OceanMesh& metric_mesh, const Coastl
                               q.mean_blossom, q.nonconvex));
 }
 
+/// §3.1–3.3 from the input to the smoothed quads, into `out` (out.fields.size already there). `hm` is
+/// to_halfedge(metric_mesh), edited in place. `beside_remesh`, when set, runs on the second core during the remeshing
+/// and the quad conversion, which are mostly sequential, and is cleared.
+void build_quads(BlockStructure& out, HalfedgeMesh& hm, const OceanMesh& metric_mesh, const Coastline* coast,
+                 const Options& options, const SimplifyOptions& so, Progress* progress,
+                 std::function<void()>& beside_remesh) {
+  StageClock simplify_clock(progress, out.timings, "simplify");
+  out.simplify = simplify_to_faces(hm, metric_mesh, out.fields.size, so, coast);
+  out.simplified = to_ocean_mesh(hm);
+  simplify_clock.done(fmt::format("{} → {} triangles", metric_mesh.num_triangles(), out.simplified.num_triangles()));
+  if (beside_remesh) {
+    const std::function<void()> job = std::move(beside_remesh);
+    beside_remesh = nullptr;
+    run_side_by_side(job, [&] { remesh_and_pair(out, hm, options, progress); });
+  } else {
+    remesh_and_pair(out, hm, options, progress);
+  }
+}
+
 } // namespace
 
 BlockStructure build_block_structure(const OceanMesh& metric_mesh, const Options& options, Progress* progress,
@@ -92,20 +106,36 @@ BlockStructure build_block_structure(const OceanMesh& metric_mesh, const Options
     throw OptionError("build_block_structure needs metric coordinates: project lon/lat input first");
   const int target = 2 * options.blocks;
   BlockStructure out;
+  double depth_seconds = 0.0;
 
-  if (given_fields) {
-    out.fields = *given_fields;
-  } else {
-    StageClock clock(progress, out.timings, "fields");
-    out.fields = build_fields(metric_mesh, options.fields);
-    clock.done(fmt::format("{} x {} grid nodes", out.fields.size.nx(), out.fields.size.ny()));
-  }
   SimplifyOptions so = options.simplify;
   so.target_faces = static_cast<std::size_t>(target);
   so.block_edge_elements = options.refine.n - 1;
+  // The input in half-edge form. Built beside the size field's extension; the depth field, needed only once the grid
+  // is adapted, is extended beside the remeshing and the quad conversion (both mostly sequential). Every piece is
+  // deterministic on its own, so the result does not depend on the thread count.
+  std::unique_ptr<HalfedgeMesh> hm;
+  std::function<void()> depth_job;
+  RasterisedFields raster;
+  if (given_fields) {
+    out.fields = *given_fields;
+    hm.reset(new HalfedgeMesh(to_halfedge(metric_mesh))); // constructed in place: OpenMesh has no move
+  } else {
+    StageClock clock(progress, out.timings, "fields");
+    raster = rasterise_fields(metric_mesh, options.fields);
+    out.fields = std::move(raster.fields);
+    run_side_by_side([&] { harmonic_extension(out.fields.size, raster.fixed, options.fields.harmonic); },
+                     [&] { hm.reset(new HalfedgeMesh(to_halfedge(metric_mesh))); });
+    clock.done(fmt::format("{} x {} grid nodes", out.fields.size.nx(), out.fields.size.ny()));
+    depth_job = [&] {
+      const auto t0 = std::chrono::steady_clock::now();
+      harmonic_extension(out.fields.depth, raster.fixed, options.fields.harmonic);
+      depth_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    };
+  }
   const std::size_t stages_before = out.timings.size();
   try {
-    build_quads(out, metric_mesh, given_coast, options, so, progress);
+    build_quads(out, *hm, metric_mesh, given_coast, options, so, progress, depth_job);
   } catch (const QuadConversionError&) {
     // Closing channels changes the coarse mesh, and the triangle walk of the quad conversion is a heuristic that can
     // find no partner on some meshes (a looser mouth rule once made it fail near Venice): then the paper's path from
@@ -113,9 +143,12 @@ BlockStructure build_block_structure(const OceanMesh& metric_mesh, const Options
     if (out.simplify.channel_triangles == 0) throw;
     so.close_channels_elements = 0.0;
     out.timings.erase(out.timings.begin() + static_cast<std::ptrdiff_t>(stages_before), out.timings.end());
-    build_quads(out, metric_mesh, given_coast, options, so, progress);
+    hm.reset(new HalfedgeMesh(to_halfedge(metric_mesh)));
+    build_quads(out, *hm, metric_mesh, given_coast, options, so, progress, depth_job);
     out.channels_reopened = true;
   }
+  if (depth_job) depth_job(); // not run beside the remeshing (it failed before)
+  if (!given_fields) out.timings.push_back({"fields.depth", depth_seconds});
   return out;
 }
 

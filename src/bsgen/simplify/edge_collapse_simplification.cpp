@@ -533,8 +533,15 @@ SimplifyResult simplify_to_faces(const OceanMesh& metric_mesh, const ScalarGrid&
                                  const Coastline* coast) {
   if (metric_mesh.crs.kind == CoordinateKind::Geographic)
     throw OptionError("simplification needs metric coordinates (project the mesh first)");
-  SimplifyResult r;
-  r.mesh = to_halfedge(metric_mesh);
+  SimplifyResult r{to_halfedge(metric_mesh), {}}; // built in place: OpenMesh has no move
+  r.stats = simplify_to_faces(r.mesh, metric_mesh, size, options, coast);
+  return r;
+}
+
+SimplifyStats simplify_to_faces(HalfedgeMesh& hm, const OceanMesh& metric_mesh, const ScalarGrid& size,
+                                const SimplifyOptions& options, const Coastline* coast) {
+  if (metric_mesh.crs.kind == CoordinateKind::Geographic)
+    throw OptionError("simplification needs metric coordinates (project the mesh first)");
   ChannelClosingStats closed;
   if (options.close_channels_elements > 0.0 && options.block_edge_elements > 0 && options.target_faces > 0 &&
       !size.empty()) {
@@ -556,12 +563,12 @@ SimplifyResult simplify_to_faces(const OceanMesh& metric_mesh, const ScalarGrid&
       own = build_coastline(metric_mesh);
       coast = &own;
     }
-    closed = close_dead_end_channels(r.mesh, *coast, co);
+    closed = close_dead_end_channels(hm, *coast, co);
   }
-  r.stats = simplify_mesh(r.mesh, size, options);
-  r.stats.channel_triangles = closed.triangles_removed;
-  r.stats.channel_area = closed.area_removed;
-  return r;
+  SimplifyStats st = simplify_mesh(hm, size, options);
+  st.channel_triangles = closed.triangles_removed;
+  st.channel_area = closed.area_removed;
+  return st;
 }
 
 MeshCheck check_mesh(const HalfedgeMesh& hm, double min_mean_ratio) {

@@ -102,6 +102,11 @@ SimplifyStats simplify_mesh(HalfedgeMesh& hm, const ScalarGrid& size, const Simp
 SimplifyResult simplify_to_faces(const OceanMesh& metric_mesh, const ScalarGrid& size, const SimplifyOptions& options,
                                  const Coastline* coast = nullptr);
 
+/// simplify_to_faces on `hm`, which must be to_halfedge(metric_mesh) unedited (so that a caller can build it beside
+/// other work); `hm` becomes the result's mesh and the stats are returned. Same errors.
+SimplifyStats simplify_to_faces(HalfedgeMesh& hm, const OceanMesh& metric_mesh, const ScalarGrid& size,
+                                const SimplifyOptions& options, const Coastline* coast = nullptr);
+
 /// Sanity figures of a (garbage-collected or not) half-edge mesh, for tests and the CLI.
 struct MeshCheck {
   std::size_t faces = 0;
