@@ -361,25 +361,31 @@ int separate_coincident_vertices(std::vector<Vec2>& positions, std::span<const V
     eps_max = std::max(eps_max, eps[i]);
   }
   const auto moved = [&](int v) { return positions[v].x != before[v].x || positions[v].y != before[v].y; };
-  std::vector<int> order(cv.size());
   int returned = 0;
-  std::vector<int> work;
+  std::vector<int> work, moved_index;
   for (;;) {
-    // Coincident pairs by a sweep along x (ties by index, so the order is deterministic).
-    for (std::size_t i = 0; i < order.size(); ++i)
-      order[i] = static_cast<int>(i);
-    std::sort(order.begin(), order.end(), [&](int a, int b) {
+    // Coincident pairs with a moved vertex (a pair that did not move is left): the moved ones sorted along x (ties
+    // by index), then every coast vertex looks for a moved one within eps_max in x. The search costs O(|cv|) plus
+    // O(m log m) for m moved, instead of sorting every coast vertex, since the polish moves a few hundred of them.
+    moved_index.clear();
+    for (std::size_t i = 0; i < cv.size(); ++i)
+      if (moved(cv[i])) moved_index.push_back(static_cast<int>(i));
+    if (moved_index.empty()) return returned;
+    const auto before_in_x = [&](int a, int b) {
       const Vec2 pa = positions[cv[a]], pb = positions[cv[b]];
       return pa.x != pb.x ? pa.x < pb.x : (pa.y != pb.y ? pa.y < pb.y : a < b);
-    });
+    };
+    std::sort(moved_index.begin(), moved_index.end(), before_in_x);
     work.clear();
-    for (std::size_t i = 0; i < order.size(); ++i) {
-      const int a = order[i];
-      for (std::size_t j = i + 1; j < order.size(); ++j) {
-        const int b = order[j];
-        const Vec2 pa = positions[cv[a]], pb = positions[cv[b]];
+    for (std::size_t a = 0; a < cv.size(); ++a) {
+      const Vec2 pa = positions[cv[a]];
+      auto it = std::partition_point(moved_index.begin(), moved_index.end(),
+                                     [&](int m) { return positions[cv[m]].x < pa.x - eps_max; });
+      for (; it != moved_index.end(); ++it) {
+        const int b = *it;
+        const Vec2 pb = positions[cv[b]];
         if (pb.x - pa.x > eps_max) break;
-        if (distance(pa, pb) > std::max(eps[a], eps[b])) continue;
+        if (b == static_cast<int>(a) || distance(pa, pb) > std::max(eps[a], eps[b])) continue;
         const int va = cv[a], vb = cv[b];
         const int back = moved(va) && moved(vb) ? std::max(va, vb) : (moved(vb) ? vb : (moved(va) ? va : -1));
         if (back >= 0) work.push_back(back);

@@ -506,6 +506,9 @@ DmoStats DmoSolver::optimize(std::span<Vec2> positions, const Metric& metric, co
                                            &params, active.data(),    moved.data()};
   const Isa isa = detect_isa();
   const int max_threads = omp_get_max_threads();
+  // A vertex update with a projection (the contour's nearest point for every candidate) costs about ten of the
+  // others: the polish's contour classes of 50–150 vertices are then worth sharing.
+  constexpr int kMinChunk = is_identity_projection<Projection>() ? 64 : 16;
   std::vector<ThreadTotals> totals(max_threads);
   std::vector<int> list;
   list.reserve(coloring_.vertices.size());
@@ -525,11 +528,11 @@ DmoStats DmoSolver::optimize(std::span<Vec2> positions, const Metric& metric, co
       // Contiguous chunks handed out as threads become free: on a shared VM one core is often slower, and equal
       // static halves left the other waiting at every colour's barrier. Any assignment gives the same result (the
       // class is an independent set; the totals are integer sums and maxima). Tiny classes run on the calling
-      // thread (same result, less overhead). Chunks of 512, or an eighth of a smaller class (down to 64): the
+      // thread (same result, less overhead). Chunks of 512, or an eighth of a smaller class (down to kMinChunk): the
       // remesher's classes of about 600 vertices made one chunk of 512 and a rest, so one core did nearly all.
-      const int kChunk = std::clamp((count + 7) / 8, 64, 512);
+      const int kChunk = std::clamp((count + 7) / 8, kMinChunk, 512);
       const int chunks = (count + kChunk - 1) / kChunk;
-#pragma omp parallel num_threads(max_threads) if (count >= 256)
+#pragma omp parallel num_threads(max_threads) if (count >= 4 * kMinChunk)
       {
         const int t = omp_get_thread_num();
         Workspace ws(max_fan_);

@@ -325,11 +325,15 @@ AdaptResult adapt_grid(BlockGrid& grid, const Coastline& coast, const ScalarGrid
       DmoParams slide = options.polish_dmo;
       slide.grid_size = options.slide_dmo.grid_size;
       const ActiveFanMeanRatio active_metric{rings.ring.data(), slot_active.data()};
+      std::vector<std::uint8_t> low(tris.size());
       for (int r = 0; r < options.polish_rounds; ++r) {
         std::vector<int> inner, edge;
         std::fill(mark.begin(), mark.end(), 0);
+#pragma omp parallel for schedule(static)
+        for (std::size_t t = 0; t < tris.size(); ++t)
+          low[t] = active_below(t, options.polish_quality);
         for (std::size_t t = 0; t < tris.size(); ++t) {
-          if (!active_below(t, options.polish_quality)) continue;
+          if (!low[t]) continue;
           for (const int v : tris[t]) {
             mark[v] = 1;
             for (const int w : rings.fan(v))
