@@ -54,8 +54,10 @@ TEST(VertexColoring, DetectsImproperLabelsAndBadInput) {
   EXPECT_TRUE(is_proper_coloring(coloring_from_labels(std::vector<int>{0, 1, 0, 2}), off, adj));
   EXPECT_THROW(greedy_vertex_coloring(off, adj, std::vector<int>{4}), std::invalid_argument);
   EXPECT_THROW(coloring_from_labels(std::vector<int>{0, -2}), std::invalid_argument);
-  const std::vector<int> bad_adj = {1, 0, 2, 1, 7, 2};
-  EXPECT_THROW(greedy_vertex_coloring(off, bad_adj, std::vector<int>{0}), std::invalid_argument);
+  const std::vector<int> bad_adj = {1, 0, 2, 1, 7, 2}; // vertex 2 has neighbour 7
+  EXPECT_THROW(greedy_vertex_coloring(off, bad_adj, std::vector<int>{2}), std::invalid_argument);
+  EXPECT_THROW(greedy_vertex_coloring(std::vector<int>{0, 1, 3, 5, 7}, adj, std::vector<int>{0}),
+               std::invalid_argument);
 }
 
 TEST(VertexColoring, LabelsKeepEmptyClasses) {

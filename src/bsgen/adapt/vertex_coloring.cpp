@@ -46,20 +46,32 @@ VertexColoring coloring_from_labels(std::span<const int> labels) {
 
 VertexColoring greedy_vertex_coloring(std::span<const int> offsets, std::span<const int> adjacency,
                                       std::span<const int> vertices) {
-  check_graph(offsets, adjacency);
+  // O(k log k + their rings) for k listed vertices, plus two arrays of n labels: the polish colours a few hundred
+  // vertices of a 260,000-vertex grid twenty times.
+  if (offsets.empty()) throw std::invalid_argument("vertex colouring: offsets must have n_vertices+1 entries");
+  if (offsets.front() != 0 || static_cast<std::size_t>(offsets.back()) != adjacency.size())
+    throw std::invalid_argument("vertex colouring: offsets do not span the adjacency array");
   const int n = static_cast<int>(offsets.size()) - 1;
-  std::vector<int> labels(n, -1);
-  std::vector<char> selected(n, 0);
-  for (int v : vertices) {
+  std::vector<int> order(vertices.begin(), vertices.end());
+  for (int v : order)
     if (v < 0 || v >= n)
       throw std::invalid_argument("vertex colouring: vertex " + std::to_string(v) + " outside [0, " +
                                   std::to_string(n) + ")");
-    selected[v] = 1;
+  std::sort(order.begin(), order.end());
+  order.erase(std::unique(order.begin(), order.end()), order.end());
+  for (int v : order) {
+    if (offsets[v + 1] < offsets[v]) throw std::invalid_argument("vertex colouring: offsets decrease");
+    for (int i = offsets[v]; i < offsets[v + 1]; ++i)
+      if (adjacency[i] < 0 || adjacency[i] >= n)
+        throw std::invalid_argument("vertex colouring: neighbour index " + std::to_string(adjacency[i]) +
+                                    " outside [0, " + std::to_string(n) + ")");
   }
+  VertexColoring out;
+  out.color.assign(n, -1);
+  std::vector<int>& labels = out.color;
   // stamp[c] == v marks colour c as taken by a neighbour of v; avoids clearing a bitmask per vertex.
   std::vector<int> stamp;
-  for (int v = 0; v < n; ++v) {
-    if (!selected[v]) continue;
+  for (int v : order) {
     for (int i = offsets[v]; i < offsets[v + 1]; ++i) {
       const int c = labels[adjacency[i]];
       if (c < 0 || adjacency[i] == v) continue;
@@ -71,7 +83,20 @@ VertexColoring greedy_vertex_coloring(std::span<const int> offsets, std::span<co
       ++c;
     labels[v] = c;
   }
-  return coloring_from_labels(labels);
+  // Classes in ascending vertex order, as coloring_from_labels groups them.
+  int n_colors = 0;
+  for (int v : order)
+    n_colors = std::max(n_colors, labels[v] + 1);
+  out.offsets.assign(n_colors + 1, 0);
+  for (int v : order)
+    ++out.offsets[labels[v] + 1];
+  for (int c = 0; c < n_colors; ++c)
+    out.offsets[c + 1] += out.offsets[c];
+  out.vertices.resize(order.size());
+  std::vector<int> fill(out.offsets.begin(), out.offsets.end() - 1);
+  for (int v : order)
+    out.vertices[fill[labels[v]]++] = v;
+  return out;
 }
 
 bool is_proper_coloring(const VertexColoring& coloring, std::span<const int> offsets, std::span<const int> adjacency) {

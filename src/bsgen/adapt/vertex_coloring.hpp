@@ -24,7 +24,8 @@ struct VertexColoring {
 /// Greedy colouring of `vertices` (any order, duplicates ignored) in ascending index order: each vertex takes the
 /// smallest colour not used by an already coloured neighbour. Only adjacency between coloured vertices matters.
 /// The graph is CSR: neighbours of v are adjacency[offsets[v] … offsets[v+1]) (repeats allowed); offsets has
-/// n_vertices+1 entries. Deterministic (no threads). Throws std::invalid_argument for an index out of range.
+/// n_vertices+1 entries. Deterministic (no threads). Costs O(k log k) plus the rings of the k listed vertices plus
+/// O(n_vertices) for the labels. Throws std::invalid_argument for a listed vertex or a neighbour of one out of range.
 VertexColoring greedy_vertex_coloring(std::span<const int> offsets, std::span<const int> adjacency,
                                       std::span<const int> vertices);
 
