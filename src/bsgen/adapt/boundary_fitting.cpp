@@ -249,11 +249,14 @@ private:
 /// The vertices that can sit on the coast: the chain vertices, and the grid's own boundary vertices (step 1 of the
 /// adaptation moves them towards the coast, masked ones included). Ascending.
 std::vector<int> coast_vertices(const OneRings& rings, const BoundaryChains& chains) {
-  std::vector<int> out = chains.vertices;
-  for (int v = 0; v < rings.n_vertices(); ++v)
-    if (rings.kind[v] == OneRings::Open) out.push_back(v);
-  std::sort(out.begin(), out.end());
-  out.erase(std::unique(out.begin(), out.end()), out.end());
+  // Flags, not a sort of the 40,000 chain vertices: this runs once per fitting round and polish round.
+  const int nv = rings.n_vertices();
+  std::vector<std::uint8_t> is(nv, 0);
+  for (const int v : chains.vertices)
+    is[v] = 1;
+  std::vector<int> out;
+  for (int v = 0; v < nv; ++v)
+    if (is[v] || rings.kind[v] == OneRings::Open) out.push_back(v);
   return out;
 }
 

@@ -129,44 +129,46 @@ std::string check_block_grid(const BlockGrid& grid) {
     if (!is_finite(grid.xy[v])) return "node " + std::to_string(v) + " has a non-finite position";
   }
 
+  // The messages are built only on failure: 4000 fragments' prefixes were a third of this check.
+  std::vector<int> own, theirs, mine;
   for (int f = 0; f < nf; ++f) {
-    const std::string fs = "fragment " + std::to_string(f);
+    const auto fs = [f] { return "fragment " + std::to_string(f); };
     // Distinct nodes inside one fragment (so the four corners are distinct too).
-    std::vector<int> own(grid.fragment_nodes.begin() + f * per, grid.fragment_nodes.begin() + (f + 1) * per);
+    own.assign(grid.fragment_nodes.begin() + f * per, grid.fragment_nodes.begin() + (f + 1) * per);
     std::sort(own.begin(), own.end());
-    if (std::adjacent_find(own.begin(), own.end()) != own.end()) return fs + " references a node twice";
+    if (std::adjacent_find(own.begin(), own.end()) != own.end()) return fs() + " references a node twice";
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < n; ++j) {
         const int v = grid.node(f, i, j);
         const bool border = is_border(n, i, j);
         if (border != (grid.on_skeleton[v] != 0))
-          return fs + " node (" + std::to_string(i) + "," + std::to_string(j) + ") has a wrong on_skeleton flag";
+          return fs() + " node (" + std::to_string(i) + "," + std::to_string(j) + ") has a wrong on_skeleton flag";
         if (!border && refs[v] != 1)
-          return fs + " interior node (" + std::to_string(i) + "," + std::to_string(j) + ") is shared";
+          return fs() + " interior node (" + std::to_string(i) + "," + std::to_string(j) + ") is shared";
       }
     for (int k = 0; k < 4; ++k) {
       const FragmentSide& s = grid.fragments[f].sides[k];
-      const std::string ss = fs + " side " + side_letter(static_cast<Side>(k));
-      const std::vector<int> mine = grid.side_nodes(f, static_cast<Side>(k));
+      const auto ss = [&] { return fs() + " side " + side_letter(static_cast<Side>(k)); };
+      mine = grid.side_nodes(f, static_cast<Side>(k));
       if (s.neighbour < 0) {
-        if (s.neighbour != -1) return ss + " has neighbour " + std::to_string(s.neighbour);
-        if (s.kind == BoundaryKind::Interior) return ss + " is on the boundary but has kind Interior";
+        if (s.neighbour != -1) return ss() + " has neighbour " + std::to_string(s.neighbour);
+        if (s.kind == BoundaryKind::Interior) return ss() + " is on the boundary but has kind Interior";
         for (int t = 1; t + 1 < n; ++t)
-          if (refs[mine[t]] != 1) return ss + " is a boundary side whose nodes other fragments share";
+          if (refs[mine[t]] != 1) return ss() + " is a boundary side whose nodes other fragments share";
         continue;
       }
-      if (s.neighbour >= nf) return ss + " names neighbour " + std::to_string(s.neighbour);
-      if (s.kind != BoundaryKind::Interior) return ss + " is shared but has a boundary kind";
+      if (s.neighbour >= nf) return ss() + " names neighbour " + std::to_string(s.neighbour);
+      if (s.kind != BoundaryKind::Interior) return ss() + " is shared but has a boundary kind";
       const FragmentSide& back = grid.fragments[s.neighbour].sides[static_cast<int>(s.neighbour_side)];
       if (back.neighbour != f || static_cast<int>(back.neighbour_side) != k)
-        return ss + ": neighbour relation is not mutual";
-      if (back.reversed != s.reversed) return ss + ": the two sides disagree about the direction";
-      std::vector<int> theirs = grid.side_nodes(s.neighbour, s.neighbour_side);
+        return ss() + ": neighbour relation is not mutual";
+      if (back.reversed != s.reversed) return ss() + ": the two sides disagree about the direction";
+      theirs = grid.side_nodes(s.neighbour, s.neighbour_side);
       if (s.reversed) std::reverse(theirs.begin(), theirs.end());
       if (theirs != mine)
-        return ss + ": shared side nodes differ from the neighbour's (or the direction flag is wrong)";
+        return ss() + ": shared side nodes differ from the neighbour's (or the direction flag is wrong)";
       for (int t = 1; t + 1 < n; ++t)
-        if (refs[mine[t]] != 2) return ss + ": a side node is referenced by a third fragment";
+        if (refs[mine[t]] != 2) return ss() + ": a side node is referenced by a third fragment";
     }
   }
 
