@@ -78,11 +78,13 @@ struct AdaptOptions {
   /// The density sweeps on each coarse level (6 or 8 lost islands at 4000 × 128: 260 → 255–258).
   DmoParams density_coarse_dmo = {.max_iterations = 10, .tolerance = 2e-2, .compute_stats = false};
   /// The final density pass over the active interior (step 4). It starts from the first pass's result, so a vertex
-  /// that moves less than 10 % of its spokes stops re-activating its neighbours. Since the coarse-level start, 6
-  /// sweeps give what 10 gave, and 10 % instead of 5 % saves 40 % of the updates for the same q_min, μ, islands and
-  /// coast distances on the Mediterranean and the Gulf of Mexico (CFL min 4.8 / 4.7 / 4.8 → 4.7 / 4.6 / 4.2; before
-  /// the coarse start, 10 % had cost CFL min 1.9 → 1.7 at 4000 × 128).
-  DmoParams density_final_dmo = {.max_iterations = 6, .tolerance = 1e-1, .compute_stats = false};
+  /// that moves less than 20 % of its spokes stops re-activating its neighbours. Since the coarse-level start, 6
+  /// sweeps give what 10 gave. 10 % instead of 5 % saved 40 % of the updates, 20 % another half (final pass 0.29 →
+  /// 0.18 s at 4000 × 128), both for the same q_min, μ and coast distances on the Mediterranean and the Gulf of
+  /// Mexico (islands visible / resolvable 212/213, 261/262, 152/153 → 212/212, 260/260, 152/153: one island fewer
+  /// counts as resolvable and none is missing at 8000 × 32 and 4000 × 128; CFL min 4.7 / 4.6 / 4.2 → 4.8 / 4.6 / 3.9).
+  /// 30 % cost q_min (0.3588 → 0.3574 at 4000 × 128), and 4×4 candidates more updates than they saved.
+  DmoParams density_final_dmo = {.max_iterations = 6, .tolerance = 2e-1, .compute_stats = false};
   /// The mean-ratio sweeps that remove density wiggles (§4.1: "one iteration").
   DmoParams wiggle_dmo = {.max_iterations = 1, .compute_stats = false};
   /// With masks, before the boundary DMO: rounds of pulling the grid-boundary vertices on land straight towards the
