@@ -215,7 +215,8 @@ Action add_generate_command(CLI::App& app, const Common& common) {
     ProgressBar bar(common.quiet);
     const GeneratedGrid g =
         generate_grid(lm.metric, opt, &bar, {lm.fort15 ? &*lm.fort15 : nullptr, lm.fort17 ? &*lm.fort17 : nullptr});
-    const GridReport r = measure_grid(g, lm.metric);
+    // The coastline fidelity only report.json and the summary need: measured beside the file writers.
+    GridReport r = measure_grid(g, lm.metric, false);
     nlohmann::json report = report_json(r, g);
     report["input"]["file"] = s->mesh;
     io::OutputContext ctx;
@@ -233,6 +234,8 @@ Action add_generate_command(CLI::App& app, const Common& common) {
     // The effective configuration (every option, defaults included): `bsgen --config OUT/config.toml generate`
     // repeats the run.
     ctx.config_toml = effective_config(app, *gen);
+    ctx.beside_files = [&] { r.fidelity = measure_grid_fidelity(g); };
+    ctx.complete_report = [&](nlohmann::json& j) { j["fidelity"] = fidelity_json(r.fidelity); };
     io::write_generated_grid(s->out, g, r, report, ctx);
     if (!common.quiet) print_summary(s->out, g, r);
     return 0;

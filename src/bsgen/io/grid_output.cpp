@@ -74,7 +74,7 @@ std::vector<std::string> write_generated_grid(const std::filesystem::path& dir, 
   // each). Two fixed sections, one per core, left the overview alone on one core for 0.2 s, and one core of these VMs
   // is often slower. Each file is written atomically on its own; the list keeps the sequential order.
   std::vector<std::string> vtu_files, adcirc_files, ugrid_files, exastencils_files, picture_files;
-  const std::vector<std::function<void()>> jobs{
+  std::vector<std::function<void()>> jobs{
       [&] {
         PictureStyle style;
         style.zoom = context.zoom;
@@ -139,7 +139,9 @@ std::vector<std::string> write_generated_grid(const std::filesystem::path& dir, 
               {"reason", fmt::format("n = {} nodes per block edge: ExaStencils needs n − 1 a power of two", g.grid.n)}};
         }
       }};
+  if (context.beside_files) jobs.insert(jobs.begin(), context.beside_files);
   run_jobs(jobs);
+  if (context.complete_report) context.complete_report(report);
   std::vector<std::string> files = vtu_files;
   for (const auto* part : {&adcirc_files, &ugrid_files, &exastencils_files, &picture_files})
     files.insert(files.end(), part->begin(), part->end());

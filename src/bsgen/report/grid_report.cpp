@@ -27,7 +27,11 @@ nlohmann::json distance_json(const DistanceSummary& d) {
 
 } // namespace
 
-GridReport measure_grid(const GeneratedGrid& g, const OceanMesh& metric_input) {
+Fidelity measure_grid_fidelity(const GeneratedGrid& g) {
+  return measure_fidelity(g.grid.xy, g.grid.triangles(), g.adapt.active, g.coast, g.blocks.fields.size);
+}
+
+GridReport measure_grid(const GeneratedGrid& g, const OceanMesh& metric_input, bool fidelity) {
   GridReport r;
   const BlockGrid& grid = g.grid;
   r.blocks = grid.num_fragments();
@@ -56,9 +60,23 @@ GridReport measure_grid(const GeneratedGrid& g, const OceanMesh& metric_input) {
   r.input_triangles = metric_input.num_triangles();
   r.input_quality = quality_stats(triangle_quality(metric_input));
   r.input_cfl = cfl_stats(cfl_quotients(metric_input));
-  const auto tris = grid.triangles();
-  r.fidelity = measure_fidelity(grid.xy, tris, active, g.coast, g.blocks.fields.size);
+  if (fidelity) r.fidelity = measure_grid_fidelity(g);
   return r;
+}
+
+nlohmann::json fidelity_json(const Fidelity& f) {
+  return {{"grid_to_coast", distance_json(f.grid_to_coast)},
+          {"coast_to_grid", distance_json(f.coast_to_grid)},
+          {"hausdorff_m", num(f.hausdorff)},
+          {"hausdorff_rel", num(f.hausdorff_relative)},
+          {"islands",
+           {{"total", f.islands.islands},
+            {"resolvable", f.islands.resolvable},
+            {"visible", f.islands.visible},
+            {"missing", f.islands.missing},
+            {"missing_area_m2", f.islands.missing_area},
+            {"missing_elements", f.islands.missing_elements},
+            {"missing_covered", f.islands.missing_covered}}}};
 }
 
 nlohmann::json report_json(const GridReport& r, const GeneratedGrid& g) {
@@ -80,19 +98,7 @@ nlohmann::json report_json(const GridReport& r, const GeneratedGrid& g) {
                 {"triangles", r.input_triangles},
                 {"quality", {{"min", num(r.input_quality.min)}, {"mean", num(r.input_quality.mean)}}},
                 {"cfl", {{"min", num(r.input_cfl.min)}, {"max", num(r.input_cfl.max)}, {"dry", r.input_cfl.dry}}}};
-  const Fidelity& f = r.fidelity;
-  j["fidelity"] = {{"grid_to_coast", distance_json(f.grid_to_coast)},
-                   {"coast_to_grid", distance_json(f.coast_to_grid)},
-                   {"hausdorff_m", num(f.hausdorff)},
-                   {"hausdorff_rel", num(f.hausdorff_relative)},
-                   {"islands",
-                    {{"total", f.islands.islands},
-                     {"resolvable", f.islands.resolvable},
-                     {"visible", f.islands.visible},
-                     {"missing", f.islands.missing},
-                     {"missing_area_m2", f.islands.missing_area},
-                     {"missing_elements", f.islands.missing_elements},
-                     {"missing_covered", f.islands.missing_covered}}}};
+  j["fidelity"] = fidelity_json(r.fidelity);
   const AdaptReport& a = g.adapt.report;
   j["boundary"] = {{"vertices", a.boundary_vertices},
                    {"on_coastline", a.boundary_on_contour},

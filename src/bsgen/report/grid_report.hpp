@@ -34,8 +34,16 @@ struct GridReport {
   Fidelity fidelity;
 };
 
-/// Measures `g` against the input mesh it was generated from (metres). Deterministic.
-GridReport measure_grid(const GeneratedGrid& g, const OceanMesh& metric_input);
+/// Measures `g` against the input mesh it was generated from (metres). Deterministic. With `fidelity` false the
+/// coastline fidelity (the costliest measure: 0.16 s of 0.19 at Mediterranean 4000 × 128) is left default, for a
+/// caller that computes it with measure_grid_fidelity beside other work.
+GridReport measure_grid(const GeneratedGrid& g, const OceanMesh& metric_input, bool fidelity = true);
+
+/// GridReport::fidelity of `g`: its active boundary against the input's coastline, and the islands it shows.
+Fidelity measure_grid_fidelity(const GeneratedGrid& g);
+
+/// report.json's `fidelity` object (below).
+nlohmann::json fidelity_json(const Fidelity& f);
 
 /// report.json: `blocks`, `elements_per_block`, `nodes_per_block_edge`, `exastencils_compatible`, `triangles`,
 /// `active_triangles`, `masked_fraction`, `quality` {min, mean, histogram (10 bins of 0.1, active triangles),
