@@ -100,7 +100,8 @@ void build_quads(BlockStructure& out, HalfedgeMesh& hm, const OceanMesh& metric_
 } // namespace
 
 BlockStructure build_block_structure(const OceanMesh& metric_mesh, const Options& options, Progress* progress,
-                                     const MeshFields* given_fields, const Coastline* given_coast) {
+                                     const MeshFields* given_fields, const Coastline* given_coast,
+                                     const std::function<void()>& beside_fields) {
   options.validate();
   if (metric_mesh.crs.kind == CoordinateKind::Geographic)
     throw OptionError("build_block_structure needs metric coordinates: project lon/lat input first");
@@ -120,12 +121,16 @@ BlockStructure build_block_structure(const OceanMesh& metric_mesh, const Options
   if (given_fields) {
     out.fields = *given_fields;
     hm.reset(new HalfedgeMesh(to_halfedge(metric_mesh))); // constructed in place: OpenMesh has no move
+    if (beside_fields) beside_fields();
   } else {
     StageClock clock(progress, out.timings, "fields");
     raster = rasterise_fields(metric_mesh, options.fields);
     out.fields = std::move(raster.fields);
     run_side_by_side([&] { harmonic_extension(out.fields.size, raster.fixed, options.fields.harmonic); },
-                     [&] { hm.reset(new HalfedgeMesh(to_halfedge(metric_mesh))); });
+                     [&] {
+                       hm.reset(new HalfedgeMesh(to_halfedge(metric_mesh)));
+                       if (beside_fields) beside_fields();
+                     });
     clock.done(fmt::format("{} x {} grid nodes", out.fields.size.nx(), out.fields.size.ny()));
     depth_job = [&] {
       const auto t0 = std::chrono::steady_clock::now();

@@ -3,6 +3,8 @@
 // simplify (§3.1) → remesh with the exact count 2·N_B (§3.2) → parity split if needed → Blossom-Quad + triangle
 // merging (§3.3) → quad smoothing.
 
+#include <functional>
+
 #include "bsgen/core/progress.hpp"
 #include "bsgen/core/stage_clock.hpp"
 #include "bsgen/fields/coastline.hpp"
@@ -31,11 +33,14 @@ struct BlockStructure {
 
 /// Runs §3 on `metric_mesh` (metric coordinates, OceanMesh invariants). The background fields are built from the mesh
 /// (stage "fields") unless `fields` is given; the coastline that channel closing measures widths against is built from
-/// it unless `coast` (the same mesh's) is given.
+/// it unless `coast` (the same mesh's) is given. `beside_fields`, when set, is an independent job of the caller's (it
+/// may read `metric_mesh` and must not touch the result): it runs on the second core while the size field is
+/// extended, which is sequential (about 0.15 s at the Mediterranean), or first when `fields` is given.
 /// Postcondition: quads.quads.size() == options.blocks, every quad CCW and simple.
 /// Throws OptionError when options are impossible (blocks < 1, or a block count the domain's topology cannot reach,
 /// with the reason and the nearest feasible value) and std::runtime_error if a stage fails its own postcondition.
 BlockStructure build_block_structure(const OceanMesh& metric_mesh, const Options& options, Progress* progress = nullptr,
-                                     const MeshFields* fields = nullptr, const Coastline* coast = nullptr);
+                                     const MeshFields* fields = nullptr, const Coastline* coast = nullptr,
+                                     const std::function<void()>& beside_fields = {});
 
 } // namespace bsgen

@@ -1,6 +1,7 @@
 #include "bsgen/pipeline/generate.hpp"
 
 #include <chrono>
+#include <optional>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -20,7 +21,10 @@ GeneratedGrid generate_grid(const OceanMesh& metric_mesh, const Options& options
     out.coast = build_coastline(metric_mesh);
     clock.done(fmt::format("{} segments, {} loops", out.coast.size(), out.coast.loops().size()));
   }
-  out.blocks = build_block_structure(metric_mesh, options, progress, nullptr, &out.coast);
+  // The input's triangle index (for the depth of grid nodes, stage "attributes") is built beside the size field.
+  std::optional<TriangleLocator> locator;
+  out.blocks =
+      build_block_structure(metric_mesh, options, progress, nullptr, &out.coast, [&] { locator.emplace(metric_mesh); });
   out.timings.insert(out.timings.end(), out.blocks.timings.begin(), out.blocks.timings.end());
   {
     StageClock clock(progress, out.timings, "refine");
@@ -41,8 +45,7 @@ GeneratedGrid generate_grid(const OceanMesh& metric_mesh, const Options& options
     // Depth by linear interpolation in the input mesh; nodes outside it (masked land, or a boundary vertex that
     // could not reach the coast) take the harmonically extended depth field. Boundary kinds and forcing.
     StageClock clock(progress, out.timings, "attributes");
-    const TriangleLocator locator(metric_mesh);
-    out.grid.depth = interpolate_depth(out.grid.xy, metric_mesh, locator, &out.blocks.fields.depth);
+    out.grid.depth = interpolate_depth(out.grid.xy, metric_mesh, *locator, &out.blocks.fields.depth);
     const auto tris = out.grid.triangles();
     out.boundary = classify_active_boundary(out.grid.xy, tris, out.adapt.active, out.coast);
     out.mask_codes = exastencils_mask_codes(tris, out.adapt.active, out.boundary);
