@@ -165,6 +165,8 @@ BSGEN_DMO_INLINE std::array<double, 2> ring_extent(const OneRings& rings, const 
 /// An accepted move must gain this much quality in double precision (all metrics here are O(1)): it keeps "quality
 /// never decreases" robust to the rounding of re-evaluating in a frame centred on the new position.
 inline constexpr double kMinGain = 1e-12;
+/// A float-precision gain above which the double re-check of a move without projection is skipped (optimize_vertex).
+inline constexpr double kSureGain = 1e-3;
 
 /// Index of the first maximum of q[0 … m) among the entries above −∞ (NaN entries never win); 0 if there is none.
 /// One SIMD pass keeps each lane's best value and the index where it first occurred; the lanes are then merged
@@ -270,13 +272,23 @@ BSGEN_DMO_INLINE bool optimize_vertex(const OneRings& rings, const Vec2* pos, in
   double lx = bx, ly = by;
   Vec2 target = fan.absolute(lx, ly);
   double qb = q0, qa = best;
+  bool skip_check = false;
   if constexpr (!is_identity_projection<Projection>()) {
     // Land exactly on the projection's image rather than on its float rounding.
     target = projection(v, target);
     lx = (target.x - o.x) / scale;
     ly = (target.y - o.y) / scale;
   }
-  {
+  if constexpr (requires { requires Metric::continuous; }) {
+    if (is_identity_projection<Projection>() && std::is_same_v<T, float> && std::isfinite(double(q0)) &&
+        std::isfinite(double(best)) && double(best) - double(q0) > kSureGain)
+      skip_check = true;
+  }
+  if (skip_check) {
+    // A float gain this large is a double gain above kMinGain too for a continuous metric (the float kernels err
+    // by about 1e-6 on these O(1) values in the fan's unit frame), so the re-check could only agree: skipped, the
+    // same decision. Not for the density metric, which jumps at q̂: a float value just above q̂ can be q̂ in double.
+  } else {
     // Re-check in double (also for T = double: kMinGain applies to every accepted move).
     FanView<double> fd = make_fan<double>(rings, pos, v, o, scale, ws);
     prepare_fan(metric, fd);

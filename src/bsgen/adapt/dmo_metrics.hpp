@@ -224,6 +224,8 @@ BSGEN_DMO_INLINE void fan_min_mean_ratio(const FanView<T>& fan, const T* __restr
 
 /// Minimum mean ratio over the fan (the paper's mean-ratio vertex metric).
 struct MeanRatio {
+  /// Continuous in the candidate (no branch on a threshold): a large float gain is a double gain (optimize_vertex).
+  static constexpr bool continuous = true;
   template <class T>
   BSGEN_DMO_INLINE void operator()(const FanView<T>& fan, const T* cx, const T* cy, int m, T* q) const {
     fan_min_mean_ratio(fan, cx, cy, m, q);
