@@ -167,6 +167,8 @@ BSGEN_DMO_INLINE std::array<double, 2> ring_extent(const OneRings& rings, const 
 inline constexpr double kMinGain = 1e-12;
 /// A float-precision gain above which the double re-check of a move without projection is skipped (optimize_vertex).
 inline constexpr double kSureGain = 1e-3;
+/// For a metric with a jump (DensityMeanRatio::jump_distance): how clear of it, in float, both ends must be.
+inline constexpr double kJumpMargin = 1e-4;
 
 /// Index of the first maximum of q[0 … m) among the entries above −∞ (NaN entries never win); 0 if there is none.
 /// One SIMD pass keeps each lane's best value and the index where it first occurred; the lanes are then merged
@@ -279,15 +281,21 @@ BSGEN_DMO_INLINE bool optimize_vertex(const OneRings& rings, const Vec2* pos, in
     lx = (target.x - o.x) / scale;
     ly = (target.y - o.y) / scale;
   }
-  if constexpr (requires { requires Metric::continuous; }) {
-    if (is_identity_projection<Projection>() && std::is_same_v<T, float> && std::isfinite(double(q0)) &&
-        std::isfinite(double(best)) && double(best) - double(q0) > kSureGain)
-      skip_check = true;
+  if constexpr (is_identity_projection<Projection>() && std::is_same_v<T, float>) {
+    const bool large =
+        std::isfinite(double(q0)) && std::isfinite(double(best)) && double(best) - double(q0) > kSureGain;
+    if constexpr (requires { requires Metric::continuous; }) {
+      skip_check = large;
+    } else if constexpr (requires { metric.jump_distance(fan, T(0), T(0)); }) {
+      skip_check = large && metric.jump_distance(fan, T(0), T(0)) > T(kJumpMargin) &&
+                   metric.jump_distance(fan, bx, by) > T(kJumpMargin);
+    }
   }
   if (skip_check) {
     // A float gain this large is a double gain above kMinGain too for a continuous metric (the float kernels err
     // by about 1e-6 on these O(1) values in the fan's unit frame), so the re-check could only agree: skipped, the
-    // same decision. Not for the density metric, which jumps at q̂: a float value just above q̂ can be q̂ in double.
+    // same decision. The density metric jumps at q̂ (a float value just above q̂ can be q̂ in double), so for it
+    // both ends of the move must also lie clear of the jump.
   } else {
     // Re-check in double (also for T = double: kMinGain applies to every accepted move).
     FanView<double> fd = make_fan<double>(rings, pos, v, o, scale, ws);

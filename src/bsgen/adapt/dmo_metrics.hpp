@@ -349,6 +349,14 @@ template <class SizeFn> struct DensityMeanRatio {
     }
   }
 
+  /// How far the fan's mean ratio at local (x, y) lies from q̂, where this metric jumps: optimize_vertex skips the
+  /// double re-check of a move only when both its ends are clear of the jump.
+  template <class T> BSGEN_DMO_INLINE T jump_distance(const FanView<T>& fan, T x, T y) const {
+    T qm;
+    fan_min_mean_ratio(fan, &x, &y, 1, &qm);
+    return std::fabs(qm - T(q_hat));
+  }
+
   // The per-vertex samples of a run in progress (a cache: the metric's value does not depend on it).
   mutable std::vector<double> h_at_{};
   mutable bool cached_ = false;
