@@ -248,6 +248,41 @@ TEST(TriangleLocator, LocatesCentroidsVerticesAndOutsidePoints) {
   EXPECT_EQ(loc.locate({NAN, 0}), -1);
 }
 
+// locate_if over a subset (every third triangle) finds what a locator of that subset alone finds, at the nodes
+// (shared by several triangles, so the predicate decides) and at random points.
+TEST(TriangleLocator, LocateIfMatchesALocatorOfTheSubset) {
+  const OceanMesh mesh = make_example({"archipelago", 0.0, 1});
+  const TriangleLocator all(mesh);
+  OceanMesh sub;
+  sub.xy = mesh.xy;
+  sub.depth = mesh.depth;
+  std::vector<int> original;
+  for (int t = 0; t < static_cast<int>(mesh.num_triangles()); ++t)
+    if (t % 3 == 0) {
+      sub.triangles.push_back(mesh.triangles[t]);
+      original.push_back(t);
+    }
+  const TriangleLocator part(sub);
+  std::vector<Vec2> pts = mesh.xy;
+  const BBox box = [&] {
+    BBox b;
+    for (const Vec2 p : mesh.xy)
+      b.add(p);
+    return b;
+  }();
+  const auto extra = random_points(box, 5000, 11);
+  pts.insert(pts.end(), extra.begin(), extra.end());
+  int found = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const int s = part.locate(pts[i]);
+    const int t = all.locate_if(pts[i], [](int u) { return u % 3 == 0; });
+    ASSERT_EQ(t, s < 0 ? -1 : original[s]) << i;
+    found += t >= 0;
+  }
+  EXPECT_GT(found, static_cast<int>(mesh.num_nodes()) / 2);
+  EXPECT_EQ(all.locate_if({NAN, 0}, [](int) { return true; }), -1);
+}
+
 TEST(TriangleLocator, FindsEveryNodeIncludingTheBoundingBoxCorners) {
   // Spacing 0.1: the grid's top and right ends (origin + n·cell) round differently from the largest coordinates.
   for (int n : {3, 7, 10}) {

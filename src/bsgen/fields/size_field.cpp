@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include <omp.h>
 
@@ -197,10 +198,10 @@ RasterisedFields rasterise_fields(const OceanMesh& mesh, const FieldOptions& opt
   if (mesh.crs.kind == CoordinateKind::Geographic)
     throw OptionError("background fields need metric coordinates; project the geographic mesh first");
   const std::vector<double> h = vertex_mean_edge_length(mesh);
-  const ScalarGrid geometry = field_grid(mesh, h, options);
-  RasterisedFields r{{ScalarGrid(geometry.box(), geometry.nx(), geometry.ny()),
-                      ScalarGrid(geometry.box(), geometry.nx(), geometry.ny())},
-                     {}};
+  // field_grid's grid (all zero) becomes the size field: one 8 MB grid less to allocate and fill at 10⁶ nodes.
+  ScalarGrid geometry = field_grid(mesh, h, options);
+  ScalarGrid depth(geometry.box(), geometry.nx(), geometry.ny());
+  RasterisedFields r{{std::move(geometry), std::move(depth)}, {}};
   // One rasterisation for both fields (same triangles, same barycentrics).
   const std::array<const std::vector<double>*, 2> values{&h, &mesh.depth};
   const std::array<ScalarGrid*, 2> grids{&r.fields.size, &r.fields.depth};

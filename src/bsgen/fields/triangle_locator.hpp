@@ -28,6 +28,16 @@ public:
   /// The smallest index of a triangle whose closed area contains p (exact predicates, so a point on a shared edge
   /// or vertex is always found), or −1 when p is outside the mesh.
   int locate(Vec2 p) const;
+  /// The smallest index t of a triangle whose closed area contains p with pred(t) true, or −1: locate() restricted
+  /// to a subset (e.g. the active triangles of a grid) without a second index over that subset.
+  template <class Pred> int locate_if(Vec2 p, Pred&& pred) const {
+    if (nx_ == 0 || !is_finite(p) || !box_.contains(p)) return -1;
+    const std::size_t c = static_cast<std::size_t>(cell_index(p.y, origin_.y, cell_.y, ny_)) * nx_ +
+                          cell_index(p.x, origin_.x, cell_.x, nx_);
+    for (int k = start_[c]; k < start_[c + 1]; ++k)
+      if (pred(items_[k]) && contains(items_[k], p)) return items_[k];
+    return -1;
+  }
   /// locate() plus barycentric coordinates (computed in double, clamped to ≥ 0 and renormalised).
   TriangleLocation locate_barycentric(Vec2 p) const;
   /// locate() for many points, OpenMP-parallel, deterministic.

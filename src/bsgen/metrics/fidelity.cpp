@@ -98,25 +98,26 @@ Fidelity measure_fidelity(std::span<const Vec2> nodes, std::span<const std::arra
   }
   act.depth.assign(act.xy.size(), 0.0);
   if (act.triangles.empty() || coast.empty()) return f;
-  // The active boundary and its distances, and two spatial indexes of 10⁵–10⁶ triangles each: three independent
-  // jobs, taken by whichever core is free.
+  // The active boundary and its distances, and a spatial index of the whole grid (10⁵–10⁶ triangles): two
+  // independent jobs, one per core. A lattice point is covered when an active grid triangle holds it (locate_if: no
+  // second index over the active triangles, 70 ms less at 4000 × 128).
   OceanMesh full;
   full.xy.assign(nodes.begin(), nodes.end());
   full.triangles.assign(triangles.begin(), triangles.end());
   full.depth.assign(full.xy.size(), 0.0);
-  std::optional<TriangleLocator> all_index, covered_index;
+  std::optional<TriangleLocator> all_index;
   const std::vector<std::function<void()>> jobs{[&] {
                                                   const Coastline grid_coast = build_coastline(act);
                                                   f.grid_to_coast = sample_distances(grid_coast, coast, size);
                                                   f.coast_to_grid = sample_distances(coast, grid_coast, size);
                                                 },
-                                                [&] { all_index.emplace(full); }, [&] { covered_index.emplace(act); }};
+                                                [&] { all_index.emplace(full); }};
   run_jobs(jobs);
   f.hausdorff = std::max(f.grid_to_coast.max, f.coast_to_grid.max);
   f.hausdorff_relative = std::max(f.grid_to_coast.max_relative, f.coast_to_grid.max_relative);
 
   // Islands.
-  const TriangleLocator &all = *all_index, &covered = *covered_index;
+  const TriangleLocator& all = *all_index;
   const auto& loops = coast.loops();
   std::vector<int> state(loops.size(), 0); // 0 not an island, 1 too small, 2 visible, 3 missing
   std::vector<double> elems(loops.size(), 0.0), cov(loops.size(), 0.0);
@@ -137,8 +138,8 @@ Fidelity measure_fidelity(std::span<const Vec2> nodes, std::span<const std::arra
                      box.lo.y + (j + 0.5) / kLattice * (box.hi.y - box.lo.y)};
         if (!inside_loop(coast, L, p)) continue;
         ++inside;
-        if (covered.locate(p) < 0) ++uncovered;
         const int t = all.locate(p);
+        if (t < 0 || (!active[t] && all.locate_if(p, [&](int u) { return active[u] != 0; }) < 0)) ++uncovered;
         if (t >= 0) {
           const auto& tr = triangles[t];
           grid_area += 0.5 * std::fabs(cross(nodes[tr[1]] - nodes[tr[0]], nodes[tr[2]] - nodes[tr[0]]));
