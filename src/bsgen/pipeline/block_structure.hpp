@@ -35,7 +35,8 @@ struct BlockStructure {
 /// (stage "fields") unless `fields` is given; the coastline that channel closing measures widths against is built from
 /// it unless `coast` (the same mesh's) is given. `beside_fields`, when set, is an independent job of the caller's (it
 /// may read `metric_mesh` and must not touch the result): it runs on the second core while the size field is
-/// extended, which is sequential (about 0.15 s at the Mediterranean), or first when `fields` is given.
+/// extended, which is sequential (about 0.15 s at the Mediterranean), or first when `fields` is given. `coast` is
+/// read only after `beside_fields` has returned, so that job may build it.
 /// Postcondition: quads.quads.size() == options.blocks, every quad CCW and simple.
 /// Throws OptionError when options are impossible (blocks < 1, or a block count the domain's topology cannot reach,
 /// with the reason and the nearest feasible value) and std::runtime_error if a stage fails its own postcondition.

@@ -16,15 +16,23 @@ GeneratedGrid generate_grid(const OceanMesh& metric_mesh, const Options& options
   const auto t0 = std::chrono::steady_clock::now();
   options.validate();
   GeneratedGrid out;
-  {
-    StageClock clock(progress, out.timings, "coastline");
-    out.coast = build_coastline(metric_mesh);
-    clock.done(fmt::format("{} segments, {} loops", out.coast.size(), out.coast.loops().size()));
-  }
-  // The input's triangle index (for the depth of grid nodes, stage "attributes") is built beside the size field.
+  // The coastline (first needed by the simplification) and the input's triangle index (for the depth of grid nodes,
+  // stage "attributes") are built beside the size field's extension, which takes longer than the half-edge mesh
+  // built there too: 25–30 ms of a stage that ran alone. Its progress line follows the block structure's.
   std::optional<TriangleLocator> locator;
-  out.blocks =
-      build_block_structure(metric_mesh, options, progress, nullptr, &out.coast, [&] { locator.emplace(metric_mesh); });
+  double coast_seconds = 0.0;
+  out.blocks = build_block_structure(metric_mesh, options, progress, nullptr, &out.coast, [&] {
+    const auto c0 = std::chrono::steady_clock::now();
+    out.coast = build_coastline(metric_mesh);
+    coast_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
+    locator.emplace(metric_mesh);
+  });
+  out.timings.push_back({"coastline", coast_seconds});
+  if (progress) {
+    progress->begin("coastline");
+    progress->end(coast_seconds, fmt::format("{} segments, {} loops (built beside the size field)", out.coast.size(),
+                                             out.coast.loops().size()));
+  }
   out.timings.insert(out.timings.end(), out.blocks.timings.begin(), out.blocks.timings.end());
   {
     StageClock clock(progress, out.timings, "refine");
