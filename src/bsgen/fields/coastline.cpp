@@ -1,11 +1,15 @@
 #include "bsgen/fields/coastline.hpp"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <numeric>
+
+#include <immintrin.h>
 #include <stdexcept>
 #include <string>
 
+#include "bsgen/core/cpu_features.hpp"
 #include "bsgen/core/error.hpp"
 #include "bsgen/fields/signed_distance.hpp"
 #include "bsgen/geometry/segment_distance.hpp"
@@ -17,6 +21,58 @@ namespace {
 
 constexpr int kLeafSize = 4;
 constexpr int kMaxStack = 128; // the median-split tree has depth ≤ log2(E) + 2
+constexpr int kMaxLocal = 64;  // nearest_cluster: gathered segments at most
+
+/// nearest_cluster's gathered segments, structure of arrays padded to whole vectors of 8: d = b − a and |d|² as
+/// project_to_segment computes them.
+struct LocalSegments {
+  alignas(64) double ax[kMaxLocal + 8], ay[kMaxLocal + 8], bx[kMaxLocal + 8], by[kMaxLocal + 8];
+  alignas(64) double dx[kMaxLocal + 8], dy[kMaxLocal + 8], len2[kMaxLocal + 8];
+  int sid[kMaxLocal + 8];
+  int n = 0;
+};
+
+// project_to_segment's squared distance for eight segments at once: the same operations in the same order (no FMA
+// contraction here; the clamps by compare-and-blend, t ≤ 0 before t ≥ 1), so each lane equals the scalar value bit
+// for bit. Then the (distance², id) minimum, as the scalar loop takes it. The per-point matching of a cluster was
+// most of nearest_cluster's time, a tenth of the boundary DMO sweeps'.
+#pragma GCC push_options
+#pragma GCC optimize("fp-contract=off")
+[[gnu::target("avx512f,avx512dq")]] int nearest_local_avx512(const LocalSegments& s, Vec2 p) {
+  const __m512d px = _mm512_set1_pd(p.x), py = _mm512_set1_pd(p.y);
+  const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0);
+  const __m512d inf = _mm512_set1_pd(std::numeric_limits<double>::infinity());
+  alignas(64) double d2s[kMaxLocal + 8];
+  __m512d best = inf;
+  for (int j = 0; j < s.n; j += 8) {
+    const __mmask8 live = static_cast<__mmask8>(s.n - j >= 8 ? 0xFFu : (1u << (s.n - j)) - 1u);
+    const __m512d ax = _mm512_load_pd(s.ax + j), ay = _mm512_load_pd(s.ay + j);
+    const __m512d dx = _mm512_load_pd(s.dx + j), dy = _mm512_load_pd(s.dy + j);
+    const __m512d len2 = _mm512_load_pd(s.len2 + j);
+    // t_raw = dot(p − a, d) / |d|² where |d|² > 0, else 0.
+    const __m512d dot =
+        _mm512_add_pd(_mm512_mul_pd(_mm512_sub_pd(px, ax), dx), _mm512_mul_pd(_mm512_sub_pd(py, ay), dy));
+    const __mmask8 positive = _mm512_cmp_pd_mask(len2, zero, _CMP_GT_OQ);
+    const __m512d t = _mm512_mask_div_pd(zero, positive, dot, len2);
+    const __mmask8 at_a = _mm512_cmp_pd_mask(t, zero, _CMP_LE_OQ);
+    const __mmask8 at_b = static_cast<__mmask8>(_mm512_cmp_pd_mask(t, one, _CMP_GE_OQ) & ~at_a);
+    __m512d qx = _mm512_add_pd(ax, _mm512_mul_pd(dx, t)), qy = _mm512_add_pd(ay, _mm512_mul_pd(dy, t));
+    qx = _mm512_mask_blend_pd(at_b, qx, _mm512_load_pd(s.bx + j));
+    qy = _mm512_mask_blend_pd(at_b, qy, _mm512_load_pd(s.by + j));
+    qx = _mm512_mask_blend_pd(at_a, qx, ax);
+    qy = _mm512_mask_blend_pd(at_a, qy, ay);
+    const __m512d rx = _mm512_sub_pd(px, qx), ry = _mm512_sub_pd(py, qy);
+    const __m512d d2 = _mm512_mask_blend_pd(live, inf, _mm512_add_pd(_mm512_mul_pd(rx, rx), _mm512_mul_pd(ry, ry)));
+    _mm512_store_pd(d2s + j, d2);
+    best = _mm512_min_pd(best, d2);
+  }
+  const double b = _mm512_reduce_min_pd(best);
+  int id = INT_MAX;
+  for (int j = 0; j < s.n; ++j)
+    if (d2s[j] == b && s.sid[j] < id) id = s.sid[j];
+  return id;
+}
+#pragma GCC pop_options
 
 double polygon_area(const std::vector<Vec2>& pts) {
   if (pts.empty()) return 0.0;
@@ -436,7 +492,6 @@ void Coastline::nearest_cluster(std::span<const Vec2> points, std::span<NearestH
   const double dc = std::sqrt(segment_distance2(c, segments_[bound_segment].a, segments_[bound_segment].b));
   // Every segment within r of c (closed), in leaf order; the slack covers the rounding of the distances compared.
   const double r = (dc + 2.0 * std::sqrt(reach2)) * (1.0 + 1e-9) + tol_ + 1e-12 * (std::fabs(c.x) + std::fabs(c.y));
-  constexpr int kMaxLocal = 64;
   int local[kMaxLocal];
   int n = 0;
   const double lim = r * r;
@@ -449,6 +504,19 @@ void Coastline::nearest_cluster(std::span<const Vec2> points, std::span<NearestH
     local[n++] = k;
     return true;
   });
+  static const bool avx512 = cpu_has_avx512();
+  LocalSegments soa;
+  if (avx512 && n <= kMaxLocal) {
+    soa.n = n;
+    const int padded = (n + 7) / 8 * 8;
+    for (int j = 0; j < padded; ++j) {
+      const int k = local[std::min(j, n - 1)]; // the padding repeats the last segment (masked off)
+      const Vec2 a = leaf_a_[k], b = leaf_b_[k], d = b - a;
+      soa.ax[j] = a.x, soa.ay[j] = a.y, soa.bx[j] = b.x, soa.by[j] = b.y;
+      soa.dx[j] = d.x, soa.dy[j] = d.y, soa.len2[j] = norm2(d);
+      soa.sid[j] = order_[k];
+    }
+  }
   for (std::size_t i = 0; i < points.size(); ++i) {
     const Vec2 p = points[i];
     if (n > kMaxLocal) {
@@ -456,15 +524,19 @@ void Coastline::nearest_cluster(std::span<const Vec2> points, std::span<NearestH
       continue;
     }
     // The same (distance², id) minimum as nearest(), over the gathered segments.
-    double best2 = INFINITY;
     int best = -1;
-    for (int j = 0; j < n; ++j) {
-      const int k = local[j];
-      const double d2 = segment_distance2(p, leaf_a_[k], leaf_b_[k]);
-      const int sid = order_[k];
-      if (d2 < best2 || (d2 == best2 && sid < best)) {
-        best2 = d2;
-        best = sid;
+    if (avx512) {
+      best = nearest_local_avx512(soa, p);
+    } else {
+      double best2 = INFINITY;
+      for (int j = 0; j < n; ++j) {
+        const int k = local[j];
+        const double d2 = segment_distance2(p, leaf_a_[k], leaf_b_[k]);
+        const int sid = order_[k];
+        if (d2 < best2 || (d2 == best2 && sid < best)) {
+          best2 = d2;
+          best = sid;
+        }
       }
     }
     const auto& sg = segments_[best];
