@@ -3,11 +3,13 @@
 #include <chrono>
 #include <cmath>
 #include <iostream>
+#include <random>
 
 #include <gtest/gtest.h>
 #include <omp.h>
 
 #include "bsgen/core/error.hpp"
+#include "bsgen/examples/example_domains.hpp"
 #include "bsgen/fields/signed_distance.hpp"
 #include "bsgen/io/load_mesh.hpp"
 #if __has_include("bsgen/pipeline/block_structure.hpp")
@@ -100,6 +102,35 @@ TEST(Masking, OutsideAreaFractionMatchesExactClipping) {
   // Fully inside / outside.
   EXPECT_EQ(outside_area_fraction(sq, {0, 0}, {0.5, 0}, {0, 0.5}), 0.0);
   EXPECT_EQ(outside_area_fraction(sq, {2, 0}, {2.5, 0}, {2, 0.5}), 1.0);
+}
+
+// The crossing-parity classification of the area samples agrees with domain_side at every sample: triangles of
+// every size scattered over a fractal archipelago, the samples placed as outside_area_fraction places them.
+TEST(Masking, OutsideAreaFractionCountsTheSamplesOutside) {
+  const Coastline c = build_coastline(make_example({"archipelago", 0.0, 1}));
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> ux(c.bbox().lo.x, c.bbox().hi.x), uy(c.bbox().lo.y, c.bbox().hi.y);
+  const double span = std::max(c.bbox().size().x, c.bbox().size().y);
+  int mixed = 0;
+  for (int k = 0; k < 400; ++k) {
+    const double w = span * std::pow(10.0, -3.0 + 2.5 * (k % 8) / 7.0);
+    const Vec2 a{ux(rng), uy(rng)};
+    std::uniform_real_distribution<double> off(-w, w);
+    const Vec2 b = a + Vec2{off(rng), off(rng)}, d = a + Vec2{off(rng), off(rng)};
+    const int level = 1 + k % 4, m = 1 << level;
+    const Vec2 e1 = (b - a) / m, e2 = (d - a) / m;
+    int outside = 0;
+    for (int i = 0; i < m; ++i)
+      for (int j = 0; i + j < m; ++j) {
+        outside += domain_side(c, a + (i + 1.0 / 3.0) * e1 + (j + 1.0 / 3.0) * e2) == DomainSide::Outside;
+        if (i + j < m - 1)
+          outside += domain_side(c, a + (i + 2.0 / 3.0) * e1 + (j + 2.0 / 3.0) * e2) == DomainSide::Outside;
+      }
+    const double f = outside_area_fraction(c, a, b, d, level);
+    ASSERT_EQ(f, double(outside) / (m * m)) << k;
+    mixed += f > 0.0 && f < 1.0;
+  }
+  EXPECT_GT(mixed, 40); // many triangles straddle the coast
 }
 
 TEST(Masking, IslandAndThinStrait) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <map>
 #include <queue>
@@ -11,6 +12,7 @@
 #include <string>
 #include <utility>
 
+#include "bsgen/core/cpu_features.hpp"
 #include "bsgen/core/error.hpp"
 #include "bsgen/core/union_find.hpp"
 #include "bsgen/fields/signed_distance.hpp"
@@ -517,15 +519,42 @@ bool point_in_loop(const Coastline& coast, const CoastLoop& loop, Vec2 p) {
   return in;
 }
 
-/// Crossing of the closed segment g → p by the contour segment (a, b): the endpoints of (a, b) strictly on opposite
-/// sides of the line g p (a vertex ON the line counts as left, consistently for both segments sharing it, so the
-/// parity is right when the line passes through a contour vertex) and g, p strictly on opposite sides of (a, b).
-bool crosses(Vec2 g, Vec2 p, Vec2 a, Vec2 b) {
-  const bool la = orient2d(g, p, a) >= 0.0, lb = orient2d(g, p, b) >= 0.0;
-  if (la == lb) return false;
-  const double og = orient2d(a, b, g), op = orient2d(a, b, p);
-  return (og > 0.0 && op < 0.0) || (og < 0.0 && op > 0.0);
+// The crossing parities of the samples p_k = (px, py)[k], k < n, against the contour segments `local`: flip[k] is
+// toggled for each segment (a, b) that crosses the closed segment g → p_k: a and b strictly on opposite sides of the
+// line g p_k (a vertex ON the line counts as left, consistently for both segments sharing it, so the parity is right
+// when the line passes through a contour vertex) and g, p_k strictly on opposite sides of (a, b). The samples are the
+// inner loop so that it vectorises (samples outside with a branch per segment was most of the masking's
+// classification); every orientation takes orient2d's operations in its order (no FMA contraction).
+#pragma GCC push_options
+#pragma GCC optimize("fp-contract=off")
+[[gnu::always_inline]] inline void crossing_parities(Vec2 g, const double* px, const double* py, int n,
+                                                     const std::vector<std::array<Vec2, 2>>& local,
+                                                     std::int64_t* flip) {
+  for (const auto& s : local) {
+    const Vec2 a = s[0], b = s[1];
+    const Vec2 ag = a - g, bg = b - g, ba = b - a;
+    const double og = orient2d(a, b, g);
+    if (og == 0.0) continue; // g on the segment's line: crosses() is false for every sample
+    const bool g_left = og > 0.0;
+    for (int k = 0; k < n; ++k) {
+      const double ux = px[k] - g.x, uy = py[k] - g.y;
+      const bool la = ux * ag.y - uy * ag.x >= 0.0, lb = ux * bg.y - uy * bg.x >= 0.0;
+      const double op = ba.x * (py[k] - a.y) - ba.y * (px[k] - a.x);
+      const bool opposite = g_left ? op < 0.0 : op > 0.0;
+      flip[k] ^= static_cast<std::int64_t>((la != lb) & opposite);
+    }
+  }
 }
+[[gnu::target("avx512f,avx512dq,avx512bw,avx512vl")]] void
+crossing_parities_avx512(Vec2 g, const double* px, const double* py, int n,
+                         const std::vector<std::array<Vec2, 2>>& local, std::int64_t* flip) {
+  crossing_parities(g, px, py, n, local, flip);
+}
+void crossing_parities_generic(Vec2 g, const double* px, const double* py, int n,
+                               const std::vector<std::array<Vec2, 2>>& local, std::int64_t* flip) {
+  crossing_parities(g, px, py, n, local, flip);
+}
+#pragma GCC pop_options
 
 /// Midpoint-rule outside fraction; *inside_point gets the first sample in the water (unchanged if none).
 /// Each sample's status is the centroid's status flipped by the parity of the crossings of centroid → sample with the
@@ -537,39 +566,45 @@ double sample_fraction(const Coastline& coast, Vec2 a, Vec2 b, Vec2 c, int level
   const Vec2 e1 = (b - a) / m, e2 = (c - a) / m;
   const Vec2 g = (a + b + c) / 3.0;
   const DomainSide gs = centroid_side ? *centroid_side : domain_side(coast, g);
-  std::vector<std::array<Vec2, 2>> local;
+  // The m² samples in their order: two per lattice cell, (i + 1/3, j + 1/3) then (i + 2/3, j + 2/3).
+  const int n = m * m;
+  std::vector<double> px(n), py(n);
+  {
+    int k = 0;
+    const auto add = [&](double u, double v) {
+      const Vec2 p = a + u * e1 + v * e2;
+      px[k] = p.x;
+      py[k++] = p.y;
+    };
+    for (int i = 0; i < m; ++i)
+      for (int j = 0; i + j < m; ++j) {
+        add(i + 1.0 / 3.0, j + 1.0 / 3.0);
+        if (i + j < m - 1) add(i + 2.0 / 3.0, j + 2.0 / 3.0);
+      }
+  }
+  std::vector<std::int64_t> flip(n, 0);
   if (gs != DomainSide::OnContour) {
     const double r = std::max({distance(g, a), distance(g, b), distance(g, c)});
+    std::vector<std::array<Vec2, 2>> local;
     for (const NearestHit& h : coast.within(g, r * (1.0 + 1e-9) + 1e-300)) {
       const CoastSegment& seg = coast.segments()[h.segment];
       local.push_back({seg.a, seg.b});
     }
+    static const bool avx512 = cpu_has_avx512();
+    (avx512 ? crossing_parities_avx512 : crossing_parities_generic)(g, px.data(), py.data(), n, local, flip.data());
   }
   int outside = 0;
   bool have = false;
-  auto test = [&](double u, double v) {
-    const Vec2 p = a + u * e1 + v * e2;
-    bool out;
-    if (gs == DomainSide::OnContour) {
-      out = domain_side(coast, p) == DomainSide::Outside;
-    } else {
-      bool parity = false;
-      for (const auto& s : local)
-        parity ^= crosses(g, p, s[0], s[1]);
-      out = (gs == DomainSide::Outside) != parity;
-    }
+  for (int k = 0; k < n; ++k) {
+    const bool out = gs == DomainSide::OnContour ? domain_side(coast, {px[k], py[k]}) == DomainSide::Outside
+                                                 : (gs == DomainSide::Outside) != (flip[k] != 0);
     if (out)
       ++outside;
     else if (!have) {
       have = true;
-      if (inside_point) *inside_point = p;
+      if (inside_point) *inside_point = {px[k], py[k]};
     }
-  };
-  for (int i = 0; i < m; ++i)
-    for (int j = 0; i + j < m; ++j) {
-      test(i + 1.0 / 3.0, j + 1.0 / 3.0);
-      if (i + j < m - 1) test(i + 2.0 / 3.0, j + 2.0 / 3.0);
-    }
+  }
   return static_cast<double>(outside) / (static_cast<double>(m) * m);
 }
 
