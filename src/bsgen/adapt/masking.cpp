@@ -124,10 +124,12 @@ int components(const Topo& tp, const std::vector<std::uint8_t>& active, std::vec
   }
   comp.assign(tp.nt, -1);
   int nc = 0;
+  // Parents only decrease and only join active triangles, so parent[t] is an active triangle of t's set with
+  // parent[t] ≤ t: labelled already, or t itself (a root). One look-up per triangle instead of a find().
   for (int t = 0; t < tp.nt; ++t) {
     if (!active[t]) continue;
-    const int r = sets.find(t); // the smallest index of t's set, r ≤ t: labelled already, or t itself
-    comp[t] = r == t ? nc++ : comp[r];
+    const int p = sets.parent[t];
+    comp[t] = p == t ? nc++ : comp[p];
   }
   return nc;
 }
