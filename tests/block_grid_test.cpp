@@ -5,6 +5,7 @@
 #include <set>
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include "bsgen/mesh/quad_mesh.hpp"
 #include "bsgen/refine/structured_refinement.hpp"
@@ -239,6 +240,19 @@ TEST(BlockGrid, CheckDetectsBrokenGrids) {
     for (auto& s : g.fragments[0].sides)
       if (s.neighbour < 0) s.kind = BoundaryKind::Interior;
     EXPECT_NE(check_block_grid(g), "");
+  }
+  {
+    // Two broken fragments, checked in parallel: the first in index order is named, whatever the thread count.
+    BlockGrid g = good;
+    for (int f : {3, 1})
+      for (auto& s : g.fragments[f].sides)
+        if (s.neighbour < 0) s.kind = BoundaryKind::Interior;
+    const int saved = omp_get_max_threads();
+    for (int threads : {1, 2}) {
+      omp_set_num_threads(threads);
+      EXPECT_EQ(check_block_grid(g).rfind("fragment 1 side", 0), 0u) << check_block_grid(g);
+    }
+    omp_set_num_threads(saved);
   }
   {
     BlockGrid g = good; // stale node → fragment index

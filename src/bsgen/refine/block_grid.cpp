@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <string>
 #include <unordered_map>
+
+#include "bsgen/core/side_by_side.hpp"
 
 namespace bsgen {
 
@@ -129,9 +132,10 @@ std::string check_block_grid(const BlockGrid& grid) {
     if (!is_finite(grid.xy[v])) return "node " + std::to_string(v) + " has a non-finite position";
   }
 
-  // The messages are built only on failure: 4000 fragments' prefixes were a third of this check.
-  std::vector<int> own, theirs, mine;
-  for (int f = 0; f < nf; ++f) {
+  // The messages are built only on failure: 4000 fragments' prefixes were a third of this check. Fragments are
+  // checked in parallel; the first failing one in index order is reported, as a sequential check would.
+  const auto check_fragment = [&](int f, std::vector<int>& own, std::vector<int>& theirs,
+                                  std::vector<int>& mine) -> std::string {
     const auto fs = [f] { return "fragment " + std::to_string(f); };
     // Distinct nodes inside one fragment (so the four corners are distinct too).
     own.assign(grid.fragment_nodes.begin() + f * per, grid.fragment_nodes.begin() + (f + 1) * per);
@@ -170,6 +174,19 @@ std::string check_block_grid(const BlockGrid& grid) {
       for (int t = 1; t + 1 < n; ++t)
         if (refs[mine[t]] != 2) return ss() + ": a side node is referenced by a third fragment";
     }
+    return {};
+  };
+  {
+    std::vector<std::string> problem(static_cast<std::size_t>(nf));
+#pragma omp parallel
+    {
+      std::vector<int> own, theirs, mine;
+#pragma omp for schedule(dynamic, 64)
+      for (int f = 0; f < nf; ++f)
+        problem[f] = check_fragment(f, own, theirs, mine);
+    }
+    for (const std::string& p : problem)
+      if (!p.empty()) return p;
   }
 
   // The node → fragment index.
@@ -191,22 +208,30 @@ std::string check_block_grid(const BlockGrid& grid) {
       }
   }
 
-  const std::size_t nt = grid.num_triangles();
-  for (std::size_t t = 0; t < nt; ++t) {
-    const auto tri = grid.triangle(t);
-    if (!(orient2d(grid.xy[tri[0]], grid.xy[tri[1]], grid.xy[tri[2]]) > 0.0))
-      return "triangle " + std::to_string(t) + " (fragment " + std::to_string(t / grid.triangles_per_fragment()) +
-             ") is not counter-clockwise";
+  const long long nt = static_cast<long long>(grid.num_triangles());
+  long long first_cw = nt; // the first triangle that is not counter-clockwise, found in parallel
+#pragma omp parallel for schedule(static) reduction(min : first_cw)
+  for (long long t = 0; t < nt; ++t) {
+    const auto tri = grid.triangle(static_cast<std::size_t>(t));
+    if (!(orient2d(grid.xy[tri[0]], grid.xy[tri[1]], grid.xy[tri[2]]) > 0.0)) first_cw = std::min(first_cw, t);
   }
+  if (first_cw < nt)
+    return "triangle " + std::to_string(first_cw) + " (fragment " +
+           std::to_string(first_cw / static_cast<long long>(grid.triangles_per_fragment())) +
+           ") is not counter-clockwise";
   {
     // Distinct positions: two nodes on one point tangle nothing, yet solvers and mesh readers refuse the grid.
     std::vector<int> order(static_cast<std::size_t>(nn));
     for (int v = 0; v < nn; ++v)
       order[v] = v;
-    std::sort(order.begin(), order.end(), [&](int a, int b) {
+    const auto before = [&](int a, int b) {
       const Vec2 pa = grid.xy[a], pb = grid.xy[b];
       return pa.x != pb.x ? pa.x < pb.x : (pa.y != pb.y ? pa.y < pb.y : a < b);
-    });
+    };
+    // A strict total order (ties by index), so two sorted halves merged give the one sorted order.
+    const auto mid = order.begin() + nn / 2;
+    run_side_by_side([&] { std::sort(order.begin(), mid, before); }, [&] { std::sort(mid, order.end(), before); });
+    std::inplace_merge(order.begin(), mid, order.end(), before);
     for (std::size_t k = 0; k + 1 < order.size(); ++k) {
       const Vec2 pa = grid.xy[order[k]], pb = grid.xy[order[k + 1]];
       if (pa.x == pb.x && pa.y == pb.y)
