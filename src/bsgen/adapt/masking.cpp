@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <limits>
 #include <map>
+#include <numeric>
 #include <queue>
 #include <span>
 #include <stdexcept>
@@ -14,6 +15,7 @@
 
 #include "bsgen/core/cpu_features.hpp"
 #include "bsgen/core/error.hpp"
+#include "bsgen/core/side_by_side.hpp"
 #include "bsgen/core/union_find.hpp"
 #include "bsgen/fields/signed_distance.hpp"
 #include "bsgen/metrics/quality.hpp"
@@ -116,18 +118,39 @@ Topo build_topo(std::size_t num_nodes, const std::vector<Tri>& tris) {
 /// with a union-find whose roots are the smallest indices: most neighbours lie in the same block, a few indices
 /// away, where a depth-first search jumped across the grid (5 ms a call at 4000 × 128, about 30 calls a masking).
 int components(const Topo& tp, const std::vector<std::uint8_t>& active, std::vector<int>& comp) {
-  UnionFind sets(static_cast<std::size_t>(tp.nt));
-  for (int t = 0; t < tp.nt; ++t) {
-    if (!active[t]) continue;
-    for (const int n : tp.nbr[t])
-      if (n >= 0 && n < t && active[n]) sets.unite(n, t); // later neighbours join when they are scanned
-  }
-  comp.assign(tp.nt, -1);
+  const int nt = tp.nt, half = nt / 2;
+  // The two index halves are united side by side (a find from one half never leaves it, since unions stay inside
+  // it), the edges across them afterwards. The sets are the components whatever the order, and each root is its
+  // set's smallest index, so the labels below are the same as from one sequential scan. Sequential, this was most of
+  // the masking's sequential time (about 20 calls at 4000 × 128).
+  UnionFind sets(0);
+  sets.parent.resize(static_cast<std::size_t>(nt));
+  std::vector<std::pair<int, int>> across;
+  const auto unite_range = [&](int lo, int hi, std::vector<std::pair<int, int>>* cross) {
+    std::iota(sets.parent.begin() + lo, sets.parent.begin() + hi, lo);
+    for (int t = lo; t < hi; ++t) {
+      if (!active[t]) continue;
+      for (const int n : tp.nbr[t]) {
+        if (n < 0 || n >= t || !active[n]) continue; // later neighbours join when they are scanned
+        if (n >= lo)
+          sets.unite(n, t);
+        else if (cross)
+          cross->emplace_back(n, t);
+      }
+    }
+  };
+  run_side_by_side([&] { unite_range(0, half, nullptr); }, [&] { unite_range(half, nt, &across); });
+  for (const auto& [n, t] : across)
+    sets.unite(n, t);
+  comp.resize(static_cast<std::size_t>(nt));
   int nc = 0;
   // Parents only decrease and only join active triangles, so parent[t] is an active triangle of t's set with
   // parent[t] ≤ t: labelled already, or t itself (a root). One look-up per triangle instead of a find().
-  for (int t = 0; t < tp.nt; ++t) {
-    if (!active[t]) continue;
+  for (int t = 0; t < nt; ++t) {
+    if (!active[t]) {
+      comp[t] = -1;
+      continue;
+    }
     const int p = sets.parent[t];
     comp[t] = p == t ? nc++ : comp[p];
   }
