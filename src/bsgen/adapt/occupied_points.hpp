@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory_resource>
 #include <set>
 #include <span>
 #include <utility>
@@ -23,9 +24,18 @@ namespace bsgen {
 class OccupiedPoints {
 public:
   OccupiedPoints(std::span<const Vec2> pos, const std::vector<int>& vertices) {
+    // Sorted first and inserted at the end with a hint: linear instead of n log n comparisons, and the nodes come
+    // from one arena (40,000 coast vertices per call, a dozen calls per run, all sequential).
+    std::vector<std::pair<double, double>> points;
+    points.reserve(vertices.size());
     for (const int v : vertices)
-      held_.emplace(pos[v].x, pos[v].y);
+      points.emplace_back(pos[v].x, pos[v].y);
+    std::sort(points.begin(), points.end());
+    for (const auto& p : points)
+      held_.emplace_hint(held_.end(), p);
   }
+  OccupiedPoints(const OccupiedPoints&) = delete;
+  OccupiedPoints& operator=(const OccupiedPoints&) = delete;
   /// Whether a held point other than `from` lies within eps of y.
   bool taken(Vec2 y, Vec2 from, double eps) const {
     for (auto it = held_.lower_bound({y.x - eps, -std::numeric_limits<double>::infinity()});
@@ -41,7 +51,8 @@ public:
   }
 
 private:
-  std::set<std::pair<double, double>> held_;
+  std::pmr::monotonic_buffer_resource arena_;
+  std::pmr::set<std::pair<double, double>> held_{&arena_};
 };
 
 /// Points closer than this × a vertex's shortest incident edge count as one.
