@@ -4,10 +4,10 @@
 #include <climits>
 #include <cmath>
 #include <numeric>
-
-#include <immintrin.h>
 #include <stdexcept>
 #include <string>
+
+#include <immintrin.h>
 
 #include "bsgen/core/cpu_features.hpp"
 #include "bsgen/core/error.hpp"

@@ -73,14 +73,7 @@ bool TriangleLocator::contains(int t, Vec2 p) const {
 }
 
 int TriangleLocator::locate(Vec2 p) const {
-  if (nx_ == 0 || !is_finite(p)) return -1;
-  if (!box_.contains(p)) return -1; // the exact box of the nodes: origin + n·cell may round below its top
-  const std::size_t c = static_cast<std::size_t>(cell_index(p.y, origin_.y, cell_.y, ny_)) * nx_ +
-                        cell_index(p.x, origin_.x, cell_.x, nx_);
-  // Items are in ascending triangle order, so the first hit is the smallest containing index.
-  for (int k = start_[c]; k < start_[c + 1]; ++k)
-    if (contains(items_[k], p)) return items_[k];
-  return -1;
+  return locate_if(p, [](int) { return true; });
 }
 
 TriangleLocation TriangleLocator::locate_barycentric(Vec2 p) const {

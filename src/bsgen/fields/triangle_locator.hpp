@@ -31,9 +31,11 @@ public:
   /// The smallest index t of a triangle whose closed area contains p with pred(t) true, or −1: locate() restricted
   /// to a subset (e.g. the active triangles of a grid) without a second index over that subset.
   template <class Pred> int locate_if(Vec2 p, Pred&& pred) const {
+    // The exact box of the nodes: origin + n·cell may round below its top.
     if (nx_ == 0 || !is_finite(p) || !box_.contains(p)) return -1;
     const std::size_t c = static_cast<std::size_t>(cell_index(p.y, origin_.y, cell_.y, ny_)) * nx_ +
                           cell_index(p.x, origin_.x, cell_.x, nx_);
+    // Items are in ascending triangle order, so the first hit is the smallest such index.
     for (int k = start_[c]; k < start_[c + 1]; ++k)
       if (pred(items_[k]) && contains(items_[k], p)) return items_[k];
     return -1;
