@@ -312,9 +312,15 @@ Action add_generate_command(CLI::App& app, const Common& common) {
     ProgressBar bar(common.quiet);
     const GeneratedGrid g =
         generate_grid(lm.metric, opt, &bar, {lm.fort15 ? &*lm.fort15 : nullptr, lm.fort17 ? &*lm.fort17 : nullptr});
-    // The coastline fidelity only report.json and the summary need: measured beside the file writers.
-    GridReport r = measure_grid(g, lm.metric, false);
+    // The measures of report.json and the summary, the coastline fidelity and the topology audit against the input
+    // included, before the files: each uses every thread (beside the writers the audit ran on one core and was the
+    // longest job by far).
+    GridReport r = measure_grid(g, lm.metric);
+    r.topology = measure_grid_topology(g);
     nlohmann::json report = report_json(r, g);
+    report["fidelity"]["topology"] = topology_json(r.topology, g);
+    report["unrepresentable"] = unrepresentable_json(r.topology, g);
+    report["timings_s"]["topology_audit"] = r.topology.seconds;
     report["input"]["file"] = s->mesh;
     io::OutputContext ctx;
     ctx.name = fs::path(s->mesh).stem().string();
@@ -336,16 +342,6 @@ Action add_generate_command(CLI::App& app, const Common& common) {
     // The effective configuration (every option, defaults included): `bsgen --config OUT/config.toml generate`
     // repeats the run.
     ctx.config_toml = effective_config(app, *gen);
-    ctx.beside_files = [&] {
-      r.fidelity = measure_grid_fidelity(g);
-      r.topology = measure_grid_topology(g);
-    };
-    ctx.complete_report = [&](nlohmann::json& j) {
-      j["fidelity"] = fidelity_json(r.fidelity);
-      j["fidelity"]["topology"] = topology_json(r.topology, g);
-      j["unrepresentable"] = unrepresentable_json(r.topology, g);
-      j["timings_s"]["topology_audit"] = r.topology.seconds; // beside the file writers
-    };
     const auto files = io::write_generated_grid(folder.staging(), g, r, report, ctx);
     folder.commit();
     if (!common.quiet) {

@@ -166,38 +166,71 @@ WaterPieces water_pieces(std::span<const Vec2> nodes, std::span<const std::array
       coff[b][p + 1] = coff[b][p] + buf.contact_count[p];
     }
   }
+  // Where each triangle's pieces, members and contacts start in the result (prefix sums over the triangles), so that
+  // every array is allocated once at its size and the triangles are copied out in parallel.
   WaterPieces w;
   w.piece_start.assign(static_cast<std::size_t>(nt) + 1, 0);
-  w.water_area.assign(static_cast<std::size_t>(nt), 0.0);
-  w.member_start.push_back(0);
-  w.contact_start.push_back(0);
+  std::vector<int> mstart(static_cast<std::size_t>(nt) + 1, 0), cstart(static_cast<std::size_t>(nt) + 1, 0);
   for (int t = 0; t < nt; ++t) {
     const Slot& s = slot[t];
+    int pieces = 0, members = 0, contacts = 0;
+    if (s.count < 0) {
+      pieces = 1, contacts = 3;
+    } else if (s.count > 0) {
+      const auto& mo = moff[static_cast<std::size_t>(s.thread)];
+      const auto& co = coff[static_cast<std::size_t>(s.thread)];
+      pieces = s.count;
+      members = mo[s.first + s.count] - mo[s.first];
+      contacts = co[s.first + s.count] - co[s.first];
+    }
+    w.piece_start[t + 1] = w.piece_start[t] + pieces;
+    mstart[t + 1] = mstart[t] + members;
+    cstart[t + 1] = cstart[t] + contacts;
+  }
+  const std::size_t np = static_cast<std::size_t>(w.piece_start[nt]);
+  w.area.resize(np);
+  w.body.resize(np);
+  w.member_start.resize(np + 1);
+  w.contact_start.resize(np + 1);
+  w.members.resize(static_cast<std::size_t>(mstart[nt]));
+  w.contacts.resize(static_cast<std::size_t>(cstart[nt]));
+  w.water_area.assign(static_cast<std::size_t>(nt), 0.0);
+  w.member_start[0] = 0;
+  w.contact_start[0] = 0;
+#pragma omp parallel for schedule(static, 4096)
+  for (int t = 0; t < nt; ++t) {
+    const Slot& s = slot[t];
+    int piece = w.piece_start[t], m = mstart[t], c = cstart[t];
     if (s.count < 0) {
       const auto& tr = triangles[t];
       const double area = 0.5 * orient2d(nodes[tr[0]], nodes[tr[1]], nodes[tr[2]]);
-      w.area.push_back(area);
-      w.body.push_back(s.body);
-      w.member_start.push_back(static_cast<int>(w.members.size()));
+      w.area[piece] = area;
+      w.body[piece] = s.body;
       for (int k = 0; k < 3; ++k)
-        w.contacts.push_back({k, 0.0, 1.0});
-      w.contact_start.push_back(static_cast<int>(w.contacts.size()));
+        w.contacts[c++] = {k, 0.0, 1.0};
+      w.member_start[piece + 1] = m;
+      w.contact_start[piece + 1] = c;
       w.water_area[t] = area;
-    } else {
+    } else if (s.count > 0) {
       const ThreadPieces& buf = buffers[static_cast<std::size_t>(s.thread)];
-      for (int p = s.first; p < s.first + s.count; ++p) {
-        w.area.push_back(buf.area[p]);
-        w.body.push_back(buf.body[p]);
-        const auto& mo = moff[static_cast<std::size_t>(s.thread)];
-        const auto& co = coff[static_cast<std::size_t>(s.thread)];
-        w.members.insert(w.members.end(), buf.members.begin() + mo[p], buf.members.begin() + mo[p + 1]);
-        w.member_start.push_back(static_cast<int>(w.members.size()));
-        w.contacts.insert(w.contacts.end(), buf.contacts.begin() + co[p], buf.contacts.begin() + co[p + 1]);
-        w.contact_start.push_back(static_cast<int>(w.contacts.size()));
-        w.water_area[t] += buf.area[p];
+      const auto& mo = moff[static_cast<std::size_t>(s.thread)];
+      const auto& co = coff[static_cast<std::size_t>(s.thread)];
+      double sum = 0.0;
+      for (int p = s.first; p < s.first + s.count; ++p, ++piece) {
+        w.area[piece] = buf.area[p];
+        w.body[piece] = buf.body[p];
+        m = static_cast<int>(std::copy(buf.members.begin() + mo[p], buf.members.begin() + mo[p + 1],
+                                       w.members.begin() + m) -
+                             w.members.begin());
+        c = static_cast<int>(std::copy(buf.contacts.begin() + co[p], buf.contacts.begin() + co[p + 1],
+                                       w.contacts.begin() + c) -
+                             w.contacts.begin());
+        w.member_start[piece + 1] = m;
+        w.contact_start[piece + 1] = c;
+        sum += buf.area[p];
       }
+      w.water_area[t] = sum;
     }
-    w.piece_start[t + 1] = static_cast<int>(w.area.size());
   }
   return w;
 }

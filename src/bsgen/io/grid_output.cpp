@@ -165,7 +165,6 @@ std::vector<std::string> write_generated_grid(const std::filesystem::path& dir, 
           exastencils_notes.push_back("exastencils/ not written: " + reason);
         }
       }};
-  if (context.beside_files) jobs.insert(jobs.begin(), context.beside_files);
   run_jobs(jobs);
   if (context.notes) {
     context.notes->insert(context.notes->end(), adcirc_notes.begin(), adcirc_notes.end());
@@ -175,7 +174,6 @@ std::vector<std::string> write_generated_grid(const std::filesystem::path& dir, 
   for (const std::string& n : exastencils_notes)
     report["notes"].push_back(n);
   report["bsgen_version"] = std::string(version());
-  if (context.complete_report) context.complete_report(report);
   std::vector<std::string> files = vtu_files;
   for (const auto* part : {&adcirc_files, &ugrid_files, &exastencils_files, &picture_files})
     files.insert(files.end(), part->begin(), part->end());

@@ -41,11 +41,6 @@ struct OutputContext {
   bool stages = false;      ///< also write stages.png (Fig. 1) and cfl.png
   std::optional<BBox> zoom; ///< detail box (metres, grid.vtu coordinates) for every picture
   std::string config_toml;  ///< the effective configuration, written as config.toml when not empty
-  /// A job run side by side with the file writers (before them in the queue: it should be the longest), e.g. a
-  /// measure only report.json needs. It must not touch what the writers read; it runs on one core.
-  std::function<void()> beside_files;
-  /// Called after every file and `beside_files` are done and before report.json is written, to complete `report`.
-  std::function<void(nlohmann::json&)> complete_report;
 };
 
 /// The ExaStencils writer's input for a generated grid: its blocks, rank partition, mask codes, fragment side kinds
