@@ -8,6 +8,7 @@
 #include "bsgen/adapt/boundary_folds.hpp"
 #include "bsgen/mesh/embedding.hpp"
 #include "bsgen/mesh/halfedge_mesh.hpp"
+#include "bsgen/metrics/quality.hpp"
 #include "bsgen/simplify/boundary_crossing.hpp"
 #include "test_support.hpp"
 
@@ -61,6 +62,32 @@ TEST(BoundaryFolds, MovesThatFoldTheStripAreUndone) {
   std::vector<Vec2> fine = strip_points(m, 1.2 * std::numbers::pi);
   EXPECT_EQ(BoundaryFoldGuard(rings).revert(fine, before), 0);
   EXPECT_EQ(fine, strip_points(m, 1.2 * std::numbers::pi));
+}
+
+TEST(BoundaryFolds, AReturnLeavesNoSliverThatNeitherStateHas) {
+  // Two triangles (x w v) and (w y v); v's move puts it inside a far triangle (its boundary edges cross that one's),
+  // so v returns. w's move folds nothing, yet w kept beside v returned leaves both triangles almost flat (mean ratio
+  // 0.01 and less, against 0.69 and 0.95 in the two states): w must return too.
+  const std::vector<std::array<int, 3>> tris = {{0, 1, 2}, {1, 3, 2}, {4, 5, 6}};
+  const std::vector<Vec2> before = {{0, 0}, {1, 0}, {0.5, 0.52}, {3, 3}, {0.5, 2.5}, {1.5, 2.5}, {1, 3.5}};
+  std::vector<Vec2> moved = before;
+  moved[1] = {2, 2};
+  moved[2] = {1, 3};
+  for (const auto& t : tris) {
+    ASSERT_GT(orient2d(before[t[0]], before[t[1]], before[t[2]]), 0.0);
+    ASSERT_GT(orient2d(moved[t[0]], moved[t[1]], moved[t[2]]), 0.0);
+  }
+  ASSERT_TRUE(check_embedding(before, tris).embedded());
+  ASSERT_FALSE(check_embedding(moved, tris).embedded());
+  const OneRings rings = build_one_rings(static_cast<int>(before.size()), tris);
+  std::vector<Vec2> result = moved;
+  EXPECT_EQ(BoundaryFoldGuard(rings).revert(result, before), 2);
+  EXPECT_TRUE(check_embedding(result, tris).embedded());
+  for (const auto& t : tris) {
+    const double q = mean_ratio(result[t[0]], result[t[1]], result[t[2]]);
+    EXPECT_GE(q, 0.1 * std::min(mean_ratio(before[t[0]], before[t[1]], before[t[2]]),
+                                mean_ratio(moved[t[0]], moved[t[1]], moved[t[2]])));
+  }
 }
 
 TEST(BoundaryCrossing, ACollapseAcrossANotchFolds) {

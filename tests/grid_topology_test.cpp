@@ -2,11 +2,13 @@
 // built-in barrier example at several N_B and U, and on the shared real meshes (suite *Slow*, Release CI only).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 
 #include "bsgen/adapt/masking.hpp"
 #include "bsgen/examples/barrier_domain.hpp"
 #include "bsgen/io/load_mesh.hpp"
+#include "bsgen/metrics/quality.hpp"
 #include "bsgen/pipeline/generate.hpp"
 #include "bsgen/report/grid_report.hpp"
 #include "test_support.hpp"
@@ -120,6 +122,7 @@ TEST(BarrierPaperMaskingSlow, WithoutTheClosureTheBarrierIsBreached) {
 struct TopologyCase {
   const char* mesh;
   int blocks;
+  double min_quality = 0.35; ///< of the active triangles
 };
 
 class TopologySlow : public ::testing::TestWithParam<TopologyCase> {};
@@ -134,13 +137,21 @@ TEST_P(TopologySlow, RealMeshKeepsItsWaterTopology) {
   const TopologyAudit a = measure_grid_topology(g);
   print(rc.mesh, rc.blocks, 9, g, a);
   expect_clean(a);
+  double q = 1.0;
+  const auto tris = g.grid.triangles();
+  for (std::size_t t = 0; t < tris.size(); ++t)
+    if (g.adapt.active[t])
+      q = std::min(q, mean_ratio(g.grid.xy[tris[t][0]], g.grid.xy[tris[t][1]], g.grid.xy[tris[t][2]]));
+  EXPECT_GE(q, rc.min_quality);
 }
 
 INSTANTIATE_TEST_SUITE_P(Issue25, TopologySlow,
                          ::testing::Values(TopologyCase{"gulf_of_mexico.14", 300},
                                            TopologyCase{"gulf_of_mexico.14", 112}, TopologyCase{"north_sea.msh", 170},
                                            TopologyCase{"north_sea.msh", 86}, TopologyCase{"galveston_utm.14", 50},
-                                           TopologyCase{"galveston_utm.14", 120}),
+                                           TopologyCase{"galveston_utm.14", 120},
+                                           // very coarse: released coast vertices once went 130 km out to sea
+                                           TopologyCase{"mediterranean.14", 1171, 0.2}),
                          [](const auto& info) {
                            std::string s = info.param.mesh;
                            return s.substr(0, s.find('.')) + "_" + std::to_string(info.param.blocks);

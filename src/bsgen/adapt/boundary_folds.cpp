@@ -7,6 +7,7 @@
 
 #include "bsgen/geometry/box_grid.hpp"
 #include "bsgen/geometry/predicates.hpp"
+#include "bsgen/metrics/quality.hpp"
 
 namespace bsgen {
 namespace {
@@ -62,6 +63,7 @@ int BoundaryFoldGuard::revert(std::vector<Vec2>& pos, std::span<const Vec2> befo
   std::vector<int> back;
   std::vector<Box2> boxes;
   std::vector<int> cand;
+  std::vector<Vec2> after; // the positions given, kept at the first return
   for (;;) {
     back.clear();
     // Open fans that now turn through 2π.
@@ -99,7 +101,10 @@ int BoundaryFoldGuard::revert(std::vector<Vec2>& pos, std::span<const Vec2> befo
     if (back.empty()) return returned;
     std::sort(back.begin(), back.end());
     back.erase(std::unique(back.begin(), back.end()), back.end());
-    // Return them, and every moved vertex of a triangle the return leaves non-positive.
+    // Return them, and every moved vertex of a triangle the return leaves non-positive or spoilt: with a tenth of the
+    // mean ratio it has at both the old and the new positions (a vertex returned beside a neighbour that stays moved
+    // can leave a sliver that neither state has).
+    if (after.empty()) after.assign(pos.begin(), pos.end());
     while (!back.empty()) {
       for (const int v : back)
         if (moved(v)) {
@@ -109,10 +114,17 @@ int BoundaryFoldGuard::revert(std::vector<Vec2>& pos, std::span<const Vec2> befo
       std::vector<int> next;
       for (const int v : back) {
         const auto fan = rings.fan(v);
-        for (std::size_t k = 0; k + 1 < fan.size(); ++k)
-          if (orient2d_sign(pos[v], pos[fan[k]], pos[fan[k + 1]]) <= 0)
-            for (const int w : {fan[k], fan[k + 1]})
+        for (std::size_t k = 0; k + 1 < fan.size(); ++k) {
+          const int a = fan[k], b = fan[k + 1];
+          if (!moved(a) && !moved(b)) continue;
+          const bool spoilt =
+              orient2d_sign(pos[v], pos[a], pos[b]) <= 0 ||
+              mean_ratio(pos[v], pos[a], pos[b]) <
+                  0.1 * std::min(mean_ratio(before[v], before[a], before[b]), mean_ratio(after[v], after[a], after[b]));
+          if (spoilt)
+            for (const int w : {a, b})
               if (moved(w)) next.push_back(w);
+        }
       }
       std::sort(next.begin(), next.end());
       next.erase(std::unique(next.begin(), next.end()), next.end());

@@ -9,7 +9,9 @@
 // against the boundary edges near it (exact orientation signs; touching counts as crossing), and every boundary vertex
 // of a moved fan for an angle sum of 2π or more. The moved ends of each violation return to `before`, then, as in
 // separate_coincident_vertices, every moved vertex of a triangle that the return left non-positive returns too, and
-// the test runs again, until nothing is violated (at worst `before` itself, which is assumed embedded).
+// so does every moved vertex of a triangle the return left with less than a tenth of the mean ratio it has in both
+// states (a vertex returned beside a neighbour that keeps its move can leave a sliver neither state has); the test runs
+// again, until nothing is violated (at worst `before` itself, which is assumed embedded).
 
 #include <array>
 #include <span>

@@ -48,6 +48,7 @@ void AdaptOptions::validate() const {
     throw OptionError("adapt: closure_land_fraction must be in [0, 1)");
   if (!(clip_quality >= 0.0 && clip_quality < 1.0)) throw OptionError("adapt: clip_quality must be in [0, 1)");
   if (!(release_quality >= 0.0 && release_quality < 1.0)) throw OptionError("adapt: release_quality must be in [0, 1)");
+  if (!(release_reach >= 0.0) || !std::isfinite(release_reach)) throw OptionError("adapt: release_reach must be >= 0");
   if (density_coarse_levels < 0) throw OptionError("adapt: density_coarse_levels must be ≥ 0");
   for (const DmoParams* p : {&density_dmo, &density_coarse_dmo, &density_final_dmo, &pull_relax_dmo, &wiggle_dmo,
                              &boundary_dmo, &slide_dmo, &masked_dmo, &polish_dmo, &release_dmo})
@@ -141,22 +142,38 @@ struct TowardsCoast {
   }
 };
 
-/// `inner` for vertices not flagged in `constrained`; for flagged ones only candidates not outside the water domain
-/// (released coast vertices may move into the water, not onto land, where their triangles would lose their water).
-/// Flag only vertices whose current position is not outside, so that staying put remains admissible.
+/// `inner`, with two limits on where a released vertex may go: for vertices flagged in `constrained` only candidates
+/// not outside the water domain (released coast vertices may move into the water, not onto land, where their
+/// triangles would lose their water; flag only vertices whose current position is not outside, so that staying put
+/// remains admissible), and, where `reach` is given, only candidates within reach[v] of the coastline (a release
+/// leaves the coast by a fraction of an element: on a coarse grid a fan's probes reach tens of kilometres, and a
+/// released vertex that followed them made slivers and triangles over islands). Give reach[v] at least the vertex's
+/// present distance, so that staying put remains admissible.
 template <class M> struct OffLand {
   M inner;
   const Coastline* coast = nullptr;
   const std::uint8_t* constrained = nullptr;
+  const double* reach = nullptr;
 
   template <class T>
   BSGEN_DMO_INLINE void operator()(const dmo::FanView<T>& fan, const T* cx, const T* cy, int m, T* q) const {
     inner(fan, cx, cy, m, q);
-    if (!constrained[fan.vertex]) return;
-    for (int c = 0; c < m; ++c)
-      if (q[c] > -std::numeric_limits<T>::infinity() &&
-          domain_side(*coast, fan.absolute(double(cx[c]), double(cy[c]))) == DomainSide::Outside)
+    const bool in_water = constrained && constrained[fan.vertex];
+    if (!in_water && !reach) return;
+    int seed = -1;
+    for (int c = 0; c < m; ++c) {
+      if (!(q[c] > -std::numeric_limits<T>::infinity())) continue;
+      const Vec2 p = fan.absolute(double(cx[c]), double(cy[c]));
+      if (in_water && domain_side(*coast, p) == DomainSide::Outside) {
         q[c] = -std::numeric_limits<T>::infinity();
+        continue;
+      }
+      if (reach) {
+        const NearestHit hit = coast->nearest(p, seed);
+        seed = hit.segment;
+        if (hit.distance > reach[fan.vertex]) q[c] = -std::numeric_limits<T>::infinity();
+      }
+    }
   }
 };
 
@@ -485,16 +502,19 @@ AdaptResult adapt_grid(BlockGrid& grid, const Coastline& coast, const ScalarGrid
     if (free.empty()) return;
     const ActiveFanMeanRatio fan_metric{rings.ring.data(), slot_active.data()};
     const std::vector<Vec2> before = xy;
+    // At most release_reach local element sizes from the coast, or as far as the vertex is now.
+    std::vector<double> reach(nv, 0.0);
+    for (const int v : free)
+      reach[v] = std::max(coast.nearest(xy[v]).distance, options.release_reach * size.value(xy[v]));
+    std::vector<std::uint8_t> stay;
     if (water && options.masks) {
       // Only vertices in the water or on the coast now: a vertex still on land keeps its position admissible.
-      std::vector<std::uint8_t> stay(nv, 0);
+      stay.assign(nv, 0);
       for (const int v : free)
         stay[v] = on_chain[v] && domain_side(coast, xy[v]) != DomainSide::Outside;
-      const OffLand<ActiveFanMeanRatio> metric{fan_metric, &coast, stay.data()};
-      DmoSolver(rings, free).optimize(std::span<Vec2>(xy), metric, options.release_dmo);
-    } else {
-      DmoSolver(rings, free).optimize(std::span<Vec2>(xy), fan_metric, options.release_dmo);
     }
+    const OffLand<ActiveFanMeanRatio> metric{fan_metric, &coast, stay.empty() ? nullptr : stay.data(), reach.data()};
+    DmoSolver(rings, free).optimize(std::span<Vec2>(xy), metric, options.release_dmo);
     rep.fold_returned += fold_guard.revert(xy, before);
   };
   if (release_below > 0.0 && !coast.empty() && !chains.vertices.empty()) step("release", run_release);
@@ -513,7 +533,8 @@ AdaptResult adapt_grid(BlockGrid& grid, const Coastline& coast, const ScalarGrid
       copt.closure_distance = options.mask.closure_distance;
       copt.land_fraction = options.closure_land_fraction;
       std::vector<int> masked_last;
-      for (int r = 0; r < options.closure_rounds; ++r) {
+      // One check: the active triangles moved since `last` and the neighbours of what the last check masked.
+      const auto check_round = [&](WaterPieces& now) {
         std::fill(check.begin(), check.end(), 0);
         std::fill(need_hint.begin(), need_hint.end(), 0);
         std::vector<double> moved(nv, 0.0);
@@ -546,7 +567,6 @@ AdaptResult adapt_grid(BlockGrid& grid, const Coastline& coast, const ScalarGrid
           for (std::size_t t = 0; t < tris.size(); ++t)
             if (need_hint[t]) hint[t] = exact[t];
         }
-        WaterPieces now;
         const ClosureRepairStats cs =
             repair_closure(xy, tris, nbrs, res.active, *water, hint, check, copt, &now, &masked_last);
         rep.closure.bridges += cs.bridges;
@@ -555,6 +575,11 @@ AdaptResult adapt_grid(BlockGrid& grid, const Coastline& coast, const ScalarGrid
         rep.closure.kept_land = cs.kept_land;
         rep.closure.manifold += cs.manifold;
         last = xy;
+        return cs;
+      };
+      for (int r = 0; r < options.closure_rounds; ++r) {
+        WaterPieces now;
+        const ClosureRepairStats cs = check_round(now);
         if (cs.masked() == 0) break;
         ++rep.closure_rounds;
         // The new active boundary onto the coast of its own water: the vertices that joined it are fitted.
@@ -593,7 +618,14 @@ AdaptResult adapt_grid(BlockGrid& grid, const Coastline& coast, const ScalarGrid
           run_polish(&region);
         }
       }
-      if (rep.closure_rounds > 0 && release_below > 0.0 && !chains.vertices.empty()) run_release();
+      if (rep.closure_rounds > 0) {
+        if (release_below > 0.0 && !chains.vertices.empty()) run_release();
+        // The release and the last round's fitting and polish are checked once more; what they moved onto land or
+        // across a barrier is masked, its new boundary left where it is (no fitting follows).
+        WaterPieces now;
+        if (check_round(now).masked() > 0) ++rep.closure_rounds;
+        refresh_slot_active();
+      }
       int masked_now = 0;
       for (std::size_t t = 0; t < tris.size(); ++t)
         masked_now += res.mask.active[t] && !res.active[t];

@@ -159,6 +159,9 @@ struct AdaptOptions {
   /// slide (the sweep's worst without masks: 0.0012 → 0.148 at WNAT 1171 × 128, 3 vertices released; the full
   /// threshold released hundreds on fractal coasts).
   double release_quality = 0.35;
+  /// A released vertex stays within this many local element sizes (the size field) of the coast, or as far as it
+  /// was: the release leaves the coast by a fraction of an element.
+  double release_reach = 0.5;
   /// With the input's water, rounds of the closure repair after polishing (adapt/closure_repair.hpp): bridges,
   /// conflicts and land triangles at the fitted positions are masked and the new boundary is fitted. 0 skips it.
   int closure_rounds = 5;

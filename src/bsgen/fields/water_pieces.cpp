@@ -219,12 +219,12 @@ WaterPieces water_pieces(std::span<const Vec2> nodes, std::span<const std::array
       for (int p = s.first; p < s.first + s.count; ++p, ++piece) {
         w.area[piece] = buf.area[p];
         w.body[piece] = buf.body[p];
-        m = static_cast<int>(std::copy(buf.members.begin() + mo[p], buf.members.begin() + mo[p + 1],
-                                       w.members.begin() + m) -
-                             w.members.begin());
-        c = static_cast<int>(std::copy(buf.contacts.begin() + co[p], buf.contacts.begin() + co[p + 1],
-                                       w.contacts.begin() + c) -
-                             w.contacts.begin());
+        m = static_cast<int>(
+            std::copy(buf.members.begin() + mo[p], buf.members.begin() + mo[p + 1], w.members.begin() + m) -
+            w.members.begin());
+        c = static_cast<int>(
+            std::copy(buf.contacts.begin() + co[p], buf.contacts.begin() + co[p + 1], w.contacts.begin() + c) -
+            w.contacts.begin());
         w.member_start[piece + 1] = m;
         w.contact_start[piece + 1] = c;
         sum += buf.area[p];
