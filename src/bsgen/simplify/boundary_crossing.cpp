@@ -142,17 +142,24 @@ bool collapse_folds(const HalfedgeMesh& hm, const CollapsePlan& plan, const Boun
   const auto skip = [&](VertexHandle w) { return w == pa || w == qb || w == a || w == b; };
   bool folds = false;
   for (const auto& [s, t] : {std::pair{pp, x}, std::pair{x, pq}}) {
-    grid.visit(hm, segment_box(s, t), [&](HalfedgeHandle e) {
+    const Box2 sb = segment_box(s, t);
+    grid.visit(hm, sb, [&](HalfedgeHandle e) {
       if (folds) return;
       const VertexHandle c = m.from_vertex_handle(e), d = m.to_vertex_handle(e);
       if (skip(c) || skip(d)) return;
-      folds = meets_exact(s, t, hm.point(c), hm.point(d));
+      const Vec2 pc = hm.point(c), pd = hm.point(d);
+      // Closed boxes that do not meet: the segments do not either (the exact test only where they may).
+      if (!boxes_meet(sb, segment_box(pc, pd))) return;
+      folds = meets_exact(s, t, pc, pd);
     });
     if (folds) return true;
   }
-  // No other boundary vertex inside the survivor's new triangles.
-  std::vector<std::array<Vec2, 3>> fan;
-  std::vector<VertexHandle> own{v0, v1};
+  // No other boundary vertex inside the survivor's new triangles (scratch kept per thread: this runs once per
+  // boundary collapse tried).
+  thread_local std::vector<std::array<Vec2, 3>> fan;
+  thread_local std::vector<VertexHandle> own;
+  fan.clear();
+  own.assign({v0, v1});
   Box2 box{x, x};
   for (const VertexHandle v : {v0, v1})
     for (auto f : m.vf_range(v)) {
@@ -171,8 +178,10 @@ bool collapse_folds(const HalfedgeMesh& hm, const CollapsePlan& plan, const Boun
   grid.visit(hm, box, [&](HalfedgeHandle e) {
     if (folds) return;
     for (const VertexHandle w : {m.from_vertex_handle(e), m.to_vertex_handle(e)}) {
-      if (std::find(own.begin(), own.end(), w) != own.end()) continue;
       const Vec2 q = hm.point(w);
+      // Strictly inside a triangle is inside the fan's box.
+      if (!(q.x > box[0].x && q.x < box[1].x && q.y > box[0].y && q.y < box[1].y)) continue;
+      if (std::find(own.begin(), own.end(), w) != own.end()) continue;
       for (const auto& t : fan)
         if (orient2d_sign(t[0], t[1], q) > 0 && orient2d_sign(t[1], t[2], q) > 0 && orient2d_sign(t[2], t[0], q) > 0)
           folds = true;
