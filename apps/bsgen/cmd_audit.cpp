@@ -10,6 +10,7 @@
 #include "bsgen/geometry/projection.hpp"
 #include "bsgen/io/vtu_read.hpp"
 #include "bsgen/metrics/topology_audit.hpp"
+#include "bsgen/report/grid_report.hpp"
 #include "commands.hpp"
 
 namespace bsgen::cli {
@@ -75,11 +76,10 @@ Action add_audit_command(CLI::App& app, const Common& common) {
     TopologyAuditOptions opt;
     opt.sources = s->sources;
     const TopologyAudit a = audit_topology(g.xy, g.triangles, active, water, coast, opt);
-    const bool geographic = lm.metric.crs.kind == CoordinateKind::ProjectedCpp;
     const auto where = [&](Vec2 p) {
-      if (!geographic) return fmt::format("({:.1f}, {:.1f})", p.x, p.y);
-      const Vec2 ll = cpp_inverse(lm.metric.crs.projection, p);
-      return fmt::format("({:.5f}, {:.5f})", ll.x, ll.y);
+      const nlohmann::json at = place_json(p, lm.metric.crs);
+      return at.contains("lon") ? fmt::format("({:.5f}, {:.5f})", at["lon"].get<double>(), at["lat"].get<double>())
+                                : fmt::format("({:.1f}, {:.1f})", p.x, p.y);
     };
     const auto list = [&](const std::vector<AuditPlace>& v) {
       std::string s2;

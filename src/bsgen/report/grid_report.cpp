@@ -37,15 +37,17 @@ TopologyAudit measure_grid_topology(const GeneratedGrid& g) {
   return audit_topology(g.grid.xy, g.grid.triangles(), g.adapt.active, g.water, g.coast);
 }
 
-nlohmann::json place_json(Vec2 p, const GeneratedGrid& g) {
+nlohmann::json place_json(Vec2 p, const CoordinateSystem& crs) {
   nlohmann::json j = {{"x", p.x}, {"y", p.y}};
-  if (g.grid.crs.kind == CoordinateKind::ProjectedCpp) {
-    const Vec2 ll = cpp_inverse(g.grid.crs.projection, p);
+  if (crs.kind == CoordinateKind::ProjectedCpp) {
+    const Vec2 ll = cpp_inverse(crs.projection, p);
     j["lon"] = ll.x;
     j["lat"] = ll.y;
   }
   return j;
 }
+
+nlohmann::json place_json(Vec2 p, const GeneratedGrid& g) { return place_json(p, g.grid.crs); }
 
 nlohmann::json topology_json(const TopologyAudit& a, const GeneratedGrid& g) {
   const auto where = [&](Vec2 p) { return place_json(p, g); };

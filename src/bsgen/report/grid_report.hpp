@@ -54,6 +54,8 @@ TopologyAudit measure_grid_topology(const GeneratedGrid& g);
 
 /// A place in report.json: {"x", "y"} in the grid's metres, with "lon" and "lat" when the input was geographic.
 nlohmann::json place_json(Vec2 p, const GeneratedGrid& g);
+/// The same for a point of a grid or mesh in `crs` (lon/lat only for projected lon/lat input).
+nlohmann::json place_json(Vec2 p, const CoordinateSystem& crs);
 
 /// report.json's `fidelity.topology` object: the audit's counts and example places (metres; lon/lat too for
 /// geographic input), and `unrepresentable`, the features the grid cannot carry at this N_B·U.

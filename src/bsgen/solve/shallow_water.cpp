@@ -15,6 +15,16 @@ namespace {
 
 constexpr double kOmega = 7.2921159e-5; // earth's rotation (rad/s)
 
+/// At a wall side (neither open sea nor radiation) the ghost's discharge is the cell's q with its normal part
+/// mirrored; ghost − cell = −2 (q·n) n, written to (dx, dy). Other boundary sides: no difference (false).
+bool wall_ghost_difference(const SwEdge& ed, double qx, double qy, double& dx, double& dy) {
+  if (ed.kind == BoundaryKind::OpenSea || ed.kind == BoundaryKind::Radiation) return false;
+  const double qn = qx * ed.normal.x + qy * ed.normal.y;
+  dx = -2.0 * qn * ed.normal.x;
+  dy = -2.0 * qn * ed.normal.y;
+  return true;
+}
+
 } // namespace
 
 ShallowWaterSolver::ShallowWaterSolver(const SwMesh& mesh, const EdgeTide& tide, const SolverOptions& options,
@@ -308,10 +318,8 @@ void ShallowWaterSolver::viscous_fluxes(const SwState& in) {
       if (j >= 0) {
         dx = in.qx[j] - in.qx[c];
         dy = in.qy[j] - in.qy[c];
-      } else if (ed.kind != BoundaryKind::OpenSea && ed.kind != BoundaryKind::Radiation) {
-        const double qn = in.qx[c] * ed.normal.x + in.qy[c] * ed.normal.y;
-        dx = -2.0 * qn * ed.normal.x;
-        dy = -2.0 * qn * ed.normal.y;
+      } else {
+        wall_ghost_difference(ed, in.qx[c], in.qy[c], dx, dy);
       }
       g[0] += w[2 * k] * dx, g[1] += w[2 * k + 1] * dx;
       g[2] += w[2 * k] * dy, g[3] += w[2 * k + 1] * dy;
@@ -339,10 +347,9 @@ void ShallowWaterSolver::viscous_fluxes(const SwState& in) {
       const double bx = 0.5 * (gl[2] + gr[2]), by = 0.5 * (gl[3] + gr[3]);
       fx = visc_coef_[e] * (in.qx[r] - in.qx[l] - (ax * dx + ay * dy)) + nul * (ax * nx + ay * ny);
       fy = visc_coef_[e] * (in.qy[r] - in.qy[l] - (bx * dx + by * dy)) + nul * (bx * nx + by * ny);
-    } else if (ed.kind != BoundaryKind::OpenSea && ed.kind != BoundaryKind::Radiation) {
-      const double qn = in.qx[l] * ed.normal.x + in.qy[l] * ed.normal.y;
-      fx = visc_coef_[e] * (-2.0 * qn * ed.normal.x);
-      fy = visc_coef_[e] * (-2.0 * qn * ed.normal.y);
+    } else if (double dx, dy; wall_ghost_difference(ed, in.qx[l], in.qy[l], dx, dy)) {
+      fx = visc_coef_[e] * dx;
+      fy = visc_coef_[e] * dy;
     }
     visc_flux_[2 * static_cast<std::size_t>(e)] = fx;
     visc_flux_[2 * static_cast<std::size_t>(e) + 1] = fy;
