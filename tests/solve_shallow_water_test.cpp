@@ -137,6 +137,38 @@ TEST(SolveLakeAtRest, LinearModeStaysAtRest) {
   }
 }
 
+TEST(SolveTimeStep, RecordsTheStepsAndTheCellThatLimitsThem) {
+  // A lake at rest in linear mode: every cell's signal speed is √(g d) at all times, so the bound of each cell is
+  // area / (perimeter · max of its own and its neighbours' √(g d)), and the smallest belongs to the lowest cell index
+  // attaining it.
+  const OceanMesh mesh = make_example({"harbour", 10000.0, 1});
+  const SwMesh sw = build_sw_mesh(mesh);
+  const EdgeTide tide(sw, uniform_tide(sw, {"M2", 1.4e-4, 0.0, 0.0}, 0.0, 0.0), 0.0, 0.0, 0.0);
+  SolverOptions o;
+  o.linear = true;
+  o.friction = FrictionLaw::None;
+  ShallowWaterSolver s(sw, tide, o);
+  const long steps = s.advance_to(500.0) + s.advance_to(1000.0);
+  const auto& ts = s.time_steps();
+  EXPECT_EQ(ts.steps, steps);
+  double best = INFINITY;
+  int cell = -1;
+  for (std::size_t c = 0; c < sw.num_cells(); ++c) {
+    double lam = std::sqrt(o.g * sw.depth[c]);
+    for (int k = 0; k < 3; ++k)
+      if (const int n = sw.neighbour(static_cast<int>(c), sw.cell_edges[c][k]); n >= 0)
+        lam = std::max(lam, std::sqrt(o.g * sw.depth[n]));
+    const double b = sw.area[c] / (sw.perimeter[c] * lam);
+    if (b < best) best = b, cell = static_cast<int>(c);
+  }
+  EXPECT_EQ(ts.limiting_cell, cell);
+  EXPECT_NEAR(ts.bound_s, best, 1e-12 * best);
+  EXPECT_NEAR(ts.min_s, o.cfl * best, 1e-12 * best);
+  EXPECT_NEAR(ts.max_s, o.cfl * best, 1e-12 * best); // at rest the step never changes
+  EXPECT_NEAR(ts.sum_s, static_cast<double>(steps) * o.cfl * best, 1e-9 * steps * best);
+  EXPECT_EQ(ts.at_s, 0.0);
+}
+
 // The shared meshes' own bathymetry (dry land included), their open boundaries held at η = 0, quadratic friction and
 // Coriolis: 40 steps of both orders stay at rest to 1e-12 m.
 TEST(SolveLakeAtRest, SharedMeshesStayAtRestAtBothOrders) {

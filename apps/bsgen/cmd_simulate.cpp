@@ -134,6 +134,13 @@ Action add_simulate_command(CLI::App& app, const Common& common) {
       for (const auto& f : r.ranks)
         std::cout << fmt::format("  rank {:3d}: {:8d} cells, {:6d} halo, {:9.3f} ms/step\n", f.rank, f.cells, f.halo,
                                  r.steps > 0 ? 1e3 * f.seconds / r.steps : 0.0);
+      if (const auto& ts = r.time_steps; ts.steps > 0)
+        std::cout << fmt::format("  time step {:.4g} - {:.4g} s (mean {:.4g}){}\n", ts.min_s, ts.max_s,
+                                 ts.sum_s / static_cast<double>(ts.steps),
+                                 ts.limiting_cell >= 0
+                                     ? fmt::format(", smallest set by cell {} at ({:.0f}, {:.0f}) m, depth {:.2f} m",
+                                                   ts.limiting_cell, r.limiting_xy.x, r.limiting_xy.y, r.limiting_depth)
+                                     : std::string());
       std::cout << fmt::format("wrote {}/stations.csv ({} stations, {} times) and simulate.json\n", s->out,
                                r.station_names.size(), r.times.size());
     }

@@ -151,21 +151,36 @@ double ShallowWaterSolver::stable_dt() {
   }
   const auto& owned = dist_->owned_cells();
   const long no = static_cast<long>(owned.size());
-  double dt = INFINITY;
-#pragma omp parallel for schedule(static) reduction(min : dt) if (parallel_)
-  for (long i = 0; i < no; ++i) {
-    const int c = owned[i];
+  // The cell's bound: its area over the fastest signal through its perimeter (with its own and its neighbours'
+  // speeds), viscosity added; infinite for still, dry water without viscosity.
+  const auto bound = [&](int c) {
     double lam = speed_[c];
     for (int k = 0; k < 3; ++k) {
       const int nb = mesh_.neighbour(c, mesh_.cell_edges[c][k]);
       if (nb >= 0) lam = std::max(lam, speed_[nb]);
     }
-    if (!visc_sum_.empty())
-      dt = std::min(dt, mesh_.area[c] / (mesh_.perimeter[c] * lam + visc_sum_[c]));
-    else if (lam > 0.0)
-      dt = std::min(dt, mesh_.area[c] / (mesh_.perimeter[c] * lam));
-  }
+    if (!visc_sum_.empty()) return mesh_.area[c] / (mesh_.perimeter[c] * lam + visc_sum_[c]);
+    return lam > 0.0 ? mesh_.area[c] / (mesh_.perimeter[c] * lam) : INFINITY;
+  };
+  double dt = INFINITY;
+#pragma omp parallel for schedule(static) reduction(min : dt) if (parallel_)
+  for (long i = 0; i < no; ++i)
+    dt = std::min(dt, bound(owned[i]));
   dt = dist_->min(dt);
+  if (dt < steps_.bound_s) {
+    // A new smallest bound (rare after the first steps): the lowest cell that attains it, over all processes (cell
+    // indices are exact in a double).
+    double cell = INFINITY;
+    for (const int c : owned)
+      if (bound(c) == dt) {
+        cell = c;
+        break;
+      }
+    const double lowest = dist_->min(cell);
+    steps_.bound_s = dt;
+    steps_.limiting_cell = std::isfinite(lowest) ? static_cast<int>(lowest) : -1;
+    steps_.at_s = time_;
+  }
   if (opt_.fixed_dt > 0.0) return opt_.fixed_dt;
   return opt_.cfl * dt;
 }
@@ -636,6 +651,10 @@ long ShallowWaterSolver::advance_to(double t_end) {
   while (time_ < t_end) {
     const double dt = stable_dt();
     if (!(dt > 0.0) || !std::isfinite(dt)) throw std::runtime_error("shallow water: no finite positive time step");
+    steps_.min_s = steps_.steps == 0 ? dt : std::min(steps_.min_s, dt);
+    steps_.max_s = std::max(steps_.max_s, dt);
+    steps_.sum_s += dt;
+    ++steps_.steps;
     if (time_ + dt >= t_end * (1.0 - 1e-14) || time_ + dt >= t_end) {
       step(t_end - time_);
       time_ = t_end;

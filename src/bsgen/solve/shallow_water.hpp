@@ -43,6 +43,7 @@
 // and 2 (RK2) or 3 (RK3) in time with `order` 2 — the limiter clips at extrema and the fronts are first order, as
 // usual for MUSCL. Measured orders: docs/results.md.
 
+#include <cmath>
 #include <vector>
 
 #include "bsgen/solve/distribution.hpp"
@@ -96,7 +97,7 @@ public:
                      const Distribution* dist = nullptr, const LatticeKernel* lattice = nullptr,
                      const TidalPotential* potential = nullptr);
 
-  /// The CFL time step for the current state (global minimum over all processes).
+  /// The CFL time step for the current state (global minimum over all processes). Keeps time_steps().limit current.
   double stable_dt();
   /// One step of length dt (> 0) from time() with the chosen scheme.
   void step(double dt);
@@ -110,6 +111,17 @@ public:
   /// Water column h = η + d of a cell (0 when dry).
   double column(int cell) const;
   const Distribution& distribution() const { return *dist_; }
+
+  /// The steps advance_to took (their CFL step, before an interval's last step is shortened) and the cell that set the
+  /// smallest CFL bound so far: the lowest cell index where the bound is attained, the same for any process count.
+  struct TimeSteps {
+    long steps = 0;
+    double min_s = 0.0, max_s = 0.0, sum_s = 0.0;
+    double bound_s = INFINITY; ///< the smallest bound area / (perimeter · λ) seen (s), before the CFL factor
+    int limiting_cell = -1;    ///< where it was attained
+    double at_s = 0.0;         ///< the time it was attained
+  };
+  const TimeSteps& time_steps() const { return steps_; }
 
 private:
   const SwMesh& mesh_;
@@ -125,6 +137,7 @@ private:
   std::vector<double> speed_;    ///< per cell, for the CFL step
   std::vector<int> near_;        ///< owned cells and their neighbours, ascending
   double time_ = 0.0;
+  TimeSteps steps_;
   bool parallel_ = false; ///< OpenMP loops only for large meshes (thread start-up dominates below)
 
   const LatticeKernel* lattice_ = nullptr;

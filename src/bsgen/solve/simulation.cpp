@@ -265,6 +265,11 @@ SimulationResult run_simulation(const SimulationInput& input, const SimulationOp
   for (int r = 0; r < static_cast<int>(secs.size()); ++r)
     res.ranks.push_back({r, static_cast<long>(cells[r]), static_cast<long>(halo[r]), secs[r]});
   res.seconds = secs[0];
+  res.time_steps = solver.time_steps();
+  if (const int c = res.time_steps.limiting_cell; c >= 0) {
+    res.limiting_xy = mesh.centroid[c];
+    res.limiting_depth = mesh.depth[c];
+  }
   return res;
 }
 
@@ -315,6 +320,14 @@ void write_simulation_outputs(const std::filesystem::path& dir, const Simulation
                  {"tidal_potential_constituents", r.potential_constituents},
                  {"cfl", r.solver.cfl}};
   j["fort15_ignored"] = r.fort15_ignored;
+  const auto& ts = r.time_steps;
+  j["time_step"] = {{"cfl", r.solver.cfl}, {"fixed", r.solver.fixed_dt > 0.0},
+                    {"steps", ts.steps},   {"min_s", ts.min_s},
+                    {"max_s", ts.max_s},   {"mean_s", ts.steps > 0 ? ts.sum_s / static_cast<double>(ts.steps) : 0.0}};
+  if (ts.limiting_cell >= 0)
+    j["time_step"]["limiting_cell"] = {{"cell", ts.limiting_cell}, {"x_m", r.limiting_xy.x},
+                                       {"y_m", r.limiting_xy.y},   {"depth_m", r.limiting_depth},
+                                       {"bound_s", ts.bound_s},    {"at_s", ts.at_s}};
   io::write_text_atomically(dir / "simulate.json", j.dump(2) + "\n");
 }
 

@@ -75,8 +75,11 @@ struct SimulationResult {
   std::string kernel;    ///< "general" or "lattice"
   SolverOptions solver;
   std::size_t cells = 0;
-  std::vector<std::string> fort15_ignored; ///< IgnoredSetting names (each also warned about)
-  std::size_t potential_constituents = 0;  ///< tidal potential terms applied (NTIP ≥ 1)
+  std::vector<std::string> fort15_ignored;  ///< IgnoredSetting names (each also warned about)
+  std::size_t potential_constituents = 0;   ///< tidal potential terms applied (NTIP ≥ 1)
+  ShallowWaterSolver::TimeSteps time_steps; ///< the CFL steps taken and the cell that limits them
+  Vec2 limiting_xy;                         ///< centroid of time_steps.limiting_cell (metres)
+  double limiting_depth = 0.0;              ///< its depth (m, positive below the datum)
 };
 
 /// Runs the simulation on the processes of `session_rank`/`session_size` (use_mpi: MPI initialised; every process
