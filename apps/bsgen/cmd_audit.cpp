@@ -83,8 +83,10 @@ Action add_audit_command(CLI::App& app, const Common& common) {
     };
     const auto list = [&](const std::vector<AuditPlace>& v) {
       std::string s2;
-      for (const AuditPlace& p : v)
-        s2 += (s2.empty() ? "" : " ") + where(p.at);
+      for (const AuditPlace& p : v) {
+        if (!s2.empty()) s2 += ' ';
+        s2 += where(p.at);
+      }
       return s2;
     };
     if (s->json) {
