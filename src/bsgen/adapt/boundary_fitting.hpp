@@ -1,5 +1,5 @@
 #pragma once
-// Boundary adaptation of the masked grid (paper §4.3, issue 4 item 5): the vertices on the boundary of the ACTIVE
+// Boundary adaptation of the masked grid (paper §4.3): the vertices on the boundary of the ACTIVE
 // triangles are moved onto the true coastline, then spread evenly along it.
 //
 //  1. Map: each active-boundary vertex moves to its closest contour point (Coastline::nearest) when that keeps its

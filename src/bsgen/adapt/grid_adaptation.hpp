@@ -1,5 +1,5 @@
 #pragma once
-// Grid adaptation to the domain (paper §4, issue 4 items 2, 4, 5): the refined block grid is moved and masked so
+// Grid adaptation to the domain (paper §4): the refined block grid is moved and masked so
 // that element size follows the input mesh and the active triangles follow the true coastline.
 //
 //  1. Interior repositioning (§4.1): DMO on the interior vertices with the density metric q_d,mrm (relative spoke

@@ -1,5 +1,5 @@
 #pragma once
-// Attributes of the final (masked, adapted) grid that the writers need (issue 4 item 6): the boundary kind of every
+// Attributes of the final (masked, adapted) grid that the writers need: the boundary kind of every
 // active-boundary edge and node, the ExaStencils mask codes, the kind of each fragment side, depth interpolated from
 // the input mesh, and the tidal forcing interpolated onto the new open-boundary nodes.
 //

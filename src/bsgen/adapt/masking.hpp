@@ -1,5 +1,5 @@
 #pragma once
-// Masking of the block-structured grid (paper §4.2, issue 4 item 4): which triangles of the refined grid are active
+// Masking of the block-structured grid (paper §4.2): which triangles of the refined grid are active
 // (part of the simulated domain) and which are masked. Nothing moves; the result is a flag per triangle.
 //
 // With the input's water (InputWater: the input mesh's triangles) every triangle's water is known exactly as pieces

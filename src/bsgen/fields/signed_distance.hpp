@@ -1,5 +1,5 @@
 #pragma once
-// Signed distance to the true coastline (issue 4 item 3; paper §4.2–4.3): magnitude = exact distance to the nearest
+// Signed distance to the true coastline (paper §4.2–4.3): magnitude = exact distance to the nearest
 // contour segment (Coastline::nearest), sign = NEGATIVE INSIDE the water domain, POSITIVE OUTSIDE, 0 on the contour
 // (the authors' convention, sdf > 0 = outside, notes §7.3).
 //

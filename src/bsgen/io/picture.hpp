@@ -1,5 +1,5 @@
 #pragma once
-// PNG pictures of the pipeline's meshes and grids, drawn with Cairo (issue 5 item 6): the overview of the final grid
+// PNG pictures of the pipeline's meshes and grids, drawn with Cairo: the overview of the final grid
 // (fragments coloured by rank, block edges, masked elements red as in the paper's Fig. 7), the six-step figure of the
 // paper's Fig. 1, a quality histogram and colour maps of per-cell values (quality, CFL).
 //

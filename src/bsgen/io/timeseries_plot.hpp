@@ -1,5 +1,5 @@
 #pragma once
-// PNG figure of station time series (issue 6 item 4, like the paper's Fig. 8), drawn with Cairo: a grid of small
+// PNG figure of station time series (like the paper's Fig. 8), drawn with Cairo: a grid of small
 // panels, one per station, each with the same series (e.g. the run on the input mesh and on the grid) in distinct
 // colours, a legend naming the series, a shared time axis (hours, or days when the span exceeds two days), elevation
 // ticks per panel, and a note per panel (e.g. its RMS difference). Panels beyond max_panels are not drawn; the figure

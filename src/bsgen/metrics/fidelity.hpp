@@ -1,5 +1,5 @@
 #pragma once
-// How well the active grid represents the true coastline (issue 4, "fidelity"): a Hausdorff-type distance measured
+// How well the active grid represents the true coastline ("fidelity"): a Hausdorff-type distance measured
 // both ways between the boundary of the active triangles and the input mesh's contour, absolute and relative to the
 // local element size h of the input (its size field), and whether the input's islands are still holes.
 //

@@ -1,5 +1,5 @@
 #pragma once
-// Assignment of the N_B fragments of a block grid to P MPI ranks (issue 5 item 1).
+// Assignment of the N_B fragments of a block grid to P MPI ranks.
 //
 // A parallel solver gives every rank one "block" (a set of fragments); halo data is exchanged across every fragment
 // side whose two fragments live on different ranks, so the number of such shared sides is the communication volume

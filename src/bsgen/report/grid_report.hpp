@@ -1,5 +1,5 @@
 #pragma once
-// The figures of a generated grid (issue 4, report.json): sizes, masked fraction μ (paper Eq. 9), quality and CFL of
+// The figures of a generated grid (report.json): sizes, masked fraction μ (paper Eq. 9), quality and CFL of
 // the active triangles against the input's, boundary fitting and fidelity, timings.
 
 #include <array>

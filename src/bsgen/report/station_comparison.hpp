@@ -1,5 +1,5 @@
 #pragma once
-// `bsgen compare` (issue 6 item 4): the free-surface elevation at recording stations from two runs (e.g. the solver
+// `bsgen compare`: the free-surface elevation at recording stations from two runs (e.g. the solver
 // on the input mesh and on a generated grid), compared station by station as in the paper's §5.2 / Fig. 8.
 //
 // Input: the solver's OUT/stations.csv, header `time_s,<station1>,<station2>,...`, one row per output time, elevation

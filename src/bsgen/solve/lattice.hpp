@@ -1,5 +1,5 @@
 #pragma once
-// The block lattice of a generated grid, for the solver's lattice kernel (issue 6 item 5). Every fragment is an n × n
+// The block lattice of a generated grid, for the solver's lattice kernel. Every fragment is an n × n
 // node lattice; its cell (i, j) (row i S→N, column j W→E, 0 … n−2) is split into the triangles L = ((i,j), (i,j+1),
 // (i+1,j)) and U = ((i+1,j+1), (i+1,j), (i,j+1)), at local indices 2·(i·(n−1)+j) and +1 (BlockGrid::triangle).
 //
