@@ -54,7 +54,7 @@ struct OneRings {
 /// triangle with a repeated vertex.
 OneRings build_one_rings(int n_vertices, std::span<const std::array<int, 3>> triangles);
 
-/// DMO parameters; defaults are the authors' (reference-implementation-notes.md §7.1).
+/// DMO parameters; defaults are the authors' (docs/reference-implementation.md).
 struct DmoParams {
   int grid_size = 8;            ///< NQ: NQ×NQ candidates per level, 2 … 16
   int depth = 3;                ///< levels of box refinement per vertex update, ≥ 1

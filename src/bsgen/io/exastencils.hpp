@@ -14,7 +14,7 @@
 // j W→E, sides S, E, N, W counter-clockwise, cell (i, j) split along its SE–NW diagonal, triangle numbering
 // t = f·U + 2·(i·(n−1)+j) + {0 lower, 1 upper}.
 //
-// Where this differs from (improves on) the authors' writer (reference-implementation-notes.md §1.5):
+// Where this differs from (improves on) the authors' writer (docs/reference-implementation.md):
 // - the rank of every fragment is the caller's (a spatially compact partition), not index order;
 // - the boundary code of a side is the kind the caller gives for that side (side_kind, else the grid's per-side kind),
 //   not one contour lookup at the coarse edge midpoint;

@@ -5,8 +5,8 @@
 // r mod 2 is a real choice.
 //
 // The paper chooses, per block, the orientation whose triangles have the higher quality; we compare the minimum mean
-// ratio and break ties by the mean. The authors' code uses a max-angle test instead (reference-implementation-notes.md
-// §6: rotate when max(∠SE, ∠NW) < max(∠SW, ∠NE), i.e. put the larger angles on the split diagonal); it is offered
+// ratio and break ties by the mean. The authors' code uses a max-angle test instead (docs/reference-implementation.md:
+// rotate when max(∠SE, ∠NW) < max(∠SW, ∠NE), i.e. put the larger angles on the split diagonal); it is offered
 // as OrientationRule::MaxAngle for comparison.
 //
 // Grids passed here are in the *canonical frame* of the quad: an n×n row-major array g with g[0][0] = quad corner 0,
