@@ -2,6 +2,7 @@
 // stages (simplify/boundary_crossing.hpp).
 #include <cmath>
 #include <numbers>
+#include <span>
 
 #include <gtest/gtest.h>
 
@@ -37,6 +38,18 @@ std::vector<std::array<int, 3>> strip_triangles(int m) {
   return t;
 }
 
+/// The guard's preconditions for a test move: every triangle positive in both states, `before` embedded, and the
+/// move folding the grid (so there is something to undo).
+void expect_folding_move(std::span<const std::array<int, 3>> tris, std::span<const Vec2> before,
+                         std::span<const Vec2> moved) {
+  for (const auto& t : tris) {
+    ASSERT_GT(orient2d(before[t[0]], before[t[1]], before[t[2]]), 0.0);
+    ASSERT_GT(orient2d(moved[t[0]], moved[t[1]], moved[t[2]]), 0.0);
+  }
+  ASSERT_TRUE(check_embedding(before, tris).embedded());
+  ASSERT_FALSE(check_embedding(moved, tris).embedded());
+}
+
 } // namespace
 
 TEST(BoundaryFolds, MovesThatFoldTheStripAreUndone) {
@@ -46,12 +59,7 @@ TEST(BoundaryFolds, MovesThatFoldTheStripAreUndone) {
   for (auto& t : tris)
     if (orient2d(before[t[0]], before[t[1]], before[t[2]]) < 0) std::swap(t[1], t[2]);
   std::vector<Vec2> after = strip_points(m, 2.5 * std::numbers::pi);
-  for (const auto& t : tris) {
-    ASSERT_GT(orient2d(before[t[0]], before[t[1]], before[t[2]]), 0.0);
-    ASSERT_GT(orient2d(after[t[0]], after[t[1]], after[t[2]]), 0.0);
-  }
-  ASSERT_TRUE(check_embedding(before, tris).embedded());
-  ASSERT_FALSE(check_embedding(after, tris).embedded());
+  ASSERT_NO_FATAL_FAILURE(expect_folding_move(tris, before, after));
   const OneRings rings = build_one_rings(static_cast<int>(before.size()), tris);
   const int returned = BoundaryFoldGuard(rings).revert(after, before);
   EXPECT_GT(returned, 0);
@@ -73,12 +81,7 @@ TEST(BoundaryFolds, AReturnLeavesNoSliverThatNeitherStateHas) {
   std::vector<Vec2> moved = before;
   moved[1] = {2, 2};
   moved[2] = {1, 3};
-  for (const auto& t : tris) {
-    ASSERT_GT(orient2d(before[t[0]], before[t[1]], before[t[2]]), 0.0);
-    ASSERT_GT(orient2d(moved[t[0]], moved[t[1]], moved[t[2]]), 0.0);
-  }
-  ASSERT_TRUE(check_embedding(before, tris).embedded());
-  ASSERT_FALSE(check_embedding(moved, tris).embedded());
+  ASSERT_NO_FATAL_FAILURE(expect_folding_move(tris, before, moved));
   const OneRings rings = build_one_rings(static_cast<int>(before.size()), tris);
   std::vector<Vec2> result = moved;
   EXPECT_EQ(BoundaryFoldGuard(rings).revert(result, before), 2);

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <complex>
+#include <initializer_list>
 
 #include "bsgen/examples/example_domains.hpp"
 #include "bsgen/io/adcirc_output.hpp"
@@ -170,10 +171,11 @@ TEST(SolveTimeStep, RecordsTheStepsAndTheCellThatLimitsThem) {
 }
 
 // The shared meshes' own bathymetry (dry land included), their open boundaries held at η = 0, quadratic friction and
-// Coriolis: 40 steps of both orders stay at rest to 1e-12 m.
-TEST(SolveLakeAtRest, SharedMeshesStayAtRestAtBothOrders) {
+// Coriolis: `steps` steps of both orders stay at rest to 1e-12 m (η, and the velocity, since q's round-off grows with
+// g h², the pressure). Returns how many of the meshes were found.
+int expect_shared_meshes_at_rest(std::initializer_list<const char*> names, int steps) {
   int tested = 0;
-  for (const char* name : {"bahamas.14", "galveston_utm.14", "gulf_of_mexico_3k.14", "wnat_east_3k.14"}) {
+  for (const char* name : names) {
     const auto path = test::shared_mesh(name);
     if (path.empty()) continue;
     Diagnostics diag;
@@ -189,43 +191,7 @@ TEST(SolveLakeAtRest, SharedMeshesStayAtRestAtBothOrders) {
       o.coriolis = 7e-5;
       ShallowWaterSolver s(sw, tide, o);
       const double dt = s.stable_dt();
-      for (int k = 0; k < 40; ++k)
-        s.step(dt);
-      const auto [max_eta, max_q] = rest_error(s, sw);
-      double max_u = 0.0; // q's round-off grows with g h² (the pressure): compare velocities
-      for (std::size_t c = 0; c < sw.num_cells(); ++c)
-        if (const double h = s.column(static_cast<int>(c)); h > 0.0)
-          max_u = std::max(max_u, std::hypot(s.state().qx[c], s.state().qy[c]) / h);
-      std::printf("%s order %d: %zu cells, max |eta - rest| %.2e m, max |u| %.2e m/s\n", name, order, sw.num_cells(),
-                  max_eta, max_u);
-      EXPECT_LT(max_eta, 1e-12) << name << " order " << order;
-      EXPECT_LT(max_u, 1e-12) << name << " order " << order;
-    }
-    ++tested;
-  }
-  if (tested == 0) GTEST_SKIP() << "no shared mesh found in " << test::mesh_dir();
-}
-
-// The large shared meshes (the Mediterranean's 134 000 cells among them): as above, 20 steps.
-TEST(SlowSolveLakeAtRest, LargeSharedMeshesStayAtRestAtBothOrders) {
-  int tested = 0;
-  for (const char* name : {"gulf_of_mexico.14", "wnat_east.14", "mediterranean.14"}) {
-    const auto path = test::shared_mesh(name);
-    if (path.empty()) continue;
-    Diagnostics diag;
-    io::LoadOptions lo;
-    lo.auto_forcing = false;
-    const io::LoadedMesh lm = io::load_mesh(path.string(), lo, diag);
-    const SwMesh sw = build_sw_mesh(lm.metric);
-    const EdgeTide tide(sw, uniform_tide(sw, {"M2", 2.0 * M_PI / kM2Period, 1.0, 0.0}, 0.0, 0.0), 0.0, 0.0, 0.0);
-    for (int order : {1, 2}) {
-      SolverOptions o;
-      o.order = order;
-      o.friction = FrictionLaw::Quadratic;
-      o.coriolis = 7e-5;
-      ShallowWaterSolver s(sw, tide, o);
-      const double dt = s.stable_dt();
-      for (int k = 0; k < 20; ++k)
+      for (int k = 0; k < steps; ++k)
         s.step(dt);
       const auto [max_eta, max_q] = rest_error(s, sw);
       double max_u = 0.0;
@@ -239,7 +205,19 @@ TEST(SlowSolveLakeAtRest, LargeSharedMeshesStayAtRestAtBothOrders) {
     }
     ++tested;
   }
-  if (tested == 0) GTEST_SKIP() << "no shared mesh found in " << test::mesh_dir();
+  return tested;
+}
+
+TEST(SolveLakeAtRest, SharedMeshesStayAtRestAtBothOrders) {
+  if (expect_shared_meshes_at_rest({"bahamas.14", "galveston_utm.14", "gulf_of_mexico_3k.14", "wnat_east_3k.14"}, 40) ==
+      0)
+    GTEST_SKIP() << "no shared mesh found in " << test::mesh_dir();
+}
+
+// The large shared meshes (the Mediterranean's 134 000 cells among them): as above, 20 steps.
+TEST(SlowSolveLakeAtRest, LargeSharedMeshesStayAtRestAtBothOrders) {
+  if (expect_shared_meshes_at_rest({"gulf_of_mexico.14", "wnat_east.14", "mediterranean.14"}, 20) == 0)
+    GTEST_SKIP() << "no shared mesh found in " << test::mesh_dir();
 }
 
 struct HarbourError {
