@@ -321,9 +321,11 @@ void write_simulation_outputs(const std::filesystem::path& dir, const Simulation
                  {"cfl", r.solver.cfl}};
   j["fort15_ignored"] = r.fort15_ignored;
   const auto& ts = r.time_steps;
-  j["time_step"] = {{"cfl", r.solver.cfl}, {"fixed", r.solver.fixed_dt > 0.0},
-                    {"steps", ts.steps},   {"min_s", ts.min_s},
-                    {"max_s", ts.max_s},   {"mean_s", ts.steps > 0 ? ts.sum_s / static_cast<double>(ts.steps) : 0.0}};
+  // The CFL factor is solver.cfl and the step count `steps` above.
+  j["time_step"] = {{"fixed", r.solver.fixed_dt > 0.0},
+                    {"min_s", ts.min_s},
+                    {"max_s", ts.max_s},
+                    {"mean_s", ts.steps > 0 ? ts.sum_s / static_cast<double>(ts.steps) : 0.0}};
   if (ts.limiting_cell >= 0)
     j["time_step"]["limiting_cell"] = {{"cell", ts.limiting_cell}, {"x_m", r.limiting_xy.x},
                                        {"y_m", r.limiting_xy.y},   {"depth_m", r.limiting_depth},
