@@ -70,6 +70,35 @@ TEST(WaterPieces, TriangleAcrossTheJettyHasTwoPiecesOfExactArea) {
   EXPECT_EQ(w3.num_pieces(1), 0);
 }
 
+TEST(WaterAreas, AreTheWaterAreasOfThePieces) {
+  const OceanMesh m = jetty_mesh();
+  const InputWater water(m);
+  const Coastline coast = build_coastline(m);
+  // Triangles of many sizes over the basin and the jetty, clipped and with hints.
+  std::vector<Vec2> xy;
+  std::vector<std::array<int, 3>> tris;
+  for (int i = 0; i < 60; ++i) {
+    const double x = 0.3 + 0.25 * i, y = 0.2 + 0.17 * (i % 50), s = 0.4 + 0.1 * (i % 23);
+    const int b = static_cast<int>(xy.size());
+    xy.insert(xy.end(), {{x, y}, {x + s, y + 0.1 * s}, {x + 0.3 * s, y + s}});
+    tris.push_back({b, b + 1, b + 2});
+  }
+  const std::vector<std::uint8_t> all(tris.size(), 1);
+  const std::vector<WaterHint> hint = water_hints(xy, tris, coast, all);
+  for (const bool hinted : {false, true}) {
+    const std::span<const WaterHint> h = hinted ? std::span<const WaterHint>(hint) : std::span<const WaterHint>();
+    const WaterPieces wp = water_pieces(xy, tris, water, h);
+    const std::vector<double> wet = water_areas(xy, tris, water, h);
+    ASSERT_EQ(wet.size(), tris.size());
+    int partly = 0;
+    for (std::size_t t = 0; t < tris.size(); ++t) {
+      EXPECT_NEAR(wet[t], wp.water_area[t], 1e-12 * tri_area(xy, tris[t])) << t;
+      partly += wet[t] > 0.0 && wet[t] < tri_area(xy, tris[t]) * (1 - 1e-9);
+    }
+    EXPECT_GT(partly, 5); // some triangles do cross the coast
+  }
+}
+
 TEST(WaterClosure, BridgesAcrossTheJettyButNotAtItsTip) {
   const OceanMesh m = jetty_mesh();
   const InputWater water(m);

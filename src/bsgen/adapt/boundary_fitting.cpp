@@ -70,20 +70,27 @@ BoundaryChains trace_active_boundary(int num_nodes, std::span<const std::array<i
         for (int k = 0; k < 3; ++k)
           head[fill[triangles[t][k]]++] = triangles[t][(k + 1) % 3];
   }
+#pragma omp parallel for schedule(dynamic, 4096)
   for (int v = 0; v < num_nodes; ++v)
     std::sort(head.begin() + start[v], head.begin() + start[v + 1]);
   // Every head is also a tail (a triangle's three corners all start an edge), so it was range-checked above.
   const auto has_edge = [&](int a, int b) {
     return std::binary_search(head.begin() + start[a], head.begin() + start[a + 1], b);
   };
+  // The boundary edges (no active reverse edge) flagged in parallel, then linked in (a, b) order.
+  std::vector<std::uint8_t> boundary(head.size(), 0);
+#pragma omp parallel for schedule(dynamic, 4096)
+  for (int a = 0; a < num_nodes; ++a)
+    for (int e = start[a]; e < start[a + 1]; ++e)
+      boundary[e] = !has_edge(head[e], a);
   BoundaryChains c;
   c.prev.assign(num_nodes, -1);
   c.next.assign(num_nodes, -1);
   std::vector<std::uint8_t> bad(num_nodes, 0);
   for (int a = 0; a < num_nodes; ++a)
     for (int e = start[a]; e < start[a + 1]; ++e) {
+      if (!boundary[e]) continue;
       const int b = head[e];
-      if (has_edge(b, a)) continue;
       if (c.next[a] >= 0 || c.prev[b] >= 0) {
         bad[c.next[a] >= 0 ? a : b] = 1;
         continue;

@@ -62,40 +62,57 @@ int BoundaryFoldGuard::revert(std::vector<Vec2>& pos, std::span<const Vec2> befo
   int returned = 0;
   std::vector<int> back;
   std::vector<Box2> boxes;
-  std::vector<int> cand;
   std::vector<Vec2> after; // the positions given, kept at the first return
   for (;;) {
     back.clear();
-    // Open fans that now turn through 2π.
+    // Open fans that now turn through 2π, then the boundary edges with a moved end against the boundary edges near
+    // them; in parallel, each thread's finds appended in turn (`back` is sorted below, so the order does not matter).
     bool edge_moved = false;
-    for (const int v : open_) {
-      const auto fan = rings.fan(v);
-      bool touched = moved(v);
-      edge_moved = edge_moved || touched;
-      for (const int w : fan)
-        touched = touched || moved(w);
-      if (!touched || !fan_wraps(pos, v, fan)) continue;
-      if (moved(v)) back.push_back(v);
-      for (const int w : fan)
-        if (moved(w)) back.push_back(w);
+    const int n_open = static_cast<int>(open_.size());
+#pragma omp parallel
+    {
+      std::vector<int> mine;
+#pragma omp for schedule(dynamic, 1024) reduction(|| : edge_moved)
+      for (int i = 0; i < n_open; ++i) {
+        const int v = open_[i];
+        const auto fan = rings.fan(v);
+        bool touched = moved(v);
+        edge_moved = edge_moved || touched;
+        for (const int w : fan)
+          touched = touched || moved(w);
+        if (!touched || !fan_wraps(pos, v, fan)) continue;
+        if (moved(v)) mine.push_back(v);
+        for (const int w : fan)
+          if (moved(w)) mine.push_back(w);
+      }
+#pragma omp critical
+      back.insert(back.end(), mine.begin(), mine.end());
     }
-    // Boundary edges with a moved end against the boundary edges near them.
     if (edge_moved) {
+      const int ne = static_cast<int>(edges_.size());
       boxes.resize(edges_.size());
-      for (std::size_t e = 0; e < edges_.size(); ++e)
+#pragma omp parallel for schedule(static)
+      for (int e = 0; e < ne; ++e)
         boxes[e] = segment_box(pos[edges_[e][0]], pos[edges_[e][1]]);
       const BoxGrid grid(boxes, 2.0 * mean_box_extent(boxes), 4 * edges_.size() + 16);
-      for (std::size_t e = 0; e < edges_.size(); ++e) {
-        const int a = edges_[e][0], b = edges_[e][1];
-        if (!moved(a) && !moved(b)) continue;
-        grid.query(boxes[e], cand);
-        for (const int f : cand) {
-          const int c = edges_[f][0], d = edges_[f][1];
-          if (static_cast<std::size_t>(f) == e || c == a || c == b || d == a || d == b) continue;
-          if (!boxes_meet(boxes[e], boxes[f]) || !segments_meet_exact(pos[a], pos[b], pos[c], pos[d])) continue;
-          for (const int u : {a, b, c, d})
-            if (moved(u)) back.push_back(u);
+#pragma omp parallel
+      {
+        std::vector<int> mine, cand;
+#pragma omp for schedule(dynamic, 1024)
+        for (int e = 0; e < ne; ++e) {
+          const int a = edges_[e][0], b = edges_[e][1];
+          if (!moved(a) && !moved(b)) continue;
+          grid.query(boxes[e], cand);
+          for (const int f : cand) {
+            const int c = edges_[f][0], d = edges_[f][1];
+            if (f == e || c == a || c == b || d == a || d == b) continue;
+            if (!boxes_meet(boxes[e], boxes[f]) || !segments_meet_exact(pos[a], pos[b], pos[c], pos[d])) continue;
+            for (const int u : {a, b, c, d})
+              if (moved(u)) mine.push_back(u);
+          }
         }
+#pragma omp critical
+        back.insert(back.end(), mine.begin(), mine.end());
       }
     }
     if (back.empty()) return returned;

@@ -535,23 +535,23 @@ AdaptResult adapt_grid(BlockGrid& grid, const Coastline& coast, const ScalarGrid
       std::vector<int> masked_last;
       // One check: the active triangles moved since `last` and the neighbours of what the last check masked.
       const auto check_round = [&](WaterPieces& now) {
-        std::fill(check.begin(), check.end(), 0);
-        std::fill(need_hint.begin(), need_hint.end(), 0);
-        std::vector<double> moved(nv, 0.0);
-        for (int v = 0; v < nv; ++v)
+        const int nt = static_cast<int>(tris.size());
+        std::vector<double> moved(nv), since_mask(nv);
+#pragma omp parallel for schedule(static)
+        for (int v = 0; v < nv; ++v) {
           moved[v] = distance(xy[v], last[v]);
-        for (std::size_t t = 0; t < tris.size(); ++t) {
-          if (!res.active[t]) continue;
-          const double m = std::max({moved[tris[t][0]], moved[tris[t][1]], moved[tris[t][2]]});
-          if (m > 0.0) check[t] = 1;
+          since_mask[v] = distance(xy[v], xy_at_mask[v]);
+        }
+#pragma omp parallel for schedule(static)
+        for (int t = 0; t < nt; ++t) {
+          need_hint[t] = 0;
+          check[t] = res.active[t] && std::max({moved[tris[t][0]], moved[tris[t][1]], moved[tris[t][2]]}) > 0.0;
         }
         for (const int t : masked_last)
           for (const int n : nbrs[t])
             if (n >= 0 && res.active[n]) check[n] = 1;
-        std::vector<double> since_mask(nv);
-        for (int v = 0; v < nv; ++v)
-          since_mask[v] = distance(xy[v], xy_at_mask[v]);
-        for (std::size_t t = 0; t < tris.size(); ++t) {
+#pragma omp parallel for schedule(static)
+        for (int t = 0; t < nt; ++t) {
           bool look = res.active[t] && check[t];
           for (const int n : nbrs[t])
             look = look || (n >= 0 && check[n] && res.active[t]);
@@ -564,7 +564,8 @@ AdaptResult adapt_grid(BlockGrid& grid, const Coastline& coast, const ScalarGrid
         }
         {
           const std::vector<WaterHint> exact = water_hints(xy, tris, coast, need_hint, nbrs);
-          for (std::size_t t = 0; t < tris.size(); ++t)
+#pragma omp parallel for schedule(static)
+          for (int t = 0; t < nt; ++t)
             if (need_hint[t]) hint[t] = exact[t];
         }
         const ClosureRepairStats cs =

@@ -235,6 +235,33 @@ WaterPieces water_pieces(std::span<const Vec2> nodes, std::span<const std::array
   return w;
 }
 
+std::vector<double> water_areas(std::span<const Vec2> nodes, std::span<const std::array<int, 3>> triangles,
+                                const InputWater& water, std::span<const WaterHint> hint) {
+  const int nt = static_cast<int>(triangles.size());
+  std::vector<double> area(triangles.size(), 0.0);
+#pragma omp parallel
+  {
+    std::vector<std::pair<int, double>> overlap;
+    std::vector<int> query;
+#pragma omp for schedule(dynamic, 256)
+    for (int t = 0; t < nt; ++t) {
+      const WaterHint h = hint.empty() ? WaterHint::Unknown : hint[t];
+      if (h == WaterHint::AllLand) continue;
+      const Vec2 a = nodes[triangles[t][0]], b = nodes[triangles[t][1]], c = nodes[triangles[t][2]];
+      if (h == WaterHint::AllWater) {
+        area[t] = 0.5 * orient2d(a, b, c);
+        continue;
+      }
+      water.overlaps(a, b, c, overlap, query);
+      double sum = 0.0;
+      for (const auto& [tau, x] : overlap)
+        sum += x;
+      area[t] = sum;
+    }
+  }
+  return area;
+}
+
 std::vector<WaterHint> water_hints(std::span<const Vec2> nodes, std::span<const std::array<int, 3>> triangles,
                                    const Coastline& coast, std::span<const std::uint8_t> which,
                                    std::span<const std::array<int, 3>> neighbours) {

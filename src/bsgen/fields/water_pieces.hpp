@@ -55,6 +55,11 @@ struct WaterPieces {
 WaterPieces water_pieces(std::span<const Vec2> nodes, std::span<const std::array<int, 3>> triangles,
                          const InputWater& water, std::span<const WaterHint> hint = {});
 
+/// The water area of every triangle (m²): water_pieces(…).water_area without the pieces (no grouping, no contacts),
+/// for callers that need only how much of each triangle is wet. `hint` as for water_pieces. Parallel, deterministic.
+std::vector<double> water_areas(std::span<const Vec2> nodes, std::span<const std::array<int, 3>> triangles,
+                                const InputWater& water, std::span<const WaterHint> hint = {});
+
 /// Hints for the triangles flagged in `which` (others AllLand, i.e. skipped): Unknown where a contour segment meets the
 /// closed triangle (exact), else AllWater or AllLand by the side of its centroid, decided once for every group of
 /// such triangles joined by edges (`neighbours` as triangle_neighbours; computed when empty). Parallel, deterministic.

@@ -8,6 +8,8 @@
 #include <cstddef>
 #include <vector>
 
+#include <omp.h>
+
 #include "bsgen/geometry/vec2.hpp"
 
 namespace bsgen {
@@ -65,15 +67,41 @@ public:
     origin_ = lo;
     nx_ = static_cast<int>(w / cell_) + 1;
     ny_ = static_cast<int>(h / cell_) + 1;
-    start_.assign(static_cast<std::size_t>(nx_) * ny_ + 1, 0);
-    for (const Box2& b : boxes)
-      for_cells(b, [&](std::size_t c) { ++start_[c + 1]; });
-    for (std::size_t c = 1; c < start_.size(); ++c)
-      start_[c] += start_[c - 1];
-    items_.resize(static_cast<std::size_t>(start_.back()));
-    std::vector<int> fill(start_.begin(), start_.end() - 1);
-    for (int k = 0; k < static_cast<int>(boxes.size()); ++k)
-      for_cells(boxes[k], [&](std::size_t c) { items_[static_cast<std::size_t>(fill[c]++)] = k; });
+    // Counting sort of the (item, cell) pairs. With many items, each thread counts and then fills its own contiguous
+    // range of items, its entries of a cell after those of the threads before it: the same lists as one thread makes.
+    const std::size_t cells = static_cast<std::size_t>(nx_) * ny_;
+    const int n = static_cast<int>(boxes.size());
+    const int parts = n >= 32768 && !omp_in_parallel() ? std::max(1, std::min(omp_get_max_threads(), 8)) : 1;
+    std::vector<std::vector<int>> count(static_cast<std::size_t>(parts));
+    start_.assign(cells + 1, 0);
+#pragma omp parallel num_threads(parts) if (parts > 1)
+    {
+      const int p = omp_get_thread_num(), np = omp_get_num_threads();
+      const int lo_k = static_cast<int>(static_cast<long long>(n) * p / np);
+      const int hi_k = static_cast<int>(static_cast<long long>(n) * (p + 1) / np);
+      std::vector<int>& mine = count[static_cast<std::size_t>(p)];
+      mine.assign(cells, 0);
+      for (int k = lo_k; k < hi_k; ++k)
+        for_cells(boxes[k], [&](std::size_t c) { ++mine[c]; });
+#pragma omp barrier
+#pragma omp single
+      {
+        // mine[c] becomes the first slot of thread p's entries of cell c.
+        int total = 0;
+        for (std::size_t c = 0; c < cells; ++c) {
+          start_[c] = total;
+          for (int q = 0; q < np; ++q) {
+            const int k = count[static_cast<std::size_t>(q)][c];
+            count[static_cast<std::size_t>(q)][c] = total;
+            total += k;
+          }
+        }
+        start_[cells] = total;
+        items_.resize(static_cast<std::size_t>(total));
+      }
+      for (int k = lo_k; k < hi_k; ++k)
+        for_cells(boxes[k], [&](std::size_t c) { items_[static_cast<std::size_t>(mine[c]++)] = k; });
+    }
   }
 
   bool empty() const { return nx_ == 0; }

@@ -200,11 +200,11 @@ TopologyAudit audit_topology(std::span<const Vec2> nodes, std::span<const Tri> t
   // Land triangles (and the water of every active triangle, for the islands below).
   const std::vector<std::array<int, 3>> nbr = triangle_neighbours(nv, tris);
   const std::vector<WaterHint> hint = water_hints(nodes, tris, coast, active, nbr);
-  const WaterPieces pieces = water_pieces(nodes, tris, water, hint);
+  const std::vector<double> wet = water_areas(nodes, tris, water, hint);
   {
     std::vector<std::pair<double, int>> land;
     for (int i = 0; i < na; ++i)
-      if (pieces.water_area[act[i]] < opt.land_fraction * aG[i]) land.push_back({-aG[i], i});
+      if (wet[act[i]] < opt.land_fraction * aG[i]) land.push_back({-aG[i], i});
     res.land_triangles = static_cast<int>(land.size());
     std::sort(land.begin(), land.end());
     for (int k = 0; k < static_cast<int>(land.size()) && k < opt.examples; ++k)
