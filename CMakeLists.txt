@@ -41,10 +41,10 @@ find_package(OpenMP REQUIRED)
 # METIS ships no CMake config on Debian.
 find_path(METIS_INCLUDE_DIR metis.h REQUIRED)
 find_library(METIS_LIBRARY metis REQUIRED)
-# Cairo draws the PNG pictures (io/picture).
+# Cairo draws the PNG pictures (draw/picture).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
-# NetCDF (C API) writes the UGRID grid.nc (io/ugrid).
+# NetCDF (C API) writes the UGRID grid.nc (output/ugrid).
 pkg_check_modules(NETCDF REQUIRED IMPORTED_TARGET netcdf)
 # MPI distributes the shallow-water solver (solve/distribution); only `bsgen simulate` initialises it.
 find_package(MPI REQUIRED COMPONENTS CXX)

@@ -7,7 +7,7 @@
 
 #include <random>
 
-#include "bsgen/adapt/dmo.hpp"
+#include "bsgen/dmo/dmo.hpp"
 
 namespace {
 

@@ -6,7 +6,7 @@
 #include <benchmark/benchmark.h>
 
 #include "bench_support.hpp"
-#include "bsgen/adapt/grid_attributes.hpp"
+#include "bsgen/attributes/grid_attributes.hpp"
 
 namespace {
 

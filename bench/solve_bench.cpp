@@ -8,7 +8,7 @@
 
 #include "bench_support.hpp"
 #include "bsgen/examples/example_domains.hpp"
-#include "bsgen/io/adcirc_output.hpp"
+#include "bsgen/output/adcirc_output.hpp"
 #include "bsgen/pipeline/generate.hpp"
 #include "bsgen/solve/lattice.hpp"
 #include "bsgen/solve/shallow_water.hpp"
@@ -82,7 +82,7 @@ const GridCase* bahamas_grid() {
       faces.insert(faces.end(), t.begin(), t.end());
     for (const auto a : g.adapt.active)
       mask.push_back(a ? 0 : 1);
-    GridCase c{build_sw_mesh(io::active_mesh(g, lm->metric.crs)),
+    GridCase c{build_sw_mesh(output::active_mesh(g, lm->metric.crs)),
                lattice_layout(g.grid.num_fragments(), g.grid.n, faces, mask, g.grid.xy.size()),
                {}};
     const EdgeTide et(c.sw, uniform_tide(c.sw, {"M2", 2.0 * M_PI / 44712.0, 1.0, 0.0}, 0.3, 0.0), 0.0, 0.0, 900.0);

@@ -1,6 +1,6 @@
 // ADCIRC output of the final grid (issue 5 item 3): active mesh, grid.14, grid.15.
 
-#include "bsgen/io/adcirc_output.hpp"
+#include "bsgen/output/adcirc_output.hpp"
 
 #include <gtest/gtest.h>
 
@@ -76,7 +76,7 @@ void expect_adcirc_order(const OceanMesh& m) {
       ASSERT_EQ(s.source, SegmentSource::LandList);
       land_seen = true;
       const int expected = s.kind == BoundaryKind::Island      ? 1
-                           : s.kind == BoundaryKind::River     ? io::kRiverIbtype
+                           : s.kind == BoundaryKind::River     ? output::kRiverIbtype
                            : s.kind == BoundaryKind::Radiation ? 30
                                                                : 0;
       EXPECT_EQ(s.code, expected);
@@ -88,7 +88,7 @@ void expect_adcirc_order(const OceanMesh& m) {
 TEST(AdcircOutput, ActiveMeshIsAValidAdcircMesh) {
   const GeneratedGrid& g = archipelago();
   std::vector<int> old_of;
-  const OceanMesh m = io::active_mesh(g, CoordinateSystem{}, &old_of);
+  const OceanMesh m = output::active_mesh(g, CoordinateSystem{}, &old_of);
   EXPECT_EQ(m.num_triangles(), active_count(g));
   ASSERT_EQ(old_of.size(), m.num_nodes());
   ASSERT_EQ(m.depth.size(), m.num_nodes());
@@ -154,7 +154,7 @@ TEST(AdcircOutput, GeographicInputGoesBackToLonLat) {
   crs.projection.lon0_deg = -77.0;
   crs.projection.lat0_deg = 24.5;
   std::vector<int> old_of;
-  const OceanMesh m = io::active_mesh(g, crs, &old_of);
+  const OceanMesh m = output::active_mesh(g, crs, &old_of);
   EXPECT_EQ(m.crs.kind, CoordinateKind::Geographic);
   EXPECT_EQ(m.crs.projection.lon0_deg, -77.0);
   for (std::size_t v = 0; v < m.num_nodes(); v += 7) {
@@ -164,7 +164,7 @@ TEST(AdcircOutput, GeographicInputGoesBackToLonLat) {
     EXPECT_NEAR(back.x, g.grid.xy[old_of[v]].x, 1e-6);
   }
   // The segments do not depend on the coordinate system.
-  const OceanMesh metric = io::active_mesh(g, CoordinateSystem{});
+  const OceanMesh metric = output::active_mesh(g, CoordinateSystem{});
   ASSERT_EQ(m.segments.size(), metric.segments.size());
   for (std::size_t s = 0; s < m.segments.size(); ++s)
     EXPECT_EQ(m.segments[s].nodes, metric.segments[s].nodes);
@@ -172,10 +172,10 @@ TEST(AdcircOutput, GeographicInputGoesBackToLonLat) {
 
 TEST(AdcircOutput, Grid14RoundTripsAndLoads) {
   const GeneratedGrid& g = archipelago();
-  const OceanMesh m = io::active_mesh(g, CoordinateSystem{});
+  const OceanMesh m = output::active_mesh(g, CoordinateSystem{});
   test::TempDir dir;
   const std::string path = (dir / "grid.14").string();
-  io::write_grid14(path, m);
+  output::write_grid14(path, m);
   Diagnostics diag;
   const OceanMesh r = io::read_fort14(path, diag);
   EXPECT_EQ(r.xy, m.xy);
@@ -267,7 +267,7 @@ K1
 TEST(AdcircOutput, Grid15RewritesTheForcingTables) {
   const GeneratedGrid& g = archipelago();
   std::vector<int> old_of;
-  const OceanMesh m = io::active_mesh(g, CoordinateSystem{}, &old_of);
+  const OceanMesh m = output::active_mesh(g, CoordinateSystem{}, &old_of);
   Diagnostics diag;
   const io::Fort15 in = io::read_fort15_text("plain.15", kPlain, diag);
   ASSERT_TRUE(in.has_forcing_tables);
@@ -292,7 +292,7 @@ TEST(AdcircOutput, Grid15RewritesTheForcingTables) {
 
   test::TempDir dir;
   const std::string path = (dir / "grid.15").string();
-  io::write_grid15(path, in, m, f, old_of);
+  output::write_grid15(path, in, m, f, old_of);
   const io::Fort15 out = io::read_fort15(path, diag, static_cast<int>(neta.size()));
   ASSERT_TRUE(out.has_forcing_tables);
   EXPECT_EQ(out.forcing_nodes, neta.size());
@@ -325,8 +325,8 @@ TEST(AdcircOutput, Grid15RewritesTheForcingTables) {
   // Missing constituent values and a wrong node map are refused.
   NodeForcing none = f;
   none.names = {"S2", "N2", "O1"};
-  EXPECT_THROW(io::write_grid15(path, in, m, none, old_of), std::invalid_argument);
-  EXPECT_THROW(io::write_grid15(path, in, m, f, std::vector<int>(3, 0)), std::invalid_argument);
+  EXPECT_THROW(output::write_grid15(path, in, m, none, old_of), std::invalid_argument);
+  EXPECT_THROW(output::write_grid15(path, in, m, f, std::vector<int>(3, 0)), std::invalid_argument);
 }
 
 /// The archipelago example as a fort.14 read back (LandList segments), its wall IBTYPEs replaced: mainland `land`,
@@ -353,10 +353,10 @@ TEST(AdcircOutput, KeepsTheInputsBoundaryTypesAndTitle) {
   o.blocks = 20;
   o.refine.n = 5;
   const GeneratedGrid g = generate_grid(input, o);
-  io::AdcircOptions ao;
+  output::AdcircOptions ao;
   ao.input = &input;
   ao.title = "bsgen test title";
-  const OceanMesh m = io::active_mesh(g, CoordinateSystem{}, nullptr, ao);
+  const OceanMesh m = output::active_mesh(g, CoordinateSystem{}, nullptr, ao);
   EXPECT_EQ(m.title, "bsgen test title");
   expect_segments_cover_boundary(m);
   std::set<int> outer, inner;
@@ -373,7 +373,7 @@ TEST(AdcircOutput, KeepsTheInputsBoundaryTypesAndTitle) {
   const GeneratedGrid g2 = generate_grid(natural, o);
   ao.input = &natural;
   std::set<int> codes;
-  for (const auto& s : io::active_mesh(g2, CoordinateSystem{}, nullptr, ao).segments)
+  for (const auto& s : output::active_mesh(g2, CoordinateSystem{}, nullptr, ao).segments)
     if (s.source == SegmentSource::LandList) codes.insert(s.code);
   EXPECT_EQ(codes, (std::set<int>{20, 21}));
   // An input without islands gives islands its mainland code's internal member.
@@ -381,7 +381,7 @@ TEST(AdcircOutput, KeepsTheInputsBoundaryTypesAndTitle) {
   for (auto& s : no_islands.segments)
     if (s.kind == BoundaryKind::Island) s.source = SegmentSource::Derived; // unlisted as ADCIRC land segments
   ao.input = &no_islands;
-  for (const auto& s : io::active_mesh(g2, CoordinateSystem{}, nullptr, ao).segments)
+  for (const auto& s : output::active_mesh(g2, CoordinateSystem{}, nullptr, ao).segments)
     if (s.kind == BoundaryKind::Island) {
       EXPECT_EQ(s.code, 21);
     }
@@ -390,8 +390,8 @@ TEST(AdcircOutput, KeepsTheInputsBoundaryTypesAndTitle) {
 TEST(AdcircOutput, Grid15MovesOrDropsStationsOutsideTheGrid) {
   const GeneratedGrid& g = archipelago();
   std::vector<int> old_of;
-  const OceanMesh m = io::active_mesh(g, CoordinateSystem{}, &old_of);
-  io::Grid15Stations st;
+  const OceanMesh m = output::active_mesh(g, CoordinateSystem{}, &old_of);
+  output::Grid15Stations st;
   for (const int v : old_of)
     st.xy_m.push_back(g.grid.xy[v]);
   // Station A at an active triangle's centroid; B 2 km beyond the grid's bounding box.
@@ -413,7 +413,7 @@ TEST(AdcircOutput, Grid15MovesOrDropsStationsOutsideTheGrid) {
   test::TempDir dir;
   std::vector<std::string> notes;
   st.notes = &notes;
-  io::write_grid15((dir / "move.15").string(), in, m, f, old_of, &st);
+  output::write_grid15((dir / "move.15").string(), in, m, f, old_of, &st);
   const io::Fort15 moved = io::read_fort15((dir / "move.15").string(), diag);
   ASSERT_EQ(moved.elevation_stations.size(), 2u);
   EXPECT_EQ(moved.elevation_stations[0].x, a.x); // inside: untouched
@@ -429,7 +429,7 @@ TEST(AdcircOutput, Grid15MovesOrDropsStationsOutsideTheGrid) {
 
   notes.clear();
   st.drop_outside = true;
-  io::write_grid15((dir / "drop.15").string(), in, m, f, old_of, &st);
+  output::write_grid15((dir / "drop.15").string(), in, m, f, old_of, &st);
   const io::Fort15 dropped = io::read_fort15((dir / "drop.15").string(), diag);
   ASSERT_EQ(dropped.elevation_stations.size(), 1u);
   EXPECT_EQ(dropped.elevation_stations[0].x, a.x);
@@ -441,7 +441,7 @@ TEST(AdcircOutput, Grid15MovesOrDropsStationsOutsideTheGrid) {
 TEST(AdcircOutput, Grid17IsTheEdgeFileOfGrid14WithEdgeForcing) {
   const GeneratedGrid& g = archipelago();
   std::vector<int> old_of;
-  const OceanMesh m = io::active_mesh(g, CoordinateSystem{}, &old_of);
+  const OceanMesh m = output::active_mesh(g, CoordinateSystem{}, &old_of);
   NodeForcing f;
   f.names = {"M2"};
   const std::size_t np = g.grid.xy.size();
@@ -452,8 +452,8 @@ TEST(AdcircOutput, Grid17IsTheEdgeFileOfGrid14WithEdgeForcing) {
     f.phase_deg[0][v] = std::fmod(350.0 + 0.1 * static_cast<double>(v % 300), 360.0); // across 0°
   }
   test::TempDir dir;
-  io::write_grid14((dir / "grid.14").string(), m);
-  io::write_grid17((dir / "grid.17").string(), m, f, old_of);
+  output::write_grid14((dir / "grid.14").string(), m);
+  output::write_grid17((dir / "grid.17").string(), m, f, old_of);
   Diagnostics diag;
   const io::Fort17 r = io::read_fort17((dir / "grid.17").string(), diag);
   EXPECT_TRUE(diag.warnings.empty()) << diag.warnings.front();
@@ -508,7 +508,7 @@ TEST(AdcircOutput, BahamasGrid15WithoutTablesIsCopied) {
   src.fort17 = lm.fort17 ? &*lm.fort17 : nullptr;
   const GeneratedGrid g = generate_grid(lm.metric, o, nullptr, src);
   std::vector<int> old_of;
-  const OceanMesh m = io::active_mesh(g, lm.input.crs, &old_of);
+  const OceanMesh m = output::active_mesh(g, lm.input.crs, &old_of);
   EXPECT_EQ(m.num_triangles(), active_count(g));
   EXPECT_EQ(m.crs.kind, lm.input.crs.kind);
   expect_segments_cover_boundary(m);
@@ -534,8 +534,8 @@ TEST(AdcircOutput, BahamasGrid15WithoutTablesIsCopied) {
   }
 
   test::TempDir dir;
-  io::write_grid14((dir / "grid.14").string(), m);
-  io::write_grid15((dir / "grid.15").string(), *lm.fort15, m, g.forcing, old_of);
+  output::write_grid14((dir / "grid.14").string(), m);
+  output::write_grid15((dir / "grid.15").string(), *lm.fort15, m, g.forcing, old_of);
   EXPECT_EQ(test::read_text_file(dir / "grid.15"), test::join_lines(lm.fort15->lines));
   const io::Fort15 r = io::read_fort15((dir / "grid.15").string(), diag);
   EXPECT_EQ(r.variant, lm.fort15->variant);

@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "bsgen/adapt/coarse_level_start.hpp"
-#include "bsgen/adapt/dmo_metrics.hpp"
+#include "bsgen/dmo/dmo_metrics.hpp"
 #include "bsgen/refine/structured_refinement.hpp"
 #include "test_support.hpp"
 

@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <map>
 #include <set>
+#include <string>
 
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include "bsgen/core/error.hpp"
 #include "bsgen/mesh/quad_mesh.hpp"
 #include "bsgen/refine/structured_refinement.hpp"
 
@@ -51,6 +53,20 @@ TEST(BlockGrid, ExastencilsCompatibleSizes) {
     EXPECT_TRUE(exastencils_compatible(n)) << n;
   for (int n : {-1, 0, 1, 4, 6, 7, 10, 12, 31})
     EXPECT_FALSE(exastencils_compatible(n)) << n;
+}
+
+TEST(BlockGrid, BlockElementsGiveNodesPerEdgeOrNameTheNearestValidCounts) {
+  for (const auto& [u, n] : std::map<int, int>{{2, 2}, {8, 3}, {32, 5}, {128, 9}, {512, 17}, {2048, 33}, {50, 6}})
+    EXPECT_EQ(nodes_for_block_elements(u), n) << u;
+  for (const auto& [u, message] :
+       std::map<int, std::string>{{100, "nearest: 98 or 128"}, {1, "nearest: 2 or 8"}, {129, "nearest: 128 or 162"}}) {
+    try {
+      nodes_for_block_elements(u);
+      ADD_FAILURE() << u << " accepted";
+    } catch (const OptionError& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(BlockGrid, SideLettersAndCells) {

@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "bsgen/core/error.hpp"
-#include "bsgen/geometry/projection.hpp"
+#include "bsgen/mesh/mesh_projection.hpp"
 #include "bsgen/metrics/cfl.hpp"
 #include "test_support.hpp"
 

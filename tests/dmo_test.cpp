@@ -1,4 +1,4 @@
-#include "bsgen/adapt/dmo.hpp"
+#include "bsgen/dmo/dmo.hpp"
 
 #include <cstring>
 #include <limits>

@@ -1,4 +1,4 @@
-#include "bsgen/io/exastencils.hpp"
+#include "bsgen/output/exastencils.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -14,9 +14,9 @@
 
 #include <gtest/gtest.h>
 
-#include "bsgen/io/grid_output.hpp"
 #include "bsgen/io/load_mesh.hpp"
 #include "bsgen/mesh/quad_mesh.hpp"
+#include "bsgen/output/grid_output.hpp"
 #include "bsgen/pipeline/block_structure.hpp"
 #include "bsgen/pipeline/generate.hpp"
 #include "bsgen/refine/structured_refinement.hpp"
@@ -218,7 +218,7 @@ struct Summary {
   std::set<std::string> side_pairs; ///< e.g. "EW", "NS", "ES" (this side, neighbour's side)
 };
 
-Summary check_folder(const fs::path& dir, const io::ExaStencilsData& d, const std::vector<std::string>& written) {
+Summary check_folder(const fs::path& dir, const output::ExaStencilsData& d, const std::vector<std::string>& written) {
   const BlockGrid& g = *d.grid;
   const int n = g.n, nf = g.num_fragments(), P = d.ranks;
   const double tol = 0.5 * std::pow(10.0, -d.precision) * (1 + 1e-9) + 1e-9;
@@ -408,12 +408,12 @@ QuadMesh irregular() {
 }
 
 /// A deliberate non-index rank assignment over 2 ranks, with comm ids in decreasing fragment order.
-void assign_two_ranks(io::ExaStencilsData& d, int nf) {
+void assign_two_ranks(output::ExaStencilsData& d, int nf) {
   d.ranks = 2;
   d.rank.resize(nf);
   for (int f = 0; f < nf; ++f)
     d.rank[f] = (f % 3 == 1 || f == nf - 1) ? 0 : 1;
-  const std::vector<int> up = io::comm_ids_in_fragment_order(d.rank, 2);
+  const std::vector<int> up = output::comm_ids_in_fragment_order(d.rank, 2);
   const int m0 = static_cast<int>(std::count(d.rank.begin(), d.rank.end(), 0));
   d.comm_id.resize(nf);
   for (int f = 0; f < nf; ++f)
@@ -431,7 +431,7 @@ std::vector<int> some_masks(std::size_t triangles) {
   return m;
 }
 
-void add_forcing(io::ExaStencilsData& d, int constituents) {
+void add_forcing(output::ExaStencilsData& d, int constituents) {
   const int nn = d.grid->num_nodes();
   d.emo.assign(constituents, std::vector<double>(nn));
   d.efa.assign(constituents, std::vector<double>(nn));
@@ -464,7 +464,7 @@ TEST(ExaStencilsFormat, SmallGridsRoundTrip) {
       SCOPED_TRACE(std::string(c.label) + " n=" + std::to_string(n));
       const BlockGrid g = refine_blocks(c.mesh, {.n = n});
       ASSERT_EQ(check_block_grid(g), "");
-      io::ExaStencilsData d;
+      output::ExaStencilsData d;
       d.name = std::string("test_") + c.label;
       d.grid = &g;
       assign_two_ranks(d, g.num_fragments());
@@ -472,7 +472,7 @@ TEST(ExaStencilsFormat, SmallGridsRoundTrip) {
       add_forcing(d, 2);
       test::TempDir tmp;
       Diagnostics diag;
-      const auto written = io::write_exastencils(tmp.path(), d, &diag);
+      const auto written = output::write_exastencils(tmp.path(), d, &diag);
       EXPECT_TRUE(diag.warnings.empty()) << diag.warnings.front();
       Summary s;
       ASSERT_NO_THROW(s = check_folder(tmp.path(), d, written));
@@ -490,7 +490,7 @@ TEST(ExaStencilsFormat, SmallGridsRoundTrip) {
       EXPECT_EQ(lines[3], "n_grid_nodes " + std::to_string(n));
       // Deterministic: a second write is byte-identical.
       test::TempDir again;
-      io::write_exastencils(again.path(), d);
+      output::write_exastencils(again.path(), d);
       for (const auto& p : written) {
         const fs::path rel = fs::path(p).filename();
         EXPECT_EQ(test::read_text_file(p), test::read_text_file(again / rel.string())) << rel;
@@ -506,17 +506,17 @@ TEST(ExaStencilsFormat, SmallGridsRoundTrip) {
 
 TEST(ExaStencilsFormat, SideKindOverrideAndBoundaryCodes) {
   const BlockGrid g = refine_blocks(three_by_two(), {.n = 5});
-  io::ExaStencilsData d;
+  output::ExaStencilsData d;
   d.name = "kinds";
   d.grid = &g;
   d.rank.assign(g.num_fragments(), 0);
-  d.comm_id = io::comm_ids_in_fragment_order(d.rank, 1);
+  d.comm_id = output::comm_ids_in_fragment_order(d.rank, 1);
   d.side_kind.resize(g.num_fragments());
   for (int f = 0; f < g.num_fragments(); ++f)
     for (int s = 0; s < 4; ++s)
       d.side_kind[f][s] = f == 0 ? BoundaryKind::Radiation : g.fragments[f].sides[s].kind;
   test::TempDir tmp;
-  const auto written = io::write_exastencils(tmp.path(), d);
+  const auto written = output::write_exastencils(tmp.path(), d);
   ASSERT_NO_THROW(check_folder(tmp.path(), d, written));
   // Hand-checked codes: fragment 0's boundary sides are radiation (−1102); the others keep the grid's kinds, which
   // came from the quad mesh (open sea at y = 0: −1100, river at the east: −1101, land: −100).
@@ -550,10 +550,10 @@ TEST(ExaStencilsFormat, PrecisionNegativeZeroAndRoundingWarning) {
   };
   {
     const BlockGrid g = refine_blocks(square(0.02, {-1e-7, -4e-6}), {.n = 9});
-    io::ExaStencilsData d{.name = "cm", .grid = &g, .rank = {0}, .comm_id = {0}};
+    output::ExaStencilsData d{.name = "cm", .grid = &g, .rank = {0}, .comm_id = {0}};
     test::TempDir tmp;
     Diagnostics diag;
-    const auto written = io::write_exastencils(tmp.path(), d, &diag);
+    const auto written = output::write_exastencils(tmp.path(), d, &diag);
     EXPECT_TRUE(diag.warnings.empty());
     const ReadBlock b = read_block(tmp.path() / "b0_9.block");
     // −1e−7 and −4e−6 round to zero: written without a sign.
@@ -563,15 +563,15 @@ TEST(ExaStencilsFormat, PrecisionNegativeZeroAndRoundingWarning) {
   }
   {
     const BlockGrid g = refine_blocks(square(2e-5, {3.0, 4.0}), {.n = 9});
-    io::ExaStencilsData d{.name = "tiny", .grid = &g, .rank = {0}, .comm_id = {0}};
+    output::ExaStencilsData d{.name = "tiny", .grid = &g, .rank = {0}, .comm_id = {0}};
     test::TempDir tmp;
     Diagnostics diag;
-    io::write_exastencils(tmp.path(), d, &diag);
+    output::write_exastencils(tmp.path(), d, &diag);
     ASSERT_EQ(diag.warnings.size(), 1u);
     EXPECT_NE(diag.warnings[0].find("rounded to 5 decimals"), std::string::npos) << diag.warnings[0];
     d.precision = 10;
     Diagnostics fine;
-    const auto written = io::write_exastencils(tmp.path(), d, &fine);
+    const auto written = output::write_exastencils(tmp.path(), d, &fine);
     EXPECT_TRUE(fine.warnings.empty());
     const ReadBlock b = read_block(tmp.path() / "b0_9.block");
     EXPECT_EQ(text_at(g, b, {3.0, 4.0}), "3.0000000000 4.0000000000");
@@ -586,9 +586,9 @@ TEST(ExaStencilsFormat, PrecisionNegativeZeroAndRoundingWarning) {
         std::tuple{1.0, Vec2{-123.456789, -0.5}, 17}}) {
     SCOPED_TRACE(decimals);
     const BlockGrid g = refine_blocks(square(side, origin), {.n = 9});
-    io::ExaStencilsData d{.name = "big", .grid = &g, .rank = {0}, .comm_id = {0}, .precision = decimals};
+    output::ExaStencilsData d{.name = "big", .grid = &g, .rank = {0}, .comm_id = {0}, .precision = decimals};
     test::TempDir tmp;
-    const auto written = io::write_exastencils(tmp.path(), d);
+    const auto written = output::write_exastencils(tmp.path(), d);
     ASSERT_NO_THROW(check_folder(tmp.path(), d, written));
   }
 }
@@ -596,18 +596,18 @@ TEST(ExaStencilsFormat, PrecisionNegativeZeroAndRoundingWarning) {
 TEST(ExaStencilsValidation, RejectsInconsistentDataBeforeWritingAnything) {
   const BlockGrid g = refine_blocks(three_by_two(), {.n = 5});
   const int nf = g.num_fragments();
-  io::ExaStencilsData good;
+  output::ExaStencilsData good;
   good.name = "v";
   good.grid = &g;
   assign_two_ranks(good, nf);
   test::TempDir tmp;
   const fs::path out = tmp / "out";
-  auto expect_invalid = [&](const io::ExaStencilsData& d, const char* what) {
-    EXPECT_THROW(io::write_exastencils(out, d), std::invalid_argument) << what;
+  auto expect_invalid = [&](const output::ExaStencilsData& d, const char* what) {
+    EXPECT_THROW(output::write_exastencils(out, d), std::invalid_argument) << what;
     EXPECT_EQ(count_files(out), 0) << what;
   };
-  auto expect_option = [&](const io::ExaStencilsData& d, const char* what) {
-    EXPECT_THROW(io::write_exastencils(out, d), OptionError) << what;
+  auto expect_option = [&](const output::ExaStencilsData& d, const char* what) {
+    EXPECT_THROW(output::write_exastencils(out, d), OptionError) << what;
     EXPECT_EQ(count_files(out), 0) << what;
   };
   {
@@ -645,7 +645,7 @@ TEST(ExaStencilsValidation, RejectsInconsistentDataBeforeWritingAnything) {
   {
     auto d = good;
     d.rank.assign(nf, 0);
-    d.comm_id = io::comm_ids_in_fragment_order(d.rank, 2);
+    d.comm_id = output::comm_ids_in_fragment_order(d.rank, 2);
     expect_invalid(d, "empty rank");
   }
   {
@@ -731,23 +731,23 @@ TEST(ExaStencilsValidation, RejectsInconsistentDataBeforeWritingAnything) {
     d.ranks = 0;
     expect_option(d, "ranks");
   }
-  EXPECT_THROW(io::comm_ids_in_fragment_order({0, 3}, 2), std::invalid_argument);
-  EXPECT_EQ(io::comm_ids_in_fragment_order({1, 0, 1, 1, 0}, 2), (std::vector<int>{0, 0, 1, 2, 1}));
+  EXPECT_THROW(output::comm_ids_in_fragment_order({0, 3}, 2), std::invalid_argument);
+  EXPECT_EQ(output::comm_ids_in_fragment_order({1, 0, 1, 1, 0}, 2), (std::vector<int>{0, 0, 1, 2, 1}));
 }
 
 TEST(ExaStencilsValidation, IncompatibleNeedsTheFlag) {
   const BlockGrid g = refine_blocks(three_by_two(), {.n = 4}); // n − 1 = 3: not a power of two
-  io::ExaStencilsData d;
+  output::ExaStencilsData d;
   d.name = "n4";
   d.grid = &g;
   d.rank.assign(g.num_fragments(), 0);
-  d.comm_id = io::comm_ids_in_fragment_order(d.rank, 1);
+  d.comm_id = output::comm_ids_in_fragment_order(d.rank, 1);
   test::TempDir tmp;
-  EXPECT_THROW(io::write_exastencils(tmp.path(), d), OptionError);
+  EXPECT_THROW(output::write_exastencils(tmp.path(), d), OptionError);
   EXPECT_EQ(count_files(tmp.path()), 0);
   d.allow_incompatible_n = true;
   Diagnostics diag;
-  const auto written = io::write_exastencils(tmp.path(), d, &diag);
+  const auto written = output::write_exastencils(tmp.path(), d, &diag);
   EXPECT_EQ(diag.warnings.size(), 1u);
   ASSERT_NO_THROW(check_folder(tmp.path(), d, written));
 }
@@ -763,17 +763,17 @@ TEST(ExaStencilsFormat, BahamasP4N33) {
   const BlockGrid g = refine_blocks(bs.quads, {.n = 33});
   ASSERT_EQ(check_block_grid(g), "");
 
-  io::ExaStencilsData d;
+  output::ExaStencilsData d;
   d.name = "bahamas";
   d.grid = &g;
   d.ranks = 4;
   for (int f = 0; f < g.num_fragments(); ++f)
     d.rank.push_back(f / 21); // the authors' index order
-  d.comm_id = io::comm_ids_in_fragment_order(d.rank, 4);
+  d.comm_id = output::comm_ids_in_fragment_order(d.rank, 4);
   test::TempDir tmp;
   Diagnostics diag;
   const auto t0 = std::chrono::steady_clock::now();
-  const auto written = io::write_exastencils(tmp.path(), d, &diag);
+  const auto written = output::write_exastencils(tmp.path(), d, &diag);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_TRUE(diag.warnings.empty());
   Summary s;
@@ -814,18 +814,18 @@ TEST_P(ExaStencilsEndToEndSlow, GenerateWritesConsistentFiles) {
   const GeneratedGrid g =
       generate_grid(lm.metric, opt, nullptr, {lm.fort15 ? &*lm.fort15 : nullptr, lm.fort17 ? &*lm.fort17 : nullptr});
   const GridReport r = measure_grid(g, lm.metric);
-  io::OutputContext ctx;
+  output::OutputContext ctx;
   ctx.name = path.stem().string();
   ctx.input_crs = lm.input.crs;
   ctx.fort15 = lm.fort15 ? &*lm.fort15 : nullptr;
   ctx.input = &lm.metric;
   test::TempDir tmp;
-  const auto files = io::write_generated_grid(tmp.path(), g, r, report_json(r, g), ctx);
+  const auto files = output::write_generated_grid(tmp.path(), g, r, report_json(r, g), ctx);
   for (const char* f : {"grid.vtu", "grid.14", "grid.15", "grid.nc", "overview.png", "quality.png", "report.json"})
     EXPECT_TRUE(fs::is_regular_file(tmp.path() / f)) << f;
 
   // The folder against the grid: counts, neighbour symmetry, shared-node coordinates, masks, forcing.
-  const io::ExaStencilsData d = io::exastencils_data(g, ctx.name);
+  const output::ExaStencilsData d = output::exastencils_data(g, ctx.name);
   std::vector<std::string> written;
   for (const auto& f : files)
     if (f.rfind("exastencils/", 0) == 0) written.push_back((tmp.path() / f).string());

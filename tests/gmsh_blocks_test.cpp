@@ -1,6 +1,6 @@
 // quads.msh: the block boundary in the input's physical groups, the block depth as node data.
 
-#include "bsgen/io/gmsh_blocks.hpp"
+#include "bsgen/output/gmsh_blocks.hpp"
 
 #include <gtest/gtest.h>
 
@@ -28,8 +28,8 @@ TEST(GmshBlocks, BoundaryLinesKeepTheInputsPhysicalGroups) {
   Options o;
   o.blocks = 30;
   const BlockStructure bs = build_block_structure(input, o);
-  std::vector<io::BlockLineGroup> groups;
-  const std::vector<int> group = io::block_line_groups(bs.quads, input, groups);
+  std::vector<output::BlockLineGroup> groups;
+  const std::vector<int> group = output::block_line_groups(bs.quads, input, groups);
   ASSERT_EQ(group.size(), bs.quads.boundary.size());
   std::map<int, std::string> names;
   for (const auto& g : groups)
@@ -41,7 +41,7 @@ TEST(GmshBlocks, BoundaryLinesKeepTheInputsPhysicalGroups) {
 
   test::TempDir dir;
   const std::string path = (dir / "quads.msh").string();
-  io::write_blocks_msh(path, bs.quads, bs.quads.xy, group, groups);
+  output::write_blocks_msh(path, bs.quads, bs.quads.xy, group, groups);
   const std::string text = test::read_text_file(path);
   EXPECT_NE(text.find("1 7 \"ocean\"\n"), std::string::npos);
   EXPECT_NE(text.find("1 9 \"land\"\n"), std::string::npos);
@@ -56,7 +56,7 @@ TEST(GmshBlocks, BoundaryLinesKeepTheInputsPhysicalGroups) {
 
   // fort.14 input (no physical tags): one group per kind, as write_gmsh41 names them.
   OceanMesh f14 = make_example({"archipelago", 4500.0, 1});
-  const std::vector<int> kinds = io::block_line_groups(bs.quads, f14, groups);
+  const std::vector<int> kinds = output::block_line_groups(bs.quads, f14, groups);
   std::set<int> tags(kinds.begin(), kinds.end());
   for (const int t : tags)
     EXPECT_TRUE(t == 1001 || t == 1002 || t == 1003) << t;

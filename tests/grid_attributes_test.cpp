@@ -1,4 +1,4 @@
-#include "bsgen/adapt/grid_attributes.hpp"
+#include "bsgen/attributes/grid_attributes.hpp"
 
 #include <cmath>
 #include <complex>

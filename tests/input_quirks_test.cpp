@@ -21,6 +21,7 @@
 #include "bsgen/io/gmsh.hpp"
 #include "bsgen/io/load_mesh.hpp"
 #include "bsgen/mesh/mesh_parts.hpp"
+#include "bsgen/mesh/mesh_projection.hpp"
 #include "bsgen/mesh/topology.hpp"
 #include "bsgen/pipeline/block_structure.hpp"
 #include "bsgen/pipeline/component_blocks.hpp"

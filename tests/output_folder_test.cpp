@@ -1,6 +1,6 @@
 // OutputFolder: an output folder replaced as a whole, never mixed, never one bsgen did not write.
 
-#include "bsgen/io/output_folder.hpp"
+#include "bsgen/output/output_folder.hpp"
 
 #include <gtest/gtest.h>
 
@@ -15,7 +15,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-io::OutputFolderRules rules() { return {{"report.json"}, {"grid.vtu", "stages.png", "exastencils"}}; }
+output::OutputFolderRules rules() { return {{"report.json"}, {"grid.vtu", "stages.png", "exastencils"}}; }
 
 std::size_t entries(const fs::path& dir) {
   std::size_t n = 0;
@@ -28,7 +28,7 @@ TEST(OutputFolder, NewFolderAppearsOnlyOnCommit) {
   test::TempDir dir;
   const fs::path out = dir / "out";
   {
-    io::OutputFolder f(out, false, rules());
+    output::OutputFolder f(out, false, rules());
     EXPECT_FALSE(f.replaces());
     test::write_file(f.staging() / "grid.vtu", "new");
     EXPECT_FALSE(fs::exists(out)) << "nothing at the final path before commit";
@@ -39,7 +39,7 @@ TEST(OutputFolder, NewFolderAppearsOnlyOnCommit) {
   EXPECT_EQ(entries(dir.path()), 1u) << "no staging folder left";
   // Without commit (a failed or interrupted run) the staging folder goes and nothing appears.
   {
-    io::OutputFolder f(dir / "other", false, rules());
+    output::OutputFolder f(dir / "other", false, rules());
     test::write_file(f.staging() / "grid.vtu", "x");
   }
   EXPECT_FALSE(fs::exists(dir / "other"));
@@ -53,9 +53,9 @@ TEST(OutputFolder, ReplacesAnEarlierOutputAsAWhole) {
   test::write_file(out / "report.json", "{}");
   test::write_file(out / "stages.png", "old picture");
   test::write_file(out / "exastencils" / "a.bsg", "old");
-  EXPECT_THROW(io::OutputFolder(out, false, rules()), OptionError) << "a non-empty folder needs --force";
+  EXPECT_THROW(output::OutputFolder(out, false, rules()), OptionError) << "a non-empty folder needs --force";
   {
-    io::OutputFolder f(out, true, rules());
+    output::OutputFolder f(out, true, rules());
     EXPECT_TRUE(f.replaces());
     test::write_file(f.staging() / "report.json", "{\"new\": 1}");
     test::write_file(f.staging() / "grid.vtu", "new");
@@ -68,7 +68,7 @@ TEST(OutputFolder, ReplacesAnEarlierOutputAsAWhole) {
   EXPECT_EQ(entries(dir.path()), 1u);
   // An interrupted replacement leaves the earlier run as it was.
   {
-    io::OutputFolder f(out, true, rules());
+    output::OutputFolder f(out, true, rules());
     test::write_file(f.staging() / "report.json", "{\"newer\": 1}");
     request_cancellation(2);
     EXPECT_THROW(f.commit(), Cancelled);
@@ -84,7 +84,7 @@ TEST(OutputFolder, RefusesWhatBsgenDidNotWrite) {
   fs::create_directories(out);
   test::write_file(out / "notes.txt", "the user's");
   try {
-    io::OutputFolder f(out, true, rules());
+    output::OutputFolder f(out, true, rules());
     ADD_FAILURE() << "a folder without a bsgen report was accepted";
   } catch (const OptionError& e) {
     EXPECT_NE(std::string(e.what()).find("not written by bsgen"), std::string::npos) << e.what();
@@ -92,7 +92,7 @@ TEST(OutputFolder, RefusesWhatBsgenDidNotWrite) {
   // A bsgen output with a file of the user's in it: refused too, naming it.
   test::write_file(out / "report.json", "{}");
   try {
-    io::OutputFolder f(out, true, rules());
+    output::OutputFolder f(out, true, rules());
     ADD_FAILURE() << "a folder with a foreign file was accepted";
   } catch (const OptionError& e) {
     EXPECT_NE(std::string(e.what()).find("notes.txt"), std::string::npos) << e.what();
@@ -100,10 +100,10 @@ TEST(OutputFolder, RefusesWhatBsgenDidNotWrite) {
   EXPECT_EQ(test::read_text_file(out / "notes.txt"), "the user's");
   // A file where the folder should be.
   test::write_file(dir / "plain", "x");
-  EXPECT_THROW(io::OutputFolder(dir / "plain", true, rules()), OptionError);
+  EXPECT_THROW(output::OutputFolder(dir / "plain", true, rules()), OptionError);
   // An empty folder is fine without --force.
   fs::create_directories(dir / "empty");
-  io::OutputFolder f(dir / "empty", false, rules());
+  output::OutputFolder f(dir / "empty", false, rules());
   test::write_file(f.staging() / "grid.vtu", "v");
   f.commit();
   EXPECT_EQ(test::read_text_file(dir / "empty" / "grid.vtu"), "v");

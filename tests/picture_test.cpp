@@ -1,7 +1,7 @@
-// Tests of the Cairo pictures (io/picture.hpp): valid PNGs of the requested size, masked triangles red where they
+// Tests of the Cairo pictures (draw/picture.hpp): valid PNGs of the requested size, masked triangles red where they
 // are, zoom, colour maps, automatic element edges, size checks, and one real grid (Bahamas).
 
-#include "bsgen/io/picture.hpp"
+#include "bsgen/draw/picture.hpp"
 
 #include <cstdlib>
 #include <filesystem>
@@ -122,10 +122,10 @@ int fragment_of_quad(const BlockGrid& g, int q) {
 TEST(PictureGrid, ValidPngOfTheRequestedSize) {
   TempDir dir;
   const BlockGrid g = small_grid();
-  io::PictureStyle style;
+  draw::PictureStyle style;
   style.width = 420;
   style.height = 300;
-  io::render_grid_png((dir / "a.png").string(), g, {}, {}, nullptr, style, "small");
+  draw::render_grid_png((dir / "a.png").string(), g, {}, {}, nullptr, style, "small");
   const PngHeader h = read_header(dir / "a.png");
   EXPECT_TRUE(h.signature);
   EXPECT_EQ(h.width, 420u);
@@ -139,13 +139,13 @@ TEST(PictureGrid, ValidPngOfTheRequestedSize) {
 
   // Height 0: from the aspect ratio (3 : 2 plot plus title and scale bar bands).
   style.height = 0;
-  io::render_grid_png((dir / "b.png").string(), g, {}, {}, nullptr, style, "small");
+  draw::render_grid_png((dir / "b.png").string(), g, {}, {}, nullptr, style, "small");
   const PngHeader hb = read_header(dir / "b.png");
   EXPECT_EQ(hb.width, 420u);
   EXPECT_GT(hb.height, 420u * 2 / 3);
   EXPECT_LT(hb.height, 420u * 2 / 3 + 120);
   // Deterministic bytes.
-  io::render_grid_png((dir / "c.png").string(), g, {}, {}, nullptr, style, "small");
+  draw::render_grid_png((dir / "c.png").string(), g, {}, {}, nullptr, style, "small");
   EXPECT_EQ(bytes_of(dir / "b.png"), bytes_of(dir / "c.png"));
 }
 
@@ -158,11 +158,11 @@ TEST(PictureGrid, MaskedTrianglesAreRedWhereTheyAre) {
   const std::size_t U = g.triangles_per_fragment();
   const int f0 = fragment_of_quad(g, 0);
   std::fill(active.begin() + f0 * U, active.begin() + (f0 + 1) * U, 0);
-  io::PictureStyle style;
+  draw::PictureStyle style;
   style.width = 600;
   style.scale_bar = false;
   const auto path = dir / "mask.png";
-  io::render_grid_png(path.string(), g, active, {}, nullptr, style, "");
+  draw::render_grid_png(path.string(), g, active, {}, nullptr, style, "");
   Image img(path);
   ASSERT_TRUE(img.ok());
   double cx = 0, cy = 0;
@@ -177,7 +177,7 @@ TEST(PictureGrid, MaskedTrianglesAreRedWhereTheyAre) {
   EXPECT_FALSE(img.red(img.width() / 6, img.height() / 4));
 
   // Without the mask: no red at all.
-  io::render_grid_png(path.string(), g, {}, {}, nullptr, style, "");
+  draw::render_grid_png(path.string(), g, {}, {}, nullptr, style, "");
   Image plain(path);
   EXPECT_EQ(plain.red_fraction(), 0.0);
 }
@@ -189,14 +189,14 @@ TEST(PictureGrid, ZoomShowsTheDetail) {
   const std::size_t U = g.triangles_per_fragment();
   const int f0 = fragment_of_quad(g, 0);
   std::fill(active.begin() + f0 * U, active.begin() + (f0 + 1) * U, 0);
-  io::PictureStyle style;
+  draw::PictureStyle style;
   style.width = 400;
-  io::render_grid_png((dir / "all.png").string(), g, active, {}, nullptr, style, "all");
+  draw::render_grid_png((dir / "all.png").string(), g, active, {}, nullptr, style, "all");
   BBox z;
   z.add({0.1, 0.1});
   z.add({0.9, 0.9}); // inside the masked fragment
   style.zoom = z;
-  io::render_grid_png((dir / "zoom.png").string(), g, active, {}, nullptr, style, "zoom");
+  draw::render_grid_png((dir / "zoom.png").string(), g, active, {}, nullptr, style, "zoom");
   EXPECT_NE(bytes_of(dir / "all.png"), bytes_of(dir / "zoom.png"));
   Image all(dir / "all.png"), zoom(dir / "zoom.png");
   EXPECT_LT(all.red_fraction(), 0.17);
@@ -207,25 +207,25 @@ TEST(PictureGrid, ZoomShowsTheDetail) {
 
 TEST(PictureGrid, ElementEdgesOnlyWhenVisible) {
   TempDir dir;
-  io::PictureStyle style;
+  draw::PictureStyle style;
   style.width = 200;
   // 20 × 20 fragments of 8 × 8 cells on ~180 px: elements ~1 px apart, so "auto" draws none.
   const BlockGrid fine = refine_blocks(square_quads(20, 20), {.n = 9});
-  io::render_grid_png((dir / "auto.png").string(), fine, {}, {}, nullptr, style, "");
+  draw::render_grid_png((dir / "auto.png").string(), fine, {}, {}, nullptr, style, "");
   style.draw_elements = false;
-  io::render_grid_png((dir / "off.png").string(), fine, {}, {}, nullptr, style, "");
+  draw::render_grid_png((dir / "off.png").string(), fine, {}, {}, nullptr, style, "");
   EXPECT_EQ(bytes_of(dir / "auto.png"), bytes_of(dir / "off.png"));
   style.draw_elements = true;
   style.force_elements = true;
-  io::render_grid_png((dir / "forced.png").string(), fine, {}, {}, nullptr, style, "");
+  draw::render_grid_png((dir / "forced.png").string(), fine, {}, {}, nullptr, style, "");
   EXPECT_NE(bytes_of(dir / "auto.png"), bytes_of(dir / "forced.png"));
   // Few elements (32 px apart): auto draws them.
   const BlockGrid coarse = small_grid();
   style.width = 400;
   style.force_elements = false;
-  io::render_grid_png((dir / "c_auto.png").string(), coarse, {}, {}, nullptr, style, "");
+  draw::render_grid_png((dir / "c_auto.png").string(), coarse, {}, {}, nullptr, style, "");
   style.draw_elements = false;
-  io::render_grid_png((dir / "c_off.png").string(), coarse, {}, {}, nullptr, style, "");
+  draw::render_grid_png((dir / "c_off.png").string(), coarse, {}, {}, nullptr, style, "");
   EXPECT_NE(bytes_of(dir / "c_auto.png"), bytes_of(dir / "c_off.png"));
 }
 
@@ -233,32 +233,32 @@ TEST(PictureGrid, SizeMismatchesThrow) {
   TempDir dir;
   const BlockGrid g = small_grid();
   const std::string p = (dir / "x.png").string();
-  io::PictureStyle style;
+  draw::PictureStyle style;
   style.width = 200;
   std::vector<std::uint8_t> short_active(g.num_triangles() - 1, 1);
-  EXPECT_THROW(io::render_grid_png(p, g, short_active, {}, nullptr, style), std::invalid_argument);
+  EXPECT_THROW(draw::render_grid_png(p, g, short_active, {}, nullptr, style), std::invalid_argument);
   std::vector<int> ranks(g.num_fragments() + 1, 0);
-  EXPECT_THROW(io::render_grid_png(p, g, {}, ranks, nullptr, style), std::invalid_argument);
+  EXPECT_THROW(draw::render_grid_png(p, g, {}, ranks, nullptr, style), std::invalid_argument);
   ranks.assign(g.num_fragments(), 0);
   ranks[2] = -1;
-  EXPECT_THROW(io::render_grid_png(p, g, {}, ranks, nullptr, style), std::invalid_argument);
-  io::PictureStyle bad = style;
+  EXPECT_THROW(draw::render_grid_png(p, g, {}, ranks, nullptr, style), std::invalid_argument);
+  draw::PictureStyle bad = style;
   bad.width = 10;
-  EXPECT_THROW(io::render_grid_png(p, g, {}, {}, nullptr, bad), std::invalid_argument);
+  EXPECT_THROW(draw::render_grid_png(p, g, {}, {}, nullptr, bad), std::invalid_argument);
   bad = style;
   BBox flat;
   flat.add({0, 0});
   flat.add({1, 0});
   bad.zoom = flat;
-  EXPECT_THROW(io::render_grid_png(p, g, {}, {}, nullptr, bad), std::invalid_argument);
+  EXPECT_THROW(draw::render_grid_png(p, g, {}, {}, nullptr, bad), std::invalid_argument);
   const OceanMesh m = bsgen::test::grid_mesh(4, 4);
   std::vector<double> values(m.num_triangles() + 3, 0.5);
-  EXPECT_THROW(io::render_mesh_png(p, m, &values, nullptr, style, ""), std::invalid_argument);
-  EXPECT_THROW(io::render_stages_png(p, {}, nullptr, style, ""), std::invalid_argument);
-  EXPECT_THROW(io::render_stages_png(p, {{"null", io::MeshPanel{}}}, nullptr, style, ""), std::invalid_argument);
+  EXPECT_THROW(draw::render_mesh_png(p, m, &values, nullptr, style, ""), std::invalid_argument);
+  EXPECT_THROW(draw::render_stages_png(p, {}, nullptr, style, ""), std::invalid_argument);
+  EXPECT_THROW(draw::render_stages_png(p, {{"null", draw::MeshPanel{}}}, nullptr, style, ""), std::invalid_argument);
   EXPECT_FALSE(std::filesystem::exists(p)); // nothing written by a refused call
   // An unwritable path is a runtime_error.
-  EXPECT_THROW(io::render_grid_png((dir / "no" / "such" / "x.png").string(), g, {}, {}, nullptr, style),
+  EXPECT_THROW(draw::render_grid_png((dir / "no" / "such" / "x.png").string(), g, {}, {}, nullptr, style),
                std::runtime_error);
 }
 
@@ -271,18 +271,18 @@ TEST(PictureMesh, ColourMapFollowsTheValues) {
     const double cx = (m.xy[tri[0]].x + m.xy[tri[1]].x + m.xy[tri[2]].x) / 3.0;
     values[t] = cx < 4.0 ? 0.0 : 1.0;
   }
-  io::PictureStyle style;
+  draw::PictureStyle style;
   style.width = 500;
   style.value_label = "quality";
   const auto path = dir / "values.png";
-  io::render_mesh_png(path.string(), m, &values, nullptr, style, "values");
+  draw::render_mesh_png(path.string(), m, &values, nullptr, style, "values");
   Image img(path);
   ASSERT_TRUE(img.ok());
   EXPECT_EQ(img.width(), 500);
   // Sample the middle of each half, between element edges (cells are ~60 px): viridis(0) dark violet, (1) yellow.
   const int y = img.height() / 2 - 10;
   const auto left = img.at(img.width() / 4 + 7, y), right = img.at(3 * img.width() / 4 + 7, y);
-  const auto lo = io::viridis(0.0), hi = io::viridis(1.0);
+  const auto lo = draw::viridis(0.0), hi = draw::viridis(1.0);
   for (int c = 0; c < 3; ++c) {
     EXPECT_NEAR(left[c], 255 * lo[c], 25) << c;
     EXPECT_NEAR(right[c], 255 * hi[c], 25) << c;
@@ -292,26 +292,26 @@ TEST(PictureMesh, ColourMapFollowsTheValues) {
   for (double& v : values)
     if (v == 0.0) v = 1e-3;
   style.log_scale = true;
-  io::render_mesh_png(path.string(), m, &values, nullptr, style, "log");
+  draw::render_mesh_png(path.string(), m, &values, nullptr, style, "log");
   EXPECT_TRUE(read_header(path).signature);
 }
 
 TEST(PictureColours, ViridisAndClassColours) {
-  const auto a = io::viridis(0.0), b = io::viridis(1.0), mid = io::viridis(0.5);
+  const auto a = draw::viridis(0.0), b = draw::viridis(1.0), mid = draw::viridis(0.5);
   EXPECT_LT(a[1], 0.05); // dark violet
   EXPECT_GT(b[0], 0.95); // yellow
   EXPECT_NEAR(mid[1], 0.567, 1e-9);
   // Perceptual order: luminance grows monotonically.
   double prev = -1.0;
   for (int k = 0; k <= 20; ++k) {
-    const auto c = io::viridis(k / 20.0);
+    const auto c = draw::viridis(k / 20.0);
     const double lum = 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
     EXPECT_GT(lum, prev);
     prev = lum;
   }
   // Consecutive classes differ clearly; none is as saturated a red as the mask colour.
   for (int k = 0; k < 200; ++k) {
-    const auto c = io::class_colour(k), d = io::class_colour(k + 1);
+    const auto c = draw::class_colour(k), d = draw::class_colour(k + 1);
     const double dist = std::abs(c[0] - d[0]) + std::abs(c[1] - d[1]) + std::abs(c[2] - d[2]);
     EXPECT_GT(dist, 0.2) << k;
     EXPECT_FALSE(c[0] > 0.8 && c[1] < 0.3 && c[2] < 0.3) << k;
@@ -323,7 +323,7 @@ TEST(PictureHistogram, BarsAndSize) {
   TempDir dir;
   const std::array<std::size_t, 10> bins{0, 0, 1, 3, 10, 40, 100, 300, 900, 400};
   const auto path = dir / "hist.png";
-  io::render_histogram_png(path.string(), bins, "Quality");
+  draw::render_histogram_png(path.string(), bins, "Quality");
   const PngHeader h = read_header(path);
   EXPECT_TRUE(h.signature);
   EXPECT_EQ(h.width, 900u);
@@ -353,10 +353,10 @@ TEST(PictureStages, SixPanelsOfTheRealPipeline) {
   const int masked = static_cast<int>(g.num_triangles()) - mask.active_triangles;
   ASSERT_GT(masked, 0);
 
-  io::PictureStyle style;
+  draw::PictureStyle style;
   style.width = 1400;
   const auto overview = dir / "bahamas_overview.png";
-  io::render_grid_png(overview.string(), g, mask.active, rank, &coast, style, "Bahamas, N_B = 53, n = 5, 4 ranks");
+  draw::render_grid_png(overview.string(), g, mask.active, rank, &coast, style, "Bahamas, N_B = 53, n = 5, 4 ranks");
   keep(overview);
   const PngHeader h = read_header(overview);
   EXPECT_TRUE(h.signature);
@@ -370,7 +370,7 @@ TEST(PictureStages, SixPanelsOfTheRealPipeline) {
   EXPECT_LT(red, 0.2);
   // Every rank's fill colour appears somewhere.
   for (int r = 0; r < 4; ++r) {
-    const auto want = io::class_colour(r);
+    const auto want = draw::class_colour(r);
     bool found = false;
     for (int y = 0; y < img.height() && !found; y += 3)
       for (int x = 0; x < img.width() && !found; x += 3) {
@@ -385,14 +385,14 @@ TEST(PictureStages, SixPanelsOfTheRealPipeline) {
   const OceanMesh refined = to_ocean_mesh(g);
   const std::vector<double> quality = triangle_quality(refined);
   std::vector<std::uint8_t> all_active(g.num_triangles(), 1);
-  const std::vector<io::StagePanel> panels{{"input", io::MeshPanel{&lm.metric}},
-                                           {"simplified", io::MeshPanel{&bs.simplified}},
-                                           {"quads", io::QuadPanel{&bs.quads}},
-                                           {"refined", io::GridPanel{&g, all_active, {}}},
-                                           {"masked", io::GridPanel{&g, mask.active, {}}},
-                                           {"final, 4 ranks", io::GridPanel{&g, mask.active, rank}}};
+  const std::vector<draw::StagePanel> panels{{"input", draw::MeshPanel{&lm.metric}},
+                                             {"simplified", draw::MeshPanel{&bs.simplified}},
+                                             {"quads", draw::QuadPanel{&bs.quads}},
+                                             {"refined", draw::GridPanel{&g, all_active, {}}},
+                                             {"masked", draw::GridPanel{&g, mask.active, {}}},
+                                             {"final, 4 ranks", draw::GridPanel{&g, mask.active, rank}}};
   const auto stages = dir / "bahamas_stages.png";
-  io::render_stages_png(stages.string(), panels, nullptr, style, "Bahamas, N_B = 53");
+  draw::render_stages_png(stages.string(), panels, nullptr, style, "Bahamas, N_B = 53");
   keep(stages);
   const PngHeader hs = read_header(stages);
   EXPECT_TRUE(hs.signature);
@@ -406,11 +406,11 @@ TEST(PictureStages, SixPanelsOfTheRealPipeline) {
   style.value_min = 0.0;
   style.value_max = 1.0;
   const auto qmap = dir / "bahamas_quality.png";
-  io::render_mesh_png(qmap.string(), refined, &quality, &coast, style, "Bahamas, element quality");
+  draw::render_mesh_png(qmap.string(), refined, &quality, &coast, style, "Bahamas, element quality");
   keep(qmap);
   EXPECT_TRUE(read_header(qmap).signature);
   const auto hist = dir / "bahamas_histogram.png";
-  io::render_histogram_png(hist.string(), quality_stats(quality).histogram, "Bahamas, element quality");
+  draw::render_histogram_png(hist.string(), quality_stats(quality).histogram, "Bahamas, element quality");
   keep(hist);
   EXPECT_TRUE(read_header(hist).signature);
 }

@@ -5,6 +5,7 @@
 
 #include "bsgen/core/error.hpp"
 #include "bsgen/geometry/projection.hpp"
+#include "bsgen/mesh/mesh_projection.hpp"
 
 namespace bsgen {
 namespace {

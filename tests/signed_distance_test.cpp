@@ -10,9 +10,9 @@
 #include "bsgen/examples/example_domains.hpp"
 #include "bsgen/fields/signed_distance.hpp"
 #include "bsgen/fields/triangle_locator.hpp"
-#include "bsgen/geometry/projection.hpp"
 #include "bsgen/geometry/segment_distance.hpp"
 #include "bsgen/io/fort14.hpp"
+#include "bsgen/mesh/mesh_projection.hpp"
 #include "test_support.hpp"
 
 namespace bsgen {

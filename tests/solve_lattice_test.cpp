@@ -8,7 +8,7 @@
 
 #include "bsgen/core/error.hpp"
 #include "bsgen/examples/example_domains.hpp"
-#include "bsgen/io/adcirc_output.hpp"
+#include "bsgen/output/adcirc_output.hpp"
 #include "bsgen/pipeline/generate.hpp"
 #include "bsgen/solve/lattice.hpp"
 #include "bsgen/solve/shallow_water.hpp"
@@ -28,7 +28,7 @@ GridCase grid_case(const char* example, double size, int blocks, int n) {
   o.blocks = blocks;
   o.refine.n = n;
   GridCase c{generate_grid(mesh, o), {}, {}};
-  c.sw = build_sw_mesh(io::active_mesh(c.g, mesh.crs));
+  c.sw = build_sw_mesh(output::active_mesh(c.g, mesh.crs));
   std::vector<int> faces, mask;
   for (const auto& t : c.g.grid.triangles())
     faces.insert(faces.end(), t.begin(), t.end());

@@ -11,8 +11,8 @@
 #include <initializer_list>
 
 #include "bsgen/examples/example_domains.hpp"
-#include "bsgen/io/adcirc_output.hpp"
 #include "bsgen/io/load_mesh.hpp"
+#include "bsgen/output/adcirc_output.hpp"
 #include "bsgen/pipeline/generate.hpp"
 #include "bsgen/solve/hybrid_friction.hpp"
 #include "bsgen/solve/lynch_gray.hpp"
@@ -327,7 +327,7 @@ TEST(SolveHarbour, GeneratedGridMatchesLynchGray) {
   o.blocks = 12;
   o.refine.n = 9;
   const GeneratedGrid g = generate_grid(mesh, o);
-  const OceanMesh active = io::active_mesh(g, mesh.crs);
+  const OceanMesh active = output::active_mesh(g, mesh.crs);
   const HarbourError e1 = harbour_error(active, 1e-4, 4, 1);
   const HarbourError e2 = harbour_error(active, 1e-4, 4, 2);
   print_error("order 1, harbour grid 12 x 128", e1);

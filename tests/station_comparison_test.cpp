@@ -290,7 +290,7 @@ TEST(StationComparison, JsonAndTextCarryTheFigures) {
   EXPECT_NE(t.find("p            0.1000      0.1000      1.0000        10.00        10.00"), std::string::npos) << t;
   EXPECT_NE(t.find("RMS/range: mean 10.00 %, worst 10.00 % (p)"), std::string::npos) << t;
 
-  const io::TimeSeriesFigure fig = comparison_figure(a, b, c, "mesh", "grid");
+  const draw::TimeSeriesFigure fig = comparison_figure(a, b, c, "mesh", "grid");
   ASSERT_EQ(fig.panels.size(), 2u);
   EXPECT_EQ(fig.panels[0].title, "p");
   EXPECT_EQ(fig.panels[0].curves[1].value[1], 1.1); // B's own p column, not q

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "bsgen/io/fort14.hpp"
+#include "bsgen/mesh/mesh_projection.hpp"
 #include "bsgen/simplify/collapse_rules.hpp"
 #include <sys/wait.h>
 

@@ -1,7 +1,7 @@
-// Tests of the station time-series figure (io/timeseries_plot): a valid PNG of the requested width, not blank (many
+// Tests of the station time-series figure (draw/timeseries_plot): a valid PNG of the requested width, not blank (many
 // colours, both series' colours present), panel grid and omitted panels, dense series, determinism, argument checks.
 
-#include "bsgen/io/timeseries_plot.hpp"
+#include "bsgen/draw/timeseries_plot.hpp"
 
 #include <cairo/cairo.h> // the library links Cairo; its include folder is not on the tests' path
 #include <cmath>
@@ -90,8 +90,8 @@ struct Data {
       b.push_back(std::move(vb));
     }
   }
-  io::TimeSeriesFigure figure() const {
-    io::TimeSeriesFigure f;
+  draw::TimeSeriesFigure figure() const {
+    draw::TimeSeriesFigure f;
     f.title = "Station elevation";
     f.subtitle = "test";
     f.series_labels = {"mesh/stations.csv", "grid/stations.csv"};
@@ -110,10 +110,10 @@ constexpr int kOrange[3] = {230, 84, 13}; // series 1: (0.90, 0.33, 0.05)
 TEST(TimeseriesPlot, ValidNonBlankPngWithBothSeries) {
   TempDir dir;
   const Data d(4, 3.0, 600.0);
-  io::TimeSeriesFigure f = d.figure();
+  draw::TimeSeriesFigure f = d.figure();
   f.width = 1200;
   const auto path = dir / "fig.png";
-  EXPECT_EQ(io::render_timeseries_png(path.string(), f), 4u);
+  EXPECT_EQ(draw::render_timeseries_png(path.string(), f), 4u);
   keep(path);
   ASSERT_TRUE(has_png_magic(path));
   EXPECT_GT(std::filesystem::file_size(path), 20000u);
@@ -133,17 +133,17 @@ TEST(TimeseriesPlot, ValidNonBlankPngWithBothSeries) {
 TEST(TimeseriesPlot, PanelGridAndOmittedPanels) {
   TempDir dir;
   const Data d(15, 1.0, 900.0);
-  io::TimeSeriesFigure f = d.figure();
+  draw::TimeSeriesFigure f = d.figure();
   f.width = 1000;
   const auto many = dir / "many.png";
-  EXPECT_EQ(io::render_timeseries_png(many.string(), f), 12u); // default max_panels: 12 of 15
+  EXPECT_EQ(draw::render_timeseries_png(many.string(), f), 12u); // default max_panels: 12 of 15
   keep(many);
   f.panels.resize(12); // the same 12 panels, none omitted: no footnote line
   const auto twelve = dir / "twelve.png";
-  EXPECT_EQ(io::render_timeseries_png(twelve.string(), f), 12u);
+  EXPECT_EQ(draw::render_timeseries_png(twelve.string(), f), 12u);
   f.panels.resize(1);
   const auto one = dir / "one.png";
-  EXPECT_EQ(io::render_timeseries_png(one.string(), f), 1u);
+  EXPECT_EQ(draw::render_timeseries_png(one.string(), f), 1u);
   keep(one);
   const Decoded m(many), tw(twelve), on(one);
   ASSERT_TRUE(m.ok() && tw.ok() && on.ok());
@@ -155,18 +155,18 @@ TEST(TimeseriesPlot, PanelGridAndOmittedPanels) {
   EXPECT_GT(on.near(kBlue[0], kBlue[1], kBlue[2]), 500u);
   f.max_panels = 2;
   f.panels = d.figure().panels;
-  EXPECT_EQ(io::render_timeseries_png((dir / "two.png").string(), f), 2u);
+  EXPECT_EQ(draw::render_timeseries_png((dir / "two.png").string(), f), 2u);
 }
 
 TEST(TimeseriesPlot, DenseSeriesAndGapsAndDeterminism) {
   TempDir dir;
   Data d(2, 2.0, 1.0); // 172 801 samples per curve: drawn as a per-column envelope
   d.a[0][5000] = NAN;  // a gap, not a failure
-  io::TimeSeriesFigure f = d.figure();
+  draw::TimeSeriesFigure f = d.figure();
   f.width = 800;
   const auto p1 = dir / "dense1.png", p2 = dir / "dense2.png";
-  io::render_timeseries_png(p1.string(), f);
-  io::render_timeseries_png(p2.string(), f);
+  draw::render_timeseries_png(p1.string(), f);
+  draw::render_timeseries_png(p2.string(), f);
   keep(p1);
   EXPECT_EQ(bsgen::test::read_text_file(p1), bsgen::test::read_text_file(p2));
   const Decoded img(p1);
@@ -179,27 +179,27 @@ TEST(TimeseriesPlot, RejectsInvalidFigures) {
   TempDir dir;
   const std::string path = (dir / "x.png").string();
   const Data d(1, 1.0, 3600.0);
-  io::TimeSeriesFigure f = d.figure();
-  io::TimeSeriesFigure g = f;
+  draw::TimeSeriesFigure f = d.figure();
+  draw::TimeSeriesFigure g = f;
   g.panels.clear();
-  EXPECT_THROW(io::render_timeseries_png(path, g), std::invalid_argument);
+  EXPECT_THROW(draw::render_timeseries_png(path, g), std::invalid_argument);
   g = f;
   g.width = 100;
-  EXPECT_THROW(io::render_timeseries_png(path, g), std::invalid_argument);
+  EXPECT_THROW(draw::render_timeseries_png(path, g), std::invalid_argument);
   g = f;
   g.max_panels = 0;
-  EXPECT_THROW(io::render_timeseries_png(path, g), std::invalid_argument);
+  EXPECT_THROW(draw::render_timeseries_png(path, g), std::invalid_argument);
   g = f;
   g.panels[0].curves[1].value = std::span<const double>(d.b[0]).first(2);
-  EXPECT_THROW(io::render_timeseries_png(path, g), std::invalid_argument);
+  EXPECT_THROW(draw::render_timeseries_png(path, g), std::invalid_argument);
   g = f;
   g.series_labels.assign(7, "x");
-  EXPECT_THROW(io::render_timeseries_png(path, g), std::invalid_argument);
+  EXPECT_THROW(draw::render_timeseries_png(path, g), std::invalid_argument);
   const std::vector<double> nan(d.t.size(), NAN);
   g = f;
   g.panels[0].curves = {{d.t, nan}};
-  EXPECT_THROW(io::render_timeseries_png(path, g), std::invalid_argument);
+  EXPECT_THROW(draw::render_timeseries_png(path, g), std::invalid_argument);
   EXPECT_FALSE(std::filesystem::exists(path));
   // An unwritable path is a runtime_error, and nothing is left behind.
-  EXPECT_THROW(io::render_timeseries_png((dir / "no" / "such" / "x.png").string(), f), std::runtime_error);
+  EXPECT_THROW(draw::render_timeseries_png((dir / "no" / "such" / "x.png").string(), f), std::runtime_error);
 }

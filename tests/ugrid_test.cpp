@@ -1,6 +1,6 @@
 // UGRID-1.0 NetCDF output (issue 5 item 4), re-read with the netCDF C API.
 
-#include "bsgen/io/ugrid.hpp"
+#include "bsgen/output/ugrid.hpp"
 
 #include <gtest/gtest.h>
 
@@ -95,7 +95,7 @@ TEST(Ugrid, WritesAUgridMeshThatReadsBack) {
   const std::vector<double> q = synthetic_quality(nf);
   test::TempDir dir;
   const std::string path = (dir / "grid.nc").string();
-  io::write_ugrid(path, g, rank, q);
+  output::write_ugrid(path, g, rank, q);
   // Only the final file is left (the temporary one is renamed).
   std::size_t files = 0;
   for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir.path()))
@@ -209,7 +209,7 @@ TEST(Ugrid, LonLatInputAlsoGetsLonLatAndNoRankWithoutRanks) {
   const std::size_t nn = g.grid.xy.size();
   test::TempDir dir;
   const std::string path = (dir / "grid.nc").string();
-  io::write_ugrid(path, g, {}, synthetic_quality(g.grid.num_triangles()), &crs);
+  output::write_ugrid(path, g, {}, synthetic_quality(g.grid.num_triangles()), &crs);
   const Nc nc(path);
   EXPECT_FALSE(nc.has_var("mesh2d_rank"));
   EXPECT_EQ(nc.text(nc.var("mesh2d_node_lon"), "standard_name"), "longitude");
@@ -259,7 +259,7 @@ TEST(Ugrid, TidesOnTheOpenSeaNodes) {
   ASSERT_GT(open, 0u);
   test::TempDir dir;
   const std::string path = (dir / "grid.nc").string();
-  io::write_ugrid(path, g, {}, synthetic_quality(g.grid.num_triangles()));
+  output::write_ugrid(path, g, {}, synthetic_quality(g.grid.num_triangles()));
   const Nc nc(path);
   const int amp = nc.var("mesh2d_tide_amplitude_M2");
   EXPECT_EQ(nc.text(amp, "location"), "node");
@@ -283,13 +283,13 @@ TEST(Ugrid, DeterministicAndRefusesBadInput) {
   const GeneratedGrid& g = archipelago();
   const auto q = synthetic_quality(g.grid.num_triangles());
   test::TempDir dir;
-  io::write_ugrid((dir / "a.nc").string(), g, {}, q);
-  io::write_ugrid((dir / "b.nc").string(), g, {}, q);
+  output::write_ugrid((dir / "a.nc").string(), g, {}, q);
+  output::write_ugrid((dir / "b.nc").string(), g, {}, q);
   EXPECT_EQ(test::read_text_file(dir / "a.nc"), test::read_text_file(dir / "b.nc"));
-  EXPECT_THROW(io::write_ugrid((dir / "c.nc").string(), g, {1, 2}, q), std::invalid_argument);
-  EXPECT_THROW(io::write_ugrid((dir / "c.nc").string(), g, {}, {1.0}), std::invalid_argument);
+  EXPECT_THROW(output::write_ugrid((dir / "c.nc").string(), g, {1, 2}, q), std::invalid_argument);
+  EXPECT_THROW(output::write_ugrid((dir / "c.nc").string(), g, {}, {1.0}), std::invalid_argument);
   try {
-    io::write_ugrid((dir / "missing" / "c.nc").string(), g, {}, q);
+    output::write_ugrid((dir / "missing" / "c.nc").string(), g, {}, q);
     ADD_FAILURE() << "no error for a missing folder";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("create"), std::string::npos) << e.what();

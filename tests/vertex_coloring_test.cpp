@@ -1,10 +1,10 @@
-#include "bsgen/adapt/vertex_coloring.hpp"
+#include "bsgen/dmo/vertex_coloring.hpp"
 
 #include <stdexcept>
 
 #include <gtest/gtest.h>
 
-#include "bsgen/adapt/dmo.hpp"
+#include "bsgen/dmo/dmo.hpp"
 #include "test_support.hpp"
 
 namespace bsgen {

@@ -9,11 +9,11 @@
 #include <gtest/gtest.h>
 
 #include "bsgen/core/version.hpp"
-#include "bsgen/io/vtu.hpp"
+#include "bsgen/output/vtu.hpp"
 #include "test_support.hpp"
 
 using namespace bsgen;
-using bsgen::io::VtuData;
+using bsgen::output::VtuData;
 
 namespace {
 
@@ -93,7 +93,7 @@ TEST(VtuWrite, HeaderAndAppendedBlockAreExact) {
   d.add_cell_ints("boundary_kind", {0, 0, 2, 0});
   d.add_cell_scalars("quality", {0.5, 0.25, 0.0, 1.0});
   test::TempDir dir;
-  io::write_vtu((dir / "g.vtu").string(), d);
+  output::write_vtu((dir / "g.vtu").string(), d);
   const ParsedVtu p = parse(dir / "g.vtu");
 
   EXPECT_EQ(p.xml.rfind("<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" "
@@ -210,7 +210,7 @@ TEST(VtuWrite, MeshioMatchesEveryBlockToItsArrayWhateverTheSizes) {
       }
     }
     const std::string path = (dir / "r.vtu").string();
-    io::write_vtu(path, d);
+    output::write_vtu(path, d);
     const ParsedVtu p = parse(path);
     ASSERT_EQ(meshio_assignment(p), p.order) << "run " << run << ": " << np << " points, " << nc << " cells";
     // The reason: after the first block every raw offset is ≢ 0 (mod 4); base64 positions are ≡ 0.
@@ -227,26 +227,26 @@ TEST(VtuWrite, RejectsInconsistentData) {
   d.add_cell({0, 1, 2});
   VtuData bad = d;
   bad.add_point_scalars("short", {1, 2});
-  EXPECT_THROW(io::write_vtu(path, bad), std::invalid_argument);
+  EXPECT_THROW(output::write_vtu(path, bad), std::invalid_argument);
   bad = d;
   bad.add_cell_ints("long", {1, 2});
-  EXPECT_THROW(io::write_vtu(path, bad), std::invalid_argument);
+  EXPECT_THROW(output::write_vtu(path, bad), std::invalid_argument);
   bad = d;
   bad.connectivity[1] = 3;
-  EXPECT_THROW(io::write_vtu(path, bad), std::invalid_argument);
+  EXPECT_THROW(output::write_vtu(path, bad), std::invalid_argument);
   bad = d;
   bad.z = {1.0};
-  EXPECT_THROW(io::write_vtu(path, bad), std::invalid_argument);
+  EXPECT_THROW(output::write_vtu(path, bad), std::invalid_argument);
   bad = d;
   bad.types.push_back(5);
-  EXPECT_THROW(io::write_vtu(path, bad), std::invalid_argument);
+  EXPECT_THROW(output::write_vtu(path, bad), std::invalid_argument);
   bad = d;
   bad.offsets[0] = 2;
-  EXPECT_THROW(io::write_vtu(path, bad), std::invalid_argument);
+  EXPECT_THROW(output::write_vtu(path, bad), std::invalid_argument);
   EXPECT_THROW(d.add_cell({1}), std::invalid_argument);
   EXPECT_FALSE(std::filesystem::exists(path));
   // An empty grid is still a valid file.
-  io::write_vtu(path, VtuData{});
+  output::write_vtu(path, VtuData{});
   const ParsedVtu p = parse(path);
   EXPECT_EQ(p.points, 0);
   EXPECT_EQ(p.values<double>("Points").size(), 0u);
@@ -263,11 +263,11 @@ TEST(VtuWrite, FromMeshShowsBoundaryKinds) {
   open.kind = BoundaryKind::OpenSea;
   open.nodes = {0, 1};
   m.segments.push_back(open);
-  const VtuData d = io::vtu_from_mesh(m);
+  const VtuData d = output::vtu_from_mesh(m);
   ASSERT_EQ(d.num_cells(), 6u);
   EXPECT_EQ(d.types, (std::vector<std::uint8_t>{5, 5, 3, 3, 3, 3}));
   test::TempDir dir;
-  io::write_vtu((dir / "m.vtu").string(), d);
+  output::write_vtu((dir / "m.vtu").string(), d);
   const ParsedVtu p = parse(dir / "m.vtu");
   EXPECT_EQ(p.values<double>("depth"), m.depth);
   const auto kind = p.values<std::int32_t>("boundary_kind");

@@ -14,7 +14,7 @@
 #include "bsgen/core/version.hpp"
 #include "bsgen/io/fort14.hpp"
 #include "bsgen/io/gmsh.hpp"
-#include "bsgen/io/vtu.hpp"
+#include "bsgen/output/vtu.hpp"
 #include "commands.hpp"
 
 namespace bsgen::cli {
@@ -85,7 +85,7 @@ void write_mesh(const OceanMesh& mesh, const fs::path& out) {
   else if (e == ".msh")
     io::write_gmsh41(out.string(), mesh);
   else
-    io::write_vtu(out.string(), io::vtu_from_mesh(mesh));
+    output::write_vtu(out.string(), output::vtu_from_mesh(mesh));
 }
 
 namespace {
@@ -129,8 +129,8 @@ CLI::Validator between(double lo, double hi) {
       fmt::format("{} … {}", lo, hi));
 }
 
-io::OutputFolderRules output_rules() {
-  io::OutputFolderRules r;
+output::OutputFolderRules output_rules() {
+  output::OutputFolderRules r;
   r.markers = {"report.json", "blocks.json", "simulate.json"};
   r.names = {// generate
              "grid.vtu", "grid.14", "grid.15", "grid.17", "grid.nc", "exastencils", "overview.png", "quality.png",

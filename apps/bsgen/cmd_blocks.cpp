@@ -3,7 +3,7 @@
 
 #include <fmt/format.h>
 
-#include "bsgen/io/blocks_output.hpp"
+#include "bsgen/output/blocks_output.hpp"
 #include "bsgen/pipeline/block_structure.hpp"
 #include "commands.hpp"
 #include "progress_bar.hpp"
@@ -43,16 +43,16 @@ Action add_blocks_command(CLI::App& app, const Common& common) {
     s->options.components = s->component == "largest" ? ComponentMode::Largest : ComponentMode::All;
     s->options.validate();
     check_readable_file(s->mesh, "mesh");
-    io::OutputFolder folder(s->out, s->force, output_rules());
+    output::OutputFolder folder(s->out, s->force, output_rules());
     Diagnostics diag;
     const auto lm = io::load_mesh(s->mesh, load_options(s->load), diag);
     print_warnings(diag, common);
     ProgressBar bar(common.quiet);
     const BlockStructure bs = build_block_structure(lm.metric, s->options, &bar);
-    nlohmann::json summary = io::block_structure_json(bs);
+    nlohmann::json summary = output::block_structure_json(bs);
     summary["input"] = {{"file", s->mesh}, {"triangles", lm.input.num_triangles()}, {"nodes", lm.input.num_nodes()}};
     summary["blocks"] = s->options.blocks;
-    io::write_block_structure(folder.staging(), bs, lm.metric.crs, summary, &lm.metric);
+    output::write_block_structure(folder.staging(), bs, lm.metric.crs, summary, &lm.metric);
     folder.commit();
     if (!common.quiet) {
       const auto& q = bs.quad_smoothing.after;

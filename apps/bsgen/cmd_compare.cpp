@@ -1,11 +1,11 @@
 // `bsgen compare A.csv B.csv`: station time series of two runs, per-station RMS / max difference against A's tidal
-// range (report/station_comparison), optionally a PNG of the series (io/timeseries_plot).
+// range (report/station_comparison), optionally a PNG of the series (draw/timeseries_plot).
 
 #include <filesystem>
 #include <iostream>
 #include <memory>
 
-#include "bsgen/io/timeseries_plot.hpp"
+#include "bsgen/draw/timeseries_plot.hpp"
 #include "bsgen/report/station_comparison.hpp"
 #include "commands.hpp"
 
@@ -72,12 +72,12 @@ Action add_compare_command(CLI::App& app, const Common& common) {
     else
       std::cout << to_text(c);
     if (!s->plot.empty()) {
-      io::TimeSeriesFigure fig = comparison_figure(a, b, c, label_a, label_b);
+      draw::TimeSeriesFigure fig = comparison_figure(a, b, c, label_a, label_b);
       fig.max_panels = s->max_panels;
       fig.width = s->width;
       const std::filesystem::path out(s->plot);
       if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
-      const std::size_t drawn = io::render_timeseries_png(s->plot, fig);
+      const std::size_t drawn = draw::render_timeseries_png(s->plot, fig);
       if (!common.quiet && !s->json)
         std::cout << "plot: " << s->plot << " (" << drawn << " of " << fig.panels.size() << " stations)\n";
     }

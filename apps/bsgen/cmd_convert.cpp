@@ -1,7 +1,7 @@
 #include <iostream>
 #include <memory>
 
-#include "bsgen/geometry/projection.hpp"
+#include "bsgen/mesh/mesh_projection.hpp"
 #include "commands.hpp"
 
 namespace bsgen::cli {

@@ -9,8 +9,8 @@
 
 #include "bsgen/core/resource_limits.hpp"
 #include "bsgen/core/version.hpp"
-#include "bsgen/io/grid_output.hpp"
-#include "bsgen/io/output_folder.hpp"
+#include "bsgen/output/grid_output.hpp"
+#include "bsgen/output/output_folder.hpp"
 #include "bsgen/pipeline/generate.hpp"
 #include "bsgen/report/grid_report.hpp"
 #include "commands.hpp"
@@ -21,16 +21,6 @@ namespace bsgen::cli {
 namespace fs = std::filesystem;
 
 namespace {
-
-/// n for U = 2·(n−1)² elements per block; OptionError naming the nearest valid U otherwise.
-int nodes_for_block_elements(int u) {
-  const int m = static_cast<int>(std::lround(std::sqrt(std::max(u, 2) / 2.0)));
-  if (u >= 2 && 2 * m * m == u) return m + 1;
-  const int lo = std::max(1, m - (2 * m * m > u ? 1 : 0)), hi = lo + 1;
-  throw OptionError(fmt::format("--block-elements {} is not of the form 2·(n−1)² (nearest: {} or {}; "
-                                "ExaStencils needs n−1 a power of two: 32, 128, 512, 2048)",
-                                u, 2 * lo * lo, 2 * hi * hi));
-}
 
 /// The files written, top-level only ("exastencils/" once for the folder).
 std::string file_list(const std::vector<std::string>& files) {
@@ -305,7 +295,7 @@ Action add_generate_command(CLI::App& app, const Common& common) {
     opt.validate();
     const auto& z = s->zoom;
     if (!z.empty() && !(z[2] > z[0] && z[3] > z[1])) throw OptionError("--zoom x0,y0,x1,y1 needs x1 > x0 and y1 > y0");
-    io::OutputFolder folder(s->out, s->force, output_rules()); // before any work: refused folders cost nothing
+    output::OutputFolder folder(s->out, s->force, output_rules()); // before any work: refused folders cost nothing
     Diagnostics diag;
     const auto lm = io::load_mesh(s->mesh, load_options(s->load), diag);
     print_warnings(diag, common);
@@ -322,7 +312,7 @@ Action add_generate_command(CLI::App& app, const Common& common) {
     report["unrepresentable"] = unrepresentable_json(r.topology, g);
     report["timings_s"]["topology_audit"] = r.topology.seconds;
     report["input"]["file"] = s->mesh;
-    io::OutputContext ctx;
+    output::OutputContext ctx;
     ctx.name = fs::path(s->mesh).stem().string();
     ctx.input_crs = lm.input.crs;
     ctx.fort15 = lm.fort15 ? &*lm.fort15 : nullptr;
@@ -342,7 +332,7 @@ Action add_generate_command(CLI::App& app, const Common& common) {
     // The effective configuration (every option, defaults included): `bsgen --config OUT/config.toml generate`
     // repeats the run.
     ctx.config_toml = effective_config(app, *gen);
-    const auto files = io::write_generated_grid(folder.staging(), g, r, report, ctx);
+    const auto files = output::write_generated_grid(folder.staging(), g, r, report, ctx);
     folder.commit();
     if (!common.quiet) {
       for (const std::string& n : notes)

@@ -94,7 +94,7 @@ Action add_simulate_command(CLI::App& app, const Common& common) {
     if (!s->forcing.empty()) check_readable_file(s->forcing, "forcing");
     if (!s->stations.empty()) check_readable_file(s->stations, "station");
     // Checked on every process (the same answer everywhere, so a refusal stops them all); only rank 0 writes.
-    io::OutputFolder folder(s->out, s->force, output_rules());
+    output::OutputFolder folder(s->out, s->force, output_rules());
     if (mpi.active() && common.threads == 0) omp_set_num_threads(1);
     Diagnostics diag;
     SimulationOptions o;

@@ -12,8 +12,8 @@
 
 #include "bsgen/core/error.hpp"
 #include "bsgen/io/load_mesh.hpp"
-#include "bsgen/io/output_folder.hpp"
 #include "bsgen/mesh/ocean_mesh.hpp"
+#include "bsgen/output/output_folder.hpp"
 
 namespace bsgen::cli {
 
@@ -81,7 +81,7 @@ void check_readable_file(const std::string& path, const std::string& what);
 
 /// What counts as an output folder of bsgen for --force: one of report.json, blocks.json, simulate.json, and only
 /// names that generate, blocks or simulate write.
-io::OutputFolderRules output_rules();
+output::OutputFolderRules output_rules();
 
 // ---- parse errors (cli_errors.cpp) ----
 

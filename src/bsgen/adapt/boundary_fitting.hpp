@@ -26,7 +26,7 @@
 #include <vector>
 
 #include "bsgen/adapt/coast_sides.hpp"
-#include "bsgen/adapt/dmo.hpp"
+#include "bsgen/dmo/dmo.hpp"
 #include "bsgen/fields/coastline.hpp"
 #include "bsgen/geometry/vec2.hpp"
 
@@ -111,78 +111,6 @@ int separate_coincident_vertices(std::vector<Vec2>& positions, std::span<const V
 BoundaryFitStats boundary_distance_stats(std::span<const Vec2> positions, const OneRings& rings,
                                          const BoundaryChains& chains, const Coastline& coast,
                                          const BoundaryFitOptions& options = {});
-
-/// DMO vertex metric for vertices with masked triangles in their fan: the minimum signed mean ratio over the ACTIVE
-/// fan triangles, masked ones only counting when inverted or degenerate (then their mean ratio, ≤ 0). Used to slide
-/// boundary vertices along the contour (with a projection onto it) and never tangles the masked part.
-struct ActiveFanMeanRatio {
-  const int* ring_base = nullptr;            ///< rings.ring.data()
-  const std::uint8_t* slot_active = nullptr; ///< per ring entry: 1 if that fan slot's triangle is active
-
-  template <class T>
-  BSGEN_DMO_INLINE void operator()(const dmo::FanView<T>& fan, const T* cx, const T* cy, int m, T* q) const {
-    const std::size_t base = static_cast<std::size_t>(fan.ring - ring_base);
-    for (int c = 0; c < m; ++c) {
-      T acc = T(1);
-      for (int t = 0; t + 1 < fan.n; ++t) {
-        const T ax = fan.x[t], ay = fan.y[t], bx = fan.x[t + 1], by = fan.y[t + 1];
-        const T dax = ax - cx[c], day = ay - cy[c], dbx = bx - cx[c], dby = by - cy[c];
-        const T a2 = dax * dby - day * dbx;
-        const T s =
-            std::max(dax * dax + day * day + dbx * dbx + dby * dby + (bx - ax) * (bx - ax) + (by - ay) * (by - ay),
-                     std::numeric_limits<T>::min());
-        const T mr = a2 / s * T(3.4641016151377545870548926830117447);
-        if (slot_active[base + t] || mr <= T(0)) acc = std::min(acc, mr);
-      }
-      q[c] = acc;
-    }
-  }
-};
-
-/// ActiveFanMeanRatio with the density term of §4.1 on top (for sliding boundary vertices along the contour): where
-/// the active minimum mean ratio exceeds q̂, q = q̂ + 1/(r_max − r_min + 1) over the relative lengths r_k =
-/// |x − v_k| / ((h(v) + h(v_k))/2) of the spokes to the neighbours of active fan triangles. Mapping squeezes pairs of
-/// boundary vertices together at capes (short edges with a fine mean ratio but a tiny CFL quotient); this spreads
-/// them along the coast by the size function. h(v) is taken at the current position (as DensityMeanRatio).
-template <class SizeFn> struct ActiveFanDensity {
-  ActiveFanMeanRatio active;
-  SizeFn h;
-  double q_hat = 0.3;
-
-  /// scratch[i] = 1 / h̄_i in local units for the spokes of active fan triangles, 0 for the others.
-  template <class T> BSGEN_DMO_INLINE void prepare(const dmo::FanView<T>& fan) const {
-    const std::size_t base = static_cast<std::size_t>(fan.ring - active.ring_base);
-    const double h0 = h(fan.origin);
-    for (int i = 0; i < fan.spokes(); ++i) {
-      // Spoke i borders fan triangles i−1 and i (cyclically for a closed fan).
-      const int before = i > 0 ? i - 1 : (fan.closed ? fan.n - 2 : -1);
-      const bool used =
-          (i < fan.n - 1 && active.slot_active[base + i]) || (before >= 0 && active.slot_active[base + before]);
-      fan.scratch[i] = used ? T(2.0 * fan.scale / (h0 + h(fan.points[fan.ring[i]]))) : T(0);
-    }
-  }
-
-  template <class T>
-  BSGEN_DMO_INLINE void operator()(const dmo::FanView<T>& fan, const T* cx, const T* cy, int m, T* q) const {
-    active(fan, cx, cy, m, q);
-    const int spokes = fan.spokes();
-    if (!fan.prepared) prepare(fan);
-    const T* w = fan.scratch;
-    const T qh = T(q_hat);
-    for (int c = 0; c < m; ++c) {
-      if (!(q[c] > qh)) continue;
-      T rmin = std::numeric_limits<T>::max(), rmax = T(0);
-      for (int i = 0; i < spokes; ++i) {
-        if (w[i] == T(0)) continue;
-        const T dx = fan.x[i] - cx[c], dy = fan.y[i] - cy[c];
-        const T r = std::sqrt(dx * dx + dy * dy) * w[i];
-        rmin = std::min(rmin, r);
-        rmax = std::max(rmax, r);
-      }
-      q[c] = rmax > T(0) ? qh + T(1) / (rmax - rmin + T(1)) : q[c];
-    }
-  }
-};
 
 /// Projection of DMO candidates onto the contour (closest point), for sliding boundary vertices along it.
 /// `seed` (optional, per vertex) names a segment near each vertex; the BVH search starts from it, which prunes most of

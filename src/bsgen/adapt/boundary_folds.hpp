@@ -17,7 +17,7 @@
 #include <span>
 #include <vector>
 
-#include "bsgen/adapt/dmo.hpp"
+#include "bsgen/dmo/dmo.hpp"
 #include "bsgen/geometry/vec2.hpp"
 
 namespace bsgen {

@@ -14,7 +14,7 @@
 #include <span>
 #include <vector>
 
-#include "bsgen/adapt/dmo.hpp"
+#include "bsgen/dmo/dmo.hpp"
 #include "bsgen/fields/coastline.hpp"
 #include "bsgen/geometry/vec2.hpp"
 

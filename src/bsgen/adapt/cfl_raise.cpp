@@ -8,9 +8,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "bsgen/adapt/dmo.hpp"
 #include "bsgen/adapt/water_closure.hpp"
 #include "bsgen/core/error.hpp"
+#include "bsgen/dmo/dmo.hpp"
 #include "bsgen/fields/water_pieces.hpp"
 #include "bsgen/mesh/topology.hpp"
 #include "bsgen/metrics/cfl.hpp"

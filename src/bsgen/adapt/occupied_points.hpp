@@ -11,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-#include "bsgen/adapt/dmo.hpp"
+#include "bsgen/dmo/dmo.hpp"
 #include "bsgen/geometry/vec2.hpp"
 
 namespace bsgen {

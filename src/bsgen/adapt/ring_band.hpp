@@ -5,7 +5,7 @@
 #include <span>
 #include <vector>
 
-#include "bsgen/adapt/dmo.hpp"
+#include "bsgen/dmo/dmo.hpp"
 
 namespace bsgen {
 

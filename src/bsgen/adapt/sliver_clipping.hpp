@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "bsgen/adapt/boundary_fitting.hpp"
-#include "bsgen/adapt/dmo.hpp"
+#include "bsgen/dmo/dmo.hpp"
 #include "bsgen/geometry/vec2.hpp"
 
 namespace bsgen {

@@ -1,13 +1,12 @@
 #pragma once
-// ADCIRC's Carte Parallelogrammatique Projection (CPP) between longitude/latitude and metres, and the detection of
-// geographic input (paper §1; notes §1.3).
+// ADCIRC's Carte Parallelogrammatique Projection (CPP) between longitude/latitude and metres, and longitudes continued
+// across the seam of their convention (paper §1; notes §1.3). The same for whole meshes: mesh/mesh_projection.hpp.
 
 #include <array>
-#include <optional>
 #include <vector>
 
+#include "bsgen/geometry/coordinate_system.hpp"
 #include "bsgen/geometry/vec2.hpp"
-#include "bsgen/mesh/ocean_mesh.hpp"
 
 namespace bsgen {
 
@@ -39,40 +38,6 @@ struct LongitudeUnwrap {
 /// Detects and undoes a seam crossing of `xy` (x = longitude) over the mesh `triangles`. Deterministic; O(n) when
 /// nothing crosses. Nodes no triangle uses keep their x.
 LongitudeUnwrap unwrap_longitudes(const std::vector<Vec2>& xy, const std::vector<std::array<int, 3>>& triangles);
-
-/// Whether the node coordinates of `mesh` are longitude/latitude in degrees.
-///
-/// When `fort15_ics` is given it is authoritative: ICS 1 → false (Cartesian); 2 (CPP) and 20–24 (ADCIRC's other
-/// spherical options) → true; any other value throws OptionError.
-/// Otherwise a heuristic (the file does not say): true iff the mesh has nodes and triangles, every x ∈ [−360, 360] and
-/// y ∈ [−90, 90], the bounding box has a positive extent in both directions but spans at most 360° × 180°, and the
-/// mean triangle edge length (every triangle side counted) is below 5 (degrees). Metric meshes (UTM, CPP, local
-/// metres ≥ a few hundred m) fail the range test. A tiny metric mesh whose coordinates all lie below 90 m passes the
-/// heuristic, which is why a fort.15 ICS, when available, must be passed and wins. Longitudes are measured across the
-/// seam of their convention (unwrap_longitudes), so a domain that crosses the 180° meridian passes.
-bool looks_geographic(const OceanMesh& mesh, std::optional<int> fort15_ics = std::nullopt);
-
-/// Projects a Geographic mesh to metres with the CPP; the result has crs.kind = ProjectedCpp and keeps depths,
-/// triangles (orientation is preserved: the map is orientation-preserving) and segments.
-/// Centre: `centre` if given (fort.15 SLAM0/SFEA0; crs.centre_known = true), else mesh.crs.projection if
-/// mesh.crs.centre_known, else the bounding-box centre of the nodes (crs.centre_known = false). λ0 is shifted by a
-/// multiple of 360° to lie nearest the mesh's longitudes (so SLAM0 = 265.5 serves a mesh at −98…−80).
-/// A domain that crosses the seam of its longitude convention (unwrap_longitudes) is projected from the continued
-/// longitudes (centre: the middle of their range) and its projection gets lon_wrap_min, so that the inverse returns
-/// the file's convention.
-/// A mesh that is not Geographic (Cartesian or already ProjectedCpp) is returned unchanged.
-/// Throws InputError (naming no file) for a mesh that wraps round the globe or has a node at a pole, where the CPP
-/// cannot work; OptionError if the centre latitude has |φ0| ≥ 90°.
-OceanMesh project_to_metres(const OceanMesh& geo, std::optional<CppProjection> centre = std::nullopt);
-
-/// Inverse of project_to_metres: a ProjectedCpp mesh back to Geographic (crs.projection and centre_known kept).
-/// Any other mesh is returned unchanged.
-OceanMesh unproject(const OceanMesh& metric);
-
-/// A Geographic mesh whose longitudes the reader continued across its convention's seam (crs.projection.lon_wrap_min
-/// set) with them back in [lon_wrap_min, lon_wrap_min + 360), as the file had them; any other mesh unchanged. For
-/// writing the input mesh itself (`bsgen convert`).
-OceanMesh in_file_longitudes(const OceanMesh& mesh);
 
 /// Points in metres of the pipeline's working system back to the coordinates of the input file: cpp_inverse for
 /// ProjectedCpp, unchanged for Cartesian and Geographic. For writers.

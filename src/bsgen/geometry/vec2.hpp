@@ -57,6 +57,13 @@ struct BBox {
   bool empty() const { return lo.x > hi.x; }
   Vec2 size() const { return hi - lo; }
   bool contains(Vec2 p) const { return p.x >= lo.x && p.x <= hi.x && p.y >= lo.y && p.y <= hi.y; }
+  /// The box of `points` (empty for none).
+  template <class Points> static BBox of(const Points& points) {
+    BBox box;
+    for (const Vec2 p : points)
+      box.add(p);
+    return box;
+  }
 };
 
 } // namespace bsgen

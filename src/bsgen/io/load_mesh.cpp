@@ -7,8 +7,8 @@
 
 #include <fmt/format.h>
 
-#include "bsgen/geometry/projection.hpp"
 #include "bsgen/io/fort14.hpp"
+#include "bsgen/mesh/mesh_projection.hpp"
 #include "bsgen/mesh/topology.hpp"
 
 namespace bsgen::io {

@@ -6,8 +6,8 @@
 #include <string>
 #include <unordered_map>
 
+#include "bsgen/geometry/quad_shape.hpp"
 #include "bsgen/mesh/edge_key.hpp"
-#include "bsgen/metrics/quad_quality.hpp"
 
 namespace bsgen {
 

@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "bsgen/geometry/quad_shape.hpp" // valid_diagonal, is_simple_ccw_quad, is_convex
 #include "bsgen/geometry/vec2.hpp"
 
 namespace bsgen {
@@ -27,17 +28,6 @@ double blossom_quality(const std::array<Vec2, 4>& q);
 /// or inverted (scale-free, unlike the authors' code, which returns the raw determinant there). 0 if a side has zero
 /// length.
 double condition_quality(const std::array<Vec2, 4>& q);
-
-/// Which diagonal splits `q` into two positive (CCW, non-zero area) triangles: 0 = (0,2), 1 = (1,3), −1 none. When
-/// both do, returns 0.
-int valid_diagonal(const std::array<Vec2, 4>& q);
-
-/// True when `q` is a simple counter-clockwise quad, i.e. valid_diagonal(q) != −1 (a diagonal with two positive
-/// triangles on either side implies simplicity and CCW orientation, and every simple CCW quad has one).
-bool is_simple_ccw_quad(const std::array<Vec2, 4>& q);
-
-/// True when every corner turns strictly left (all four corner cross products > 0): a strictly convex CCW quad.
-bool is_convex(const std::array<Vec2, 4>& q);
 
 /// Summary of the quads of a mesh.
 struct QuadQualityStats {

@@ -7,7 +7,7 @@
 
 #include "bsgen/adapt/cfl_raise.hpp"
 #include "bsgen/adapt/grid_adaptation.hpp"
-#include "bsgen/adapt/grid_attributes.hpp"
+#include "bsgen/attributes/grid_attributes.hpp"
 #include "bsgen/core/progress.hpp"
 #include "bsgen/fields/coastline.hpp"
 #include "bsgen/fields/input_water.hpp"

@@ -10,7 +10,7 @@
 // minimum of the chosen corner value over its four corners, so with the Condition metric it equals condition_quality.
 //
 // Vertex update. Each free vertex v tries NQ×NQ candidates on a box of ± s·(ring extent) around its current position,
-// the box shrinking by 2/(NQ−1) and recentring on the best candidate over DEPTH levels (as adapt/dmo.hpp). A candidate
+// the box shrinking by 2/(NQ−1) and recentring on the best candidate over DEPTH levels (as dmo/dmo.hpp). A candidate
 // is admissible when every quad around v stays simple CCW, the number of non-convex quads around v does not grow, the
 // minimum over the corners whose value depends on v (its own corners and those of its two quad neighbours in each
 // incident quad) does not drop and the sum of the incident quads' qualities does not drop. Among admissible

@@ -1,12 +1,14 @@
 #include "bsgen/refine/block_grid.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
 
 #include <fmt/format.h>
 
+#include "bsgen/core/error.hpp"
 #include "bsgen/core/side_by_side.hpp"
 #include "bsgen/mesh/embedding.hpp"
 
@@ -21,6 +23,15 @@ bool exastencils_compatible(int n) {
   if (n < 2) return false;
   const unsigned m = static_cast<unsigned>(n - 1);
   return (m & (m - 1)) == 0;
+}
+
+int nodes_for_block_elements(int u) {
+  const int m = static_cast<int>(std::lround(std::sqrt(std::max(u, 2) / 2.0)));
+  if (u >= 2 && 2 * m * m == u) return m + 1;
+  const int lo = std::max(1, m - (2 * m * m > u ? 1 : 0)), hi = lo + 1;
+  throw OptionError(fmt::format("--block-elements {} is not of the form 2·(n−1)² (nearest: {} or {}; "
+                                "ExaStencils needs n−1 a power of two: 32, 128, 512, 2048)",
+                                u, 2 * lo * lo, 2 * hi * hi));
 }
 
 std::array<int, 2> side_cell(int n, Side s, int t) {

@@ -40,6 +40,10 @@ char side_letter(Side side);
 /// True when ExaStencils can read fragments with n nodes per edge: n − 1 a power of two (n = 2^level + 1, n ≥ 2).
 bool exastencils_compatible(int n);
 
+/// n for U = 2·(n−1)² triangles per block (the U → n rule of --block-elements). Throws OptionError naming the nearest
+/// valid U on either side when `block_elements` is not of that form.
+int nodes_for_block_elements(int block_elements);
+
 /// One side of a fragment.
 struct FragmentSide {
   int neighbour = -1;            ///< fragment across this side, or −1 on the domain boundary

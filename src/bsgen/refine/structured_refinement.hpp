@@ -15,7 +15,7 @@
 //      fine triangle is an affine image of a right triangle inside one of two positive triangles: none is inverted.
 //      This needs the SE–NW diagonal to split the quad into two positive triangles, which holds for one of the two
 //      orientations of every simple CCW quad (the diagonal through the reflex corner of a non-convex one).
-//   2. DMO (adapt/dmo.hpp) with the MeanRatio metric on the block's interior nodes: a move is accepted only if it
+//   2. DMO (dmo/dmo.hpp) with the MeanRatio metric on the block's interior nodes: a move is accepted only if it
 //      raises the vertex's fan minimum, so no triangle becomes inverted, and the thin affine triangles relax.
 // The repaired placement replaces the bilinear one only if its quality is better. In the other orientation the
 // reflex corner is a corner with a single triangle made of three fixed nodes, which no interior move can fix; the
@@ -27,7 +27,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "bsgen/adapt/dmo.hpp"
+#include "bsgen/dmo/dmo.hpp"
 #include "bsgen/mesh/quad_mesh.hpp"
 #include "bsgen/refine/block_grid.hpp"
 #include "bsgen/refine/block_orientation.hpp"

@@ -8,7 +8,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "bsgen/adapt/dmo.hpp"
+#include "bsgen/dmo/dmo.hpp"
 #include "bsgen/fields/scalar_grid.hpp"
 #include "bsgen/mesh/halfedge_mesh.hpp"
 #include "bsgen/remesh/valence_flip.hpp"

@@ -329,9 +329,9 @@ std::string to_text(const StationComparison& c) {
   return s;
 }
 
-io::TimeSeriesFigure comparison_figure(const StationSeries& a, const StationSeries& b, const StationComparison& c,
-                                       std::string label_a, std::string label_b) {
-  io::TimeSeriesFigure fig;
+draw::TimeSeriesFigure comparison_figure(const StationSeries& a, const StationSeries& b, const StationComparison& c,
+                                         std::string label_a, std::string label_b) {
+  draw::TimeSeriesFigure fig;
   fig.title = "Station elevation";
   fig.subtitle =
       fmt::format("compared {:.4g} h to {:.4g} h (outside shaded); RMS/range mean {} %, worst {} %",
@@ -347,7 +347,7 @@ io::TimeSeriesFigure comparison_figure(const StationSeries& a, const StationSeri
     ib.emplace(b.names[s], s);
   for (const StationDifference& d : c.stations) {
     const auto sa = ia.at(d.name), sb = ib.at(d.name);
-    io::TimeSeriesPanel p;
+    draw::TimeSeriesPanel p;
     p.title = d.name;
     p.curves.push_back({a.time_s, a.values[sa]});
     p.curves.push_back({b.time_s, b.values[sb]});

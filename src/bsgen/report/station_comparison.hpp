@@ -16,7 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "bsgen/io/timeseries_plot.hpp"
+#include "bsgen/draw/timeseries_plot.hpp"
 
 namespace bsgen {
 
@@ -85,11 +85,11 @@ nlohmann::json to_json(const StationComparison& c);
 /// the files and window, and a summary line (mean and worst RMS/range).
 std::string to_text(const StationComparison& c);
 
-/// The figure of the compared stations for io::render_timeseries_png: one panel per common station (A's order), A
+/// The figure of the compared stations for draw::render_timeseries_png: one panel per common station (A's order), A
 /// then B as curves over the union of both time ranges, the compared window marked, each panel's RMS/range as its
 /// note. `label_a` / `label_b` name the series in the legend. The curves point into `a` and `b`, which must outlive
 /// the figure. Precondition: `c` was computed from `a` and `b`.
-io::TimeSeriesFigure comparison_figure(const StationSeries& a, const StationSeries& b, const StationComparison& c,
-                                       std::string label_a, std::string label_b);
+draw::TimeSeriesFigure comparison_figure(const StationSeries& a, const StationSeries& b, const StationComparison& c,
+                                         std::string label_a, std::string label_b);
 
 } // namespace bsgen

@@ -41,7 +41,7 @@ struct NcFile {
   }
 };
 
-/// Float64 point arrays of a .vtu written by io::write_vtu (raw appended data, UInt64 headers), by name.
+/// Float64 point arrays of a .vtu written by output::write_vtu (raw appended data, UInt64 headers), by name.
 std::map<std::string, std::vector<double>> read_vtu_point_arrays(const std::string& path, const std::string& prefix) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, 0, "cannot open");
@@ -122,7 +122,7 @@ SimulationInput load_simulation_input(const std::string& path, const std::string
                            std::to_string(grid_node_of.size()) + ") do not match grid.14 (" +
                            std::to_string(m.num_triangles()) + " triangles, " + std::to_string(m.num_nodes()) +
                            " nodes)");
-    // The block lattice: grid faces are fragment-major in BlockGrid order (io/ugrid.hpp).
+    // The block lattice: grid faces are fragment-major in BlockGrid order (output/ugrid.hpp).
     int fragments = 0, n = 0;
     if (nc_get_att_int(nc.id, NC_GLOBAL, "fragments", &fragments) == NC_NOERR &&
         nc_get_att_int(nc.id, NC_GLOBAL, "fragment_nodes_per_side", &n) == NC_NOERR)

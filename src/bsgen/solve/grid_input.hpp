@@ -4,7 +4,7 @@
 //  - grid.14: the active triangles in the input's coordinates with open/land/island segments (geometry, depth,
 //    boundary kinds);
 //  - grid.nc: mesh2d_mask and mesh2d_rank of every grid triangle. grid.14 lists the active triangles in increasing
-//    grid-triangle order and its nodes in increasing grid-node order (io/adcirc_output.hpp), so the k-th grid.14
+//    grid-triangle order and its nodes in increasing grid-node order (output/adcirc_output.hpp), so the k-th grid.14
 //    triangle is the k-th face with mask 0 and its rank is read there — no geometric matching needed; the node and
 //    triangle counts are checked. Its attributes fragments and fragment_nodes_per_side give the block lattice;
 //  - forcing: the fort.15 given (default grid.15). When it has EMO/EFA tables they are used (grid.15 holds them for

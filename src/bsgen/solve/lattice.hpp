@@ -32,8 +32,8 @@ struct LatticeLayout {
 
 /// The layout of a grid with `fragments` fragments of n × n nodes, from its faces (3 grid nodes each, fragment-major in
 /// BlockGrid order) and their masks (0 active), for the solver mesh that keeps the active faces in order and the
-/// nodes they use in increasing grid-node order (io::active_mesh, grid.14). Throws InputError (file "grid") when the
-/// counts do not fit (faces ≠ fragments · 2(n−1)², a node index outside [0, num_nodes)).
+/// nodes they use in increasing grid-node order (output::active_mesh, grid.14). Throws InputError (file "grid") when
+/// the counts do not fit (faces ≠ fragments · 2(n−1)², a node index outside [0, num_nodes)).
 LatticeLayout lattice_layout(int fragments, int n, std::span<const int> face_nodes, std::span<const int> mask,
                              std::size_t num_nodes);
 
