@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "bsgen/adapt/boundary_fitting.hpp"
 #include "bsgen/fields/scalar_grid.hpp"
+#include "bsgen/mesh/topology.hpp"
 #include "bsgen/metrics/fidelity.hpp"
 #include "bsgen/metrics/quality.hpp"
 #include "bsgen/refine/structured_refinement.hpp"
@@ -84,6 +86,26 @@ TEST(BoundaryFitting, ChainsFollowTheActiveBoundary) {
   const int sw = c.tris[0][0];
   EXPECT_EQ(cut.next[sw], -1);
   EXPECT_EQ(cut.next[c.tris[0][2]], c.tris[0][1]);
+}
+
+TEST(BoundaryFitting, ChainsFromNeighboursAreTheChainsFromEdges) {
+  const FitCase c = fit_case();
+  const auto nbrs = triangle_neighbours(c.grid.num_nodes(), c.tris);
+  std::mt19937 rng(7);
+  // Random masks, dense and sparse (several components, holes, pinched vertices): the same chains either way.
+  for (const double keep : {0.95, 0.7, 0.4}) {
+    std::vector<std::uint8_t> active(c.tris.size());
+    std::bernoulli_distribution on(keep);
+    for (auto& a : active)
+      a = on(rng);
+    const BoundaryChains a = trace_active_boundary(c.grid.num_nodes(), c.tris, active);
+    const BoundaryChains b = trace_active_boundary(c.grid.num_nodes(), c.tris, active, nbrs);
+    EXPECT_EQ(a.vertices, b.vertices) << keep;
+    EXPECT_EQ(a.next, b.next) << keep;
+    EXPECT_EQ(a.prev, b.prev) << keep;
+    EXPECT_EQ(a.non_manifold, b.non_manifold) << keep;
+    EXPECT_FALSE(a.vertices.empty());
+  }
 }
 
 TEST(BoundaryFitting, MapsAndSmoothsOntoTheCoastWithoutTangling) {

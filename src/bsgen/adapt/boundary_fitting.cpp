@@ -47,6 +47,36 @@ FanTriangles build_fan_triangles(const OneRings& rings, std::span<const std::arr
   return ft;
 }
 
+namespace {
+
+/// Chains from the boundary edges a → b, given by `edges(visit)` calling visit(a, b) in ascending (a, b) order: a
+/// vertex with two outgoing or two incoming boundary edges is non-manifold and left unchained.
+template <class Edges> BoundaryChains link_boundary_edges(int num_nodes, Edges&& edges) {
+  BoundaryChains c;
+  c.prev.assign(num_nodes, -1);
+  c.next.assign(num_nodes, -1);
+  std::vector<std::uint8_t> bad(num_nodes, 0);
+  edges([&](int a, int b) {
+    if (c.next[a] >= 0 || c.prev[b] >= 0) {
+      bad[c.next[a] >= 0 ? a : b] = 1;
+      return;
+    }
+    c.next[a] = b;
+    c.prev[b] = a;
+  });
+  for (int v = 0; v < num_nodes; ++v) {
+    if (bad[v]) {
+      ++c.non_manifold;
+      c.next[v] = c.prev[v] = -1;
+    }
+  }
+  for (int v = 0; v < num_nodes; ++v)
+    if (c.next[v] >= 0 && c.prev[v] >= 0) c.vertices.push_back(v);
+  return c;
+}
+
+} // namespace
+
 BoundaryChains trace_active_boundary(int num_nodes, std::span<const std::array<int, 3>> triangles,
                                      std::span<const std::uint8_t> active) {
   if (active.size() != triangles.size()) throw std::invalid_argument("trace_active_boundary: active size mismatch");
@@ -83,30 +113,42 @@ BoundaryChains trace_active_boundary(int num_nodes, std::span<const std::array<i
   for (int a = 0; a < num_nodes; ++a)
     for (int e = start[a]; e < start[a + 1]; ++e)
       boundary[e] = !has_edge(head[e], a);
-  BoundaryChains c;
-  c.prev.assign(num_nodes, -1);
-  c.next.assign(num_nodes, -1);
-  std::vector<std::uint8_t> bad(num_nodes, 0);
-  for (int a = 0; a < num_nodes; ++a)
-    for (int e = start[a]; e < start[a + 1]; ++e) {
-      if (!boundary[e]) continue;
-      const int b = head[e];
-      if (c.next[a] >= 0 || c.prev[b] >= 0) {
-        bad[c.next[a] >= 0 ? a : b] = 1;
-        continue;
+  return link_boundary_edges(num_nodes, [&](auto&& visit) {
+    for (int a = 0; a < num_nodes; ++a)
+      for (int e = start[a]; e < start[a + 1]; ++e)
+        if (boundary[e]) visit(a, head[e]);
+  });
+}
+
+BoundaryChains trace_active_boundary(int num_nodes, std::span<const std::array<int, 3>> triangles,
+                                     std::span<const std::uint8_t> active,
+                                     std::span<const std::array<int, 3>> neighbours) {
+  if (active.size() != triangles.size() || neighbours.size() != triangles.size())
+    throw std::invalid_argument("trace_active_boundary: active or neighbours size mismatch");
+  const int nt = static_cast<int>(triangles.size());
+  std::vector<std::array<int, 2>> edges;
+  bool out_of_range = false;
+#pragma omp parallel
+  {
+    std::vector<std::array<int, 2>> mine;
+#pragma omp for schedule(static) reduction(|| : out_of_range) nowait
+    for (int t = 0; t < nt; ++t) {
+      if (!active[t]) continue;
+      for (int k = 0; k < 3; ++k) {
+        const int a = triangles[t][k], b = triangles[t][(k + 1) % 3], n = neighbours[t][k];
+        out_of_range = out_of_range || a < 0 || a >= num_nodes;
+        if (n < 0 || !active[n]) mine.push_back({a, b});
       }
-      c.next[a] = b;
-      c.prev[b] = a;
     }
-  for (int v = 0; v < num_nodes; ++v) {
-    if (bad[v]) {
-      ++c.non_manifold;
-      c.next[v] = c.prev[v] = -1;
-    }
+#pragma omp critical
+    edges.insert(edges.end(), mine.begin(), mine.end());
   }
-  for (int v = 0; v < num_nodes; ++v)
-    if (c.next[v] >= 0 && c.prev[v] >= 0) c.vertices.push_back(v);
-  return c;
+  if (out_of_range) throw std::invalid_argument("trace_active_boundary: node index out of range");
+  std::sort(edges.begin(), edges.end());
+  return link_boundary_edges(num_nodes, [&](auto&& visit) {
+    for (const auto& [a, b] : edges)
+      visit(a, b);
+  });
 }
 
 namespace {

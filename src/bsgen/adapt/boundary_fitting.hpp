@@ -53,6 +53,13 @@ struct BoundaryChains {
 /// triangles.size() or an active triangle has a node outside [0, num_nodes).
 BoundaryChains trace_active_boundary(int num_nodes, std::span<const std::array<int, 3>> triangles,
                                      std::span<const std::uint8_t> active);
+/// The same from the triangles' neighbours (`neighbours[t][k]` across edge k, −1 on the grid boundary, as
+/// triangle_neighbours gives them) of a mesh whose every edge has at most two triangles: a boundary edge is one whose
+/// neighbour is missing or masked. Linear in the triangles and parallel (no sort of every directed edge); the same
+/// chains as the call without neighbours. Throws as that one, and when neighbours.size() != triangles.size().
+BoundaryChains trace_active_boundary(int num_nodes, std::span<const std::array<int, 3>> triangles,
+                                     std::span<const std::uint8_t> active,
+                                     std::span<const std::array<int, 3>> neighbours);
 
 struct BoundaryFitOptions {
   /// Moves may not lower the min mean ratio of a vertex's active triangles below this (or below its current value

@@ -477,7 +477,7 @@ AdaptResult adapt_grid(BlockGrid& grid, const Coastline& coast, const ScalarGrid
         ++rep.closure_rounds;
         // The new active boundary onto the coast of its own water: the vertices that joined it are fitted.
         refresh_slot_active();
-        chains = trace_active_boundary(nv, tris, res.active);
+        chains = trace_active_boundary(nv, tris, res.active, nbrs);
         BoundaryChains joined;
         for (const int v : chains.vertices)
           if (!on_chain[v]) joined.vertices.push_back(v);

@@ -160,7 +160,7 @@ private:
 
 TopologyAudit audit_topology(std::span<const Vec2> nodes, std::span<const Tri> tris,
                              std::span<const std::uint8_t> active, const InputWater& water, const Coastline& coast,
-                             const TopologyAuditOptions& opt) {
+                             const TopologyAuditOptions& opt, const EmbeddingCheck* embedding) {
   const auto t0 = std::chrono::steady_clock::now();
   TopologyAudit res;
   const int nt = static_cast<int>(tris.size());
@@ -170,7 +170,9 @@ TopologyAudit audit_topology(std::span<const Vec2> nodes, std::span<const Tri> t
 
   // Folds.
   {
-    const EmbeddingCheck ec = check_embedding(nodes, tris);
+    EmbeddingCheck own;
+    if (!embedding) own = check_embedding(nodes, tris);
+    const EmbeddingCheck& ec = embedding ? *embedding : own;
     res.overlapping_pairs_all = static_cast<int>(ec.overlapping.size());
     for (const auto& [i, j] : ec.overlapping)
       if (active[i] && active[j]) {

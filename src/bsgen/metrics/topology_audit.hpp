@@ -36,6 +36,7 @@
 #include "bsgen/fields/coastline.hpp"
 #include "bsgen/fields/input_water.hpp"
 #include "bsgen/geometry/vec2.hpp"
+#include "bsgen/mesh/embedding.hpp"
 
 namespace bsgen {
 
@@ -101,9 +102,10 @@ struct TopologyAudit {
 
 /// Audits the grid (nodes, counter-clockwise triangles, active flags per triangle) against the input water and its
 /// contour (`coast` built from the same mesh as `water`, in the grid's coordinates). Parallel (OpenMP) and
-/// deterministic. Precondition: active.size() == triangles.size().
+/// deterministic. Precondition: active.size() == triangles.size(). `embedding`, when given, is check_embedding(nodes,
+/// triangles), already made by the caller (the folds are taken from it).
 TopologyAudit audit_topology(std::span<const Vec2> nodes, std::span<const std::array<int, 3>> triangles,
                              std::span<const std::uint8_t> active, const InputWater& water, const Coastline& coast,
-                             const TopologyAuditOptions& options = {});
+                             const TopologyAuditOptions& options = {}, const EmbeddingCheck* embedding = nullptr);
 
 } // namespace bsgen

@@ -184,7 +184,8 @@ GeneratedGrid generate_grid(const OceanMesh& whole_mesh, const Options& options,
                            out.partition.ranks, out.partition.shared_sides, out.index_partition.shared_sides,
                            out.partition.active_imbalance));
   }
-  if (const std::string problem = check_block_grid(out.grid); !problem.empty())
+  out.embedding.emplace();
+  if (const std::string problem = check_block_grid(out.grid, &*out.embedding); !problem.empty())
     throw std::runtime_error("generate: the final grid is invalid: " + problem);
   out.total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;

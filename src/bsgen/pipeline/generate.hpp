@@ -3,6 +3,7 @@
 // boundary fitting) → depth and boundary types on the final grid. What `bsgen generate` runs.
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "bsgen/adapt/cfl_raise.hpp"
@@ -36,6 +37,9 @@ struct GeneratedGrid {
   RankPartition partition;                             ///< blocks → ranks (options.partition)
   RankPartition index_partition;    ///< the authors' index-order assignment, for comparison (Fragments mode only)
   std::vector<StageTiming> timings; ///< every stage in order, block-structure stages included
+  /// The fold check of the final grid (check_embedding), made by generate_grid's last validation; the topology audit
+  /// takes it rather than repeat it.
+  std::optional<EmbeddingCheck> embedding;
   double total_seconds = 0.0;
 };
 

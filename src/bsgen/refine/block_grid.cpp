@@ -121,7 +121,7 @@ void index_nodes(BlockGrid& grid) {
     }
 }
 
-std::string check_block_grid(const BlockGrid& grid) {
+std::string check_block_grid(const BlockGrid& grid, EmbeddingCheck* embedding) {
   const int n = grid.n;
   if (n < 2) return "n = " + std::to_string(n) + " < 2";
   const int nf = grid.num_fragments();
@@ -237,7 +237,8 @@ std::string check_block_grid(const BlockGrid& grid) {
     // Folds: every triangle counter-clockwise, and still two of them may cover the same area where the grid boundary
     // crosses another part of the grid (mesh/embedding.hpp).
     const std::vector<std::array<int, 3>> tris = grid.triangles();
-    const EmbeddingCheck ec = check_embedding(grid.xy, tris);
+    EmbeddingCheck ec = check_embedding(grid.xy, tris);
+    if (embedding) *embedding = ec;
     if (!ec.unfolded()) {
       if (!ec.overlapping.empty()) {
         const auto [i, j] = ec.overlapping.front();

@@ -25,6 +25,7 @@
 
 #include "bsgen/geometry/vec2.hpp"
 #include "bsgen/mesh/boundary.hpp"
+#include "bsgen/mesh/embedding.hpp"
 #include "bsgen/mesh/ocean_mesh.hpp"
 
 namespace bsgen {
@@ -109,8 +110,9 @@ void index_nodes(BlockGrid& grid);
 /// the skeleton of both, an interior node by exactly one); boundary sides with a kind other than Interior; on_skeleton
 /// and the node → fragment index consistent; every triangle counter-clockwise with positive area (orient2d > 0); no
 /// two nodes at the same position.
-/// Returns an empty string when all hold, else a description of the first problem. Never throws.
-std::string check_block_grid(const BlockGrid& grid);
+/// Returns an empty string when all hold, else a description of the first problem. Never throws. `embedding`, when
+/// given, receives the fold check of the triangles (check_embedding) once the checks before it have passed.
+std::string check_block_grid(const BlockGrid& grid, EmbeddingCheck* embedding = nullptr);
 
 /// The grid as a plain triangle mesh for the writers and metrics: the same nodes (indices, positions, depths), the
 /// triangles in index order, and boundary segments derived from the fragments' boundary-side kinds

@@ -34,7 +34,8 @@ nlohmann::json distance_json(const DistanceSummary& d) {
 } // namespace
 
 TopologyAudit measure_grid_topology(const GeneratedGrid& g) {
-  return audit_topology(g.grid.xy, g.grid.triangles(), g.adapt.active, g.water, g.coast);
+  return audit_topology(g.grid.xy, g.grid.triangles(), g.adapt.active, g.water, g.coast, {},
+                        g.embedding ? &*g.embedding : nullptr);
 }
 
 nlohmann::json place_json(Vec2 p, const CoordinateSystem& crs) {
