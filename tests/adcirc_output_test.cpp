@@ -26,16 +26,7 @@
 namespace bsgen {
 namespace {
 
-/// One small generated grid shared by the tests (generation is the slow part).
-const GeneratedGrid& archipelago() {
-  static const GeneratedGrid g = [] {
-    Options o;
-    o.blocks = 20;
-    o.refine.n = 5;
-    return generate_grid(make_example({"archipelago", 4500.0, 1}), o);
-  }();
-  return g;
-}
+const GeneratedGrid& archipelago() { return test::archipelago_grid(); }
 
 std::size_t active_count(const GeneratedGrid& g) {
   std::size_t n = 0;

@@ -99,6 +99,13 @@ struct Case {
   std::vector<int> blocks;
 };
 
+void PrintTo(const Case& c, std::ostream* os) {
+  *os << c.mesh << " at";
+  for (const int b : c.blocks)
+    *os << " " << b;
+  *os << " blocks";
+}
+
 class BlockStructureReal : public ::testing::TestWithParam<Case> {};
 
 TEST_P(BlockStructureReal, ExactCountValidQuadsAndCoverage) {

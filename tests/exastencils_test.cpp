@@ -800,6 +800,10 @@ struct EndToEndCase {
   int blocks, n, ranks;
 };
 
+void PrintTo(const EndToEndCase& c, std::ostream* os) {
+  *os << c.mesh << " " << c.blocks << " blocks, n = " << c.n << ", " << c.ranks << " ranks";
+}
+
 class ExaStencilsEndToEndSlow : public ::testing::TestWithParam<EndToEndCase> {};
 
 TEST_P(ExaStencilsEndToEndSlow, GenerateWritesConsistentFiles) {
@@ -860,7 +864,7 @@ TEST_P(ExaStencilsEndToEndSlow, GenerateWritesConsistentFiles) {
             << " sides shared across ranks\n";
 }
 
-INSTANTIATE_TEST_SUITE_P(Issue5, ExaStencilsEndToEndSlow,
+INSTANTIATE_TEST_SUITE_P(Shared, ExaStencilsEndToEndSlow,
                          ::testing::Values(EndToEndCase{"bahamas.14", 84, 33, 4},
                                            EndToEndCase{"gulf_of_mexico.14", 300, 9, 12}),
                          [](const auto& info) { return std::string(info.param.blocks == 84 ? "Bahamas" : "Gulf"); });

@@ -10,6 +10,7 @@
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -310,112 +311,61 @@ TEST(Fort14Errors, TruncatedFile) {
   expect_error(truncated(l, 32), 32, "land boundary"); // inside a land segment
 }
 
-TEST(Fort14Errors, NodeCountLargerThanNodeLines) {
-  auto l = square_lines();
-  l[1] = "8 10";
-  expect_error(bsgen::test::join_lines(l), 12, "NP");
-}
+/// One line of the square's file replaced (0-based index into square_lines()), and the error it must give: the
+/// 1-based line it names and a phrase of its message.
+struct LineEdit {
+  std::string name;
+  int index;
+  std::string text;
+  int line;
+  const char* message;
+};
 
-TEST(Fort14Errors, NodeCountSmallerThanNodeLines) {
-  auto l = square_lines();
-  l[1] = "8 8";
-  expect_error(bsgen::test::join_lines(l), 11, "NE/NP");
-}
+void PrintTo(const LineEdit& e, std::ostream* os) { *os << "line " << e.index + 1 << " = \"" << e.text << "\""; }
 
-TEST(Fort14Errors, ElementCountLargerThanElementLines) {
-  auto l = square_lines();
-  l[1] = "9 9";
-  expect_error(bsgen::test::join_lines(l), 20, "NE/NP");
-}
-
-TEST(Fort14Errors, ElementCountSmallerThanElementLines) {
-  auto l = square_lines();
-  l[1] = "7 9";
-  expect_error(bsgen::test::join_lines(l), 19, "NE");
-}
-
-TEST(Fort14Errors, NegativeAndNonNumericCounts) {
-  auto l = square_lines();
-  l[1] = "8 -9";
-  expect_error(bsgen::test::join_lines(l), 2, "negative");
-  l[1] = "8 nine";
-  expect_error(bsgen::test::join_lines(l), 2, "integer");
-  l[1] = "8";
-  expect_error(bsgen::test::join_lines(l), 2, "fields");
-}
-
-TEST(Fort14Errors, NonNumericField) {
-  auto l = square_lines();
-  l[4] = "3 2.0 abc 12.5";
-  expect_error(bsgen::test::join_lines(l), 5, "expected a number");
-  l = square_lines();
-  l[13] = "3 3 2 x 6";
-  expect_error(bsgen::test::join_lines(l), 14, "integer");
-  l = square_lines();
-  l[22] = "one";
-  expect_error(bsgen::test::join_lines(l), 23, "integer");
-}
-
-TEST(Fort14Errors, NaNAndInfinity) {
-  for (const char* bad : {"nan", "NaN", "inf", "-inf", "1e999"}) {
-    auto l = square_lines();
-    l[6] = std::string("5 1.0 ") + bad + " 14.5";
-    expect_error(bsgen::test::join_lines(l), 7, std::string(bad) == "1e999" ? "out of range" : "finite");
-    l = square_lines();
-    l[7] = std::string("6 2.0 1.0 ") + bad;
-    expect_error(bsgen::test::join_lines(l), 8, std::string(bad) == "1e999" ? "out of range" : "finite");
+std::vector<LineEdit> line_edits() {
+  std::vector<LineEdit> edits{
+      {"NodeCountLargerThanNodeLines", 1, "8 10", 12, "NP"},
+      {"NodeCountSmallerThanNodeLines", 1, "8 8", 11, "NE/NP"},
+      {"ElementCountLargerThanElementLines", 1, "9 9", 20, "NE/NP"},
+      {"ElementCountSmallerThanElementLines", 1, "7 9", 19, "NE"},
+      {"NegativeCount", 1, "8 -9", 2, "negative"},
+      {"NonNumericCount", 1, "8 nine", 2, "integer"},
+      {"MissingCount", 1, "8", 2, "fields"},
+      {"NonNumericCoordinate", 4, "3 2.0 abc 12.5", 5, "expected a number"},
+      {"NonNumericElementNode", 13, "3 3 2 x 6", 14, "integer"},
+      {"NonNumericBoundaryCount", 22, "one", 23, "integer"},
+      {"ElementNodeOutOfRange", 16, "5 3 4 5 12", 17, "out of range"},
+      {"ElementNodeMissing", 16, "5 3 4 0 8", 17, "does not exist"},
+      {"ElementNotATriangle", 12, "2 4 1 5 4 2", 13, "triangles"},
+      {"DuplicateNodeId", 6, "2 1.0 1.0 14.5", 7, "duplicate node id 2"},               // reuses id 2 (line 4)
+      {"DuplicateCoordinates", 10, "9 0.0 2.0 18.5", 11, "duplicate node coordinates"}, // at node 7
+      {"DegenerateTriangle", 6, "5 0.5 0.0 14.5", 12, "degenerate"}, // node 5 onto the bottom edge: 1 2 5 collinear
+      {"OpenBoundaryNamesMissingNode", 23, "10", 24, "does not exist"},
+      {"LandBoundaryNamesMissingNode", 30, "0", 31, "does not exist"},
+      {"OpenBoundaryNamesInteriorEdge", 23, "5", 24, "boundary edge"}, // 1 → 5 is an interior diagonal
+      {"LandBoundaryNamesInteriorEdge", 31, "5", 32, "boundary edge"}, // 9 → 5
+  };
+  // Coordinates and depths that are not finite numbers.
+  for (const auto& [bad, tag] : std::vector<std::pair<std::string, std::string>>{
+           {"nan", "Nan"}, {"NaN", "NaN"}, {"inf", "Inf"}, {"-inf", "MinusInf"}, {"1e999", "Overflow"}}) {
+    const char* message = bad == "1e999" ? "out of range" : "finite";
+    edits.push_back({tag + "Coordinate", 6, "5 1.0 " + bad + " 14.5", 7, message});
+    edits.push_back({tag + "Depth", 7, "6 2.0 1.0 " + bad, 8, message});
   }
+  return edits;
 }
 
-TEST(Fort14Errors, ElementIndexOutOfRange) {
+class Fort14LineErrors : public ::testing::TestWithParam<LineEdit> {};
+
+TEST_P(Fort14LineErrors, NamesItsLineAndTheProblem) {
   auto l = square_lines();
-  l[16] = "5 3 4 5 12";
-  expect_error(bsgen::test::join_lines(l), 17, "out of range");
-  l[16] = "5 3 4 0 8";
-  expect_error(bsgen::test::join_lines(l), 17, "does not exist");
+  l[GetParam().index] = GetParam().text;
+  expect_error(bsgen::test::join_lines(l), GetParam().line, GetParam().message);
 }
 
-TEST(Fort14Errors, ElementNotATriangle) {
-  auto l = square_lines();
-  l[12] = "2 4 1 5 4 2";
-  expect_error(bsgen::test::join_lines(l), 13, "triangles");
-}
-
-TEST(Fort14Errors, DuplicateNodeId) {
-  auto l = square_lines();
-  l[6] = "2 1.0 1.0 14.5"; // node on line 7 reuses id 2 (line 4)
-  expect_error(bsgen::test::join_lines(l), 7, "duplicate node id 2");
-}
-
-TEST(Fort14Errors, DuplicateCoordinates) {
-  auto l = square_lines();
-  l[10] = "9 0.0 2.0 18.5"; // node 9 at the position of node 7
-  expect_error(bsgen::test::join_lines(l), 11, "duplicate node coordinates");
-}
-
-TEST(Fort14Errors, DegenerateTriangle) {
-  auto l = square_lines();
-  l[6] = "5 0.5 0.0 14.5"; // node 5 moved onto the bottom edge: triangle 1 2 5 (line 12) is collinear
-  expect_error(bsgen::test::join_lines(l), 12, "degenerate");
-}
-
-TEST(Fort14Errors, BoundaryNamesMissingNode) {
-  auto l = square_lines();
-  l[23] = "10";
-  expect_error(bsgen::test::join_lines(l), 24, "does not exist");
-  l = square_lines();
-  l[30] = "0";
-  expect_error(bsgen::test::join_lines(l), 31, "does not exist");
-}
-
-TEST(Fort14Errors, BoundaryNamesNonBoundaryEdge) {
-  auto l = square_lines();
-  l[23] = "5"; // 1 → 5 is an interior diagonal
-  expect_error(bsgen::test::join_lines(l), 24, "boundary edge");
-  l = square_lines();
-  l[31] = "5"; // 9 → 5 interior, named on line 32
-  expect_error(bsgen::test::join_lines(l), 32, "boundary edge");
-}
+INSTANTIATE_TEST_SUITE_P(Square, Fort14LineErrors, ::testing::ValuesIn(line_edits()),
+                         [](const auto& info) { return info.param.name; });
 
 TEST(Fort14Read, TotalMismatchIsAWarning) {
   // ADCIRC reads each segment by its own count and warns about the total; so does bsgen, naming the total's line.
@@ -554,6 +504,10 @@ struct RealMesh {
   const char* file;
   std::size_t nodes, triangles, open, islands;
 };
+
+void PrintTo(const RealMesh& m, std::ostream* os) {
+  *os << m.file << ": " << m.nodes << " nodes, " << m.triangles << " triangles";
+}
 
 class Fort14RealMesh : public ::testing::TestWithParam<RealMesh> {};
 

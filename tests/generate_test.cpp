@@ -163,6 +163,8 @@ struct RealCase {
   bool cfl_target_met; ///< the CFL target of adapt/cfl_raise.hpp is reached (Galveston's is not yet)
 };
 
+void PrintTo(const RealCase& c, std::ostream* os) { *os << c.mesh << " " << c.blocks << " blocks, n = " << c.n; }
+
 class GenerateSlow : public ::testing::TestWithParam<RealCase> {};
 
 TEST_P(GenerateSlow, MeetsTheTargets) {
@@ -189,7 +191,7 @@ TEST_P(GenerateSlow, MeetsTheTargets) {
   EXPECT_GE(a.boundary_on_contour, a.boundary_vertices * 98 / 100);
 }
 
-INSTANTIATE_TEST_SUITE_P(Issue4, GenerateSlow,
+INSTANTIATE_TEST_SUITE_P(Shared, GenerateSlow,
                          ::testing::Values(RealCase{"gulf_of_mexico.14", 300, 9, 0.15, true},
                                            RealCase{"wnat_east.14", 1000, 5, 0.15, true},
                                            RealCase{"galveston_utm.14", 120, 9, 0.155, false}),
@@ -206,6 +208,8 @@ struct Table1Case {
   double min_q;
   double max_mu;
 };
+
+void PrintTo(const Table1Case& c, std::ostream* os) { *os << "Mediterranean " << c.blocks << " blocks, n = " << c.n; }
 
 class MediterraneanSlow : public ::testing::TestWithParam<Table1Case> {};
 
@@ -267,7 +271,7 @@ TEST_P(MediterraneanSlow, Table1RunIsValidWithTheRightTopology) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Issue8, MediterraneanSlow,
+INSTANTIATE_TEST_SUITE_P(Table1, MediterraneanSlow,
                          ::testing::Values(Table1Case{8000, 5, 0.35, 0.069}, Table1Case{4000, 9, 0.35, 0.087},
                                            Table1Case{2000, 9, 0.35, 0.101}),
                          [](const auto& info) {

@@ -54,6 +54,8 @@ struct BarrierCase {
   int n;
 };
 
+void PrintTo(const BarrierCase& c, std::ostream* os) { *os << "barrier " << c.blocks << " blocks, n = " << c.n; }
+
 class BarrierTopology : public ::testing::TestWithParam<BarrierCase> {};
 class BarrierTopologySlow : public BarrierTopology {};
 
@@ -125,6 +127,8 @@ struct TopologyCase {
   double min_quality = 0.35; ///< of the active triangles
 };
 
+void PrintTo(const TopologyCase& c, std::ostream* os) { *os << c.mesh << " " << c.blocks << " blocks"; }
+
 class TopologySlow : public ::testing::TestWithParam<TopologyCase> {};
 
 TEST_P(TopologySlow, RealMeshKeepsItsWaterTopology) {
@@ -145,7 +149,7 @@ TEST_P(TopologySlow, RealMeshKeepsItsWaterTopology) {
   EXPECT_GE(q, rc.min_quality);
 }
 
-INSTANTIATE_TEST_SUITE_P(Issue25, TopologySlow,
+INSTANTIATE_TEST_SUITE_P(Shared, TopologySlow,
                          ::testing::Values(TopologyCase{"gulf_of_mexico.14", 300},
                                            TopologyCase{"gulf_of_mexico.14", 112}, TopologyCase{"north_sea.msh", 170},
                                            TopologyCase{"north_sea.msh", 86}, TopologyCase{"galveston_utm.14", 50},

@@ -6,6 +6,7 @@
 #include <random>
 #include <sstream>
 
+#include "bsgen/examples/example_domains.hpp"
 #include "bsgen/io/fort14.hpp"
 #include "bsgen/mesh/mesh_projection.hpp"
 #include "bsgen/simplify/collapse_rules.hpp"
@@ -174,6 +175,16 @@ std::vector<std::array<int, 3>> lattice_triangles(int n) {
       t.push_back({a, c, d});
     }
   return t;
+}
+
+const GeneratedGrid& archipelago_grid() {
+  static const GeneratedGrid g = [] {
+    Options o;
+    o.blocks = 20;
+    o.refine.n = 5;
+    return generate_grid(make_example({"archipelago", 4500.0, 1}), o);
+  }();
+  return g;
 }
 
 } // namespace bsgen::test

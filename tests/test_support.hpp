@@ -53,6 +53,7 @@ int run_command(const std::string& command, std::string* output = nullptr);
 #include "bsgen/geometry/projection.hpp"
 #include "bsgen/mesh/ocean_mesh.hpp"
 #include "bsgen/mesh/quad_mesh.hpp"
+#include "bsgen/pipeline/generate.hpp"
 
 namespace bsgen::test {
 /// The whole file as a string ("" when it cannot be read).
@@ -81,4 +82,8 @@ QuadMesh square_quads(Vec2 origin, int nx, int ny, double h = 1.0);
 /// The triangles of an n × n vertex lattice (vertex (i, j) is j·n + i), each cell split along the same diagonal
 /// (i, j)–(i+1, j+1), CCW: valence 6 inside.
 std::vector<std::array<int, 3>> lattice_triangles(int n);
+
+/// One small generated grid for the writers' tests, made once: the "archipelago" example at 4.5 km, 20 blocks of
+/// n = 5 (generation is the slow part).
+const GeneratedGrid& archipelago_grid();
 } // namespace bsgen::test

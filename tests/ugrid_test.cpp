@@ -18,15 +18,7 @@
 namespace bsgen {
 namespace {
 
-const GeneratedGrid& archipelago() {
-  static const GeneratedGrid g = [] {
-    Options o;
-    o.blocks = 20;
-    o.refine.n = 5;
-    return generate_grid(make_example({"archipelago", 4500.0, 1}), o);
-  }();
-  return g;
-}
+const GeneratedGrid& archipelago() { return test::archipelago_grid(); }
 
 /// Minimal reader over the C API for the checks.
 class Nc {
