@@ -178,7 +178,12 @@ GridReport measure_grid(const GeneratedGrid& g, const OceanMesh& metric_input, b
     r.active_triangles += a != 0;
   r.masked_fraction = r.triangles ? double(r.triangles - r.active_triangles) / double(r.triangles) : 0.0;
 
-  const OceanMesh mesh = to_ocean_mesh(grid);
+  // Only the nodes, depths and triangles are measured here: to_ocean_mesh's boundary segments are not needed.
+  OceanMesh mesh;
+  mesh.crs = grid.crs;
+  mesh.xy = grid.xy;
+  mesh.depth = grid.depth;
+  mesh.triangles = grid.triangles();
   r.quality = triangle_quality(mesh);
   r.cfl = cfl_quotients(mesh);
   r.active_quality = subset_stats(r.quality, active);
