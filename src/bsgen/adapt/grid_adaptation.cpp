@@ -69,174 +69,160 @@ void accumulate(BoundaryFitStats& total, const BoundaryFitStats& s) {
   total.max_relative = s.max_relative;
 }
 
-} // namespace
+/// The size field at a point, and the size field times the land multiplier (for the passes before masking).
+struct SizeAt {
+  const ScalarGrid* size = nullptr;
+  double operator()(Vec2 p) const { return size->value(p); }
+};
+struct SizeOnLandAt {
+  const ScalarGrid* size = nullptr;
+  const ScalarGrid* multiplier = nullptr;
+  double operator()(Vec2 p) const {
+    return multiplier->empty() ? size->value(p) : size->value(p) * multiplier->value(p);
+  }
+};
 
-AdaptResult adapt_grid(BlockGrid& grid, const Coastline& coast, const ScalarGrid& size, const AdaptOptions& options,
-                       Progress* progress, const InputWater* water) {
-  options.validate();
-  if (size.empty()) throw std::invalid_argument("adapt_grid: empty size field");
-  AdaptResult res;
-  AdaptReport& rep = res.report;
-  const std::vector<std::array<int, 3>> tris = grid.triangles();
-  const int nv = grid.num_nodes();
-  const OneRings rings = build_one_rings(nv, tris);
-  const FanTriangles slots = build_fan_triangles(rings, tris);
-  const BoundaryFoldGuard fold_guard(rings);
-  std::vector<Vec2>& xy = grid.xy;
+/// The steps of adapt_grid (grid_adaptation.hpp) on one grid, in the order adapt_grid calls them, sharing the fans,
+/// the active flags, the boundary chains and the solvers. Each step times itself under its name in the report.
+class Adaptation {
+public:
+  Adaptation(BlockGrid& grid, const Coastline& coast, const ScalarGrid& size, const AdaptOptions& options,
+             Progress* progress, const InputWater* water)
+      : grid(grid), coast(coast), size(size), options(options), progress(progress), water(water),
+        tris(grid.triangles()), nv(grid.num_nodes()), rings(build_one_rings(nv, tris)),
+        slots(build_fan_triangles(rings, tris)), fold_guard(rings),
+        xy(grid.xy), h{&size}, density{h, options.q_hat}, h_in{&size, &multiplier}, density_in{h_in, options.q_hat} {
+    // The land multiplier lives on its own grid of about 4 nodes per grid vertex (adapt/land_multiplier.hpp).
+    if (options.outside_size_factor > 1.0 && !coast.empty())
+      multiplier = land_multiplier(size, coast, options.outside_size_factor, options.spared_island_area, 4.0 * nv);
+  }
 
-  auto step = [&](const char* name, auto&& fn) {
-    StageClock clock(progress, rep.timings, name);
-    fn();
-    clock.done("");
-  };
-  const auto h = [&size](Vec2 p) { return size.value(p); };
-  const dmo::DensityMeanRatio density{h, options.q_hat};
-  // The land multiplier lives on its own grid of about 4 nodes per grid vertex (adapt/land_multiplier.hpp).
-  ScalarGrid multiplier;
-  if (options.outside_size_factor > 1.0 && !coast.empty())
-    multiplier = land_multiplier(size, coast, options.outside_size_factor, options.spared_island_area, 4.0 * nv);
-  const auto h_in = [&size, &multiplier](Vec2 p) {
-    return multiplier.empty() ? size.value(p) : size.value(p) * multiplier.value(p);
-  };
-  const dmo::DensityMeanRatio density_in{h_in, options.q_hat};
-
-  // 1. Interior by density; grid boundary towards the coast from outside.
-  std::vector<int> interior, outer;
-  for (int v = 0; v < nv; ++v)
-    (rings.kind[v] == OneRings::Closed ? interior : outer).push_back(v);
-  const DmoSolver interior_solver(rings, interior);
-  step("density", [&] {
-    rep.density_coarse =
-        start_from_coarse_levels(grid, rings, options.density_coarse_levels, options.density_coarse_dmo, density_in);
-    if (progress) progress->update(0.3);
-    ProgressRange part(progress, 0.3, 1.0);
-    DmoParams params = options.density_dmo;
-    params.progress = part.get();
-    rep.density_before_mask = interior_solver.optimize(std::span<Vec2>(xy), density_in, params);
-  });
-  step("boundary", [&] {
-    if (outer.empty() || coast.empty()) return;
-    if (options.masks && options.pull_rounds > 0) {
-      std::optional<DmoSolver> band; // with rings = −1 the band is the whole interior: its solver as it is
-      const DmoSolver& pull_relax_solver =
-          options.pull_relax_rings < 0
-              ? interior_solver
-              : band.emplace(rings, ring_band(rings, outer, interior, options.pull_relax_rings));
-      for (int r = 0; r < options.pull_rounds; ++r) {
-        const std::vector<Vec2> before = xy;
-        const BoundaryPullStats ps = pull_boundary_to_coast(xy, rings, outer, coast, options.pull);
-        rep.fold_returned += fold_guard.revert(xy, before);
-        if (r == 0) {
-          rep.pull.candidates = ps.candidates;
-          rep.pull.before_m = ps.before_m;
+  /// 1. The interior by density; then the grid boundary towards the coast from outside.
+  void density_pass() {
+    for (int v = 0; v < nv; ++v)
+      (rings.kind[v] == OneRings::Closed ? interior : outer).push_back(v);
+    interior_solver.emplace(rings, interior);
+    step("density", [&] {
+      rep.density_coarse =
+          start_from_coarse_levels(grid, rings, options.density_coarse_levels, options.density_coarse_dmo, density_in);
+      if (progress) progress->update(0.3);
+      ProgressRange part(progress, 0.3, 1.0);
+      DmoParams params = options.density_dmo;
+      params.progress = part.get();
+      rep.density_before_mask = interior_solver->optimize(std::span<Vec2>(xy), density_in, params);
+    });
+  }
+  void pull_to_coast() {
+    step("boundary", [&] {
+      if (outer.empty() || coast.empty()) return;
+      if (options.masks && options.pull_rounds > 0) {
+        std::optional<DmoSolver> band; // with rings = −1 the band is the whole interior: its solver as it is
+        const DmoSolver& pull_relax_solver =
+            options.pull_relax_rings < 0
+                ? *interior_solver
+                : band.emplace(rings, ring_band(rings, outer, interior, options.pull_relax_rings));
+        for (int r = 0; r < options.pull_rounds; ++r) {
+          const std::vector<Vec2> before = xy;
+          const BoundaryPullStats ps = pull_boundary_to_coast(xy, rings, outer, coast, options.pull);
+          rep.fold_returned += fold_guard.revert(xy, before);
+          if (r == 0) {
+            rep.pull.candidates = ps.candidates;
+            rep.pull.before_m = ps.before_m;
+          }
+          rep.pull.pulled += ps.pulled;
+          rep.pull.reached += ps.reached;
+          rep.pull.after_m = ps.after_m; // vertices that reached the coast earlier are no longer candidates
+          if (progress) progress->update(0.5 * (r + 1) / options.pull_rounds);
+          if (ps.pulled == 0) break;
+          pull_relax_solver.optimize(std::span<Vec2>(xy), density_in, options.pull_relax_dmo);
         }
-        rep.pull.pulled += ps.pulled;
-        rep.pull.reached += ps.reached;
-        rep.pull.after_m = ps.after_m; // vertices that reached the coast earlier are no longer candidates
-        if (progress) progress->update(0.5 * (r + 1) / options.pull_rounds);
-        if (ps.pulled == 0) break;
-        pull_relax_solver.optimize(std::span<Vec2>(xy), density_in, options.pull_relax_dmo);
       }
-    }
-    const DmoSolver outer_solver(rings, outer);
-    std::vector<double> d0(nv, 0.0), allowance(nv, 0.0);
-    std::vector<int> seg0(nv, -1);
-    DmoParams one = options.boundary_dmo;
-    one.max_iterations = 1;
-    const TowardsCoast metric{&coast, d0.data(), seg0.data(), options.masks ? allowance.data() : nullptr,
-                              options.q_hat};
-    for (int it = 0; it < options.boundary_dmo.max_iterations; ++it) {
+      const DmoSolver outer_solver(rings, outer);
+      std::vector<double> d0(nv, 0.0), allowance(nv, 0.0);
+      std::vector<int> seg0(nv, -1);
+      DmoParams one = options.boundary_dmo;
+      one.max_iterations = 1;
+      const TowardsCoast metric{&coast, d0.data(), seg0.data(), options.masks ? allowance.data() : nullptr,
+                                options.q_hat};
+      for (int it = 0; it < options.boundary_dmo.max_iterations; ++it) {
 #pragma omp parallel for schedule(static)
-      for (std::size_t i = 0; i < outer.size(); ++i) {
-        const int v = outer[i];
-        const NearestHit hit = coast.nearest(xy[v], seg0[v]);
-        d0[v] = hit.distance;
-        seg0[v] = hit.segment;
-        double sum = 0.0;
-        const auto fan = rings.fan(v);
-        for (const int w : fan)
-          sum += distance(xy[v], xy[w]);
-        allowance[v] = fan.empty() ? 0.0 : sum / static_cast<double>(fan.size());
+        for (std::size_t i = 0; i < outer.size(); ++i) {
+          const int v = outer[i];
+          const NearestHit hit = coast.nearest(xy[v], seg0[v]);
+          d0[v] = hit.distance;
+          seg0[v] = hit.segment;
+          double sum = 0.0;
+          const auto fan = rings.fan(v);
+          for (const int w : fan)
+            sum += distance(xy[v], xy[w]);
+          allowance[v] = fan.empty() ? 0.0 : sum / static_cast<double>(fan.size());
+        }
+        const std::vector<Vec2> before = xy;
+        const DmoStats st = outer_solver.optimize(std::span<Vec2>(xy), metric, one);
+        rep.fold_returned += fold_guard.revert(xy, before);
+        rep.boundary_before_mask.iterations += 1;
+        rep.boundary_before_mask.updates += st.updates;
+        rep.boundary_before_mask.moves += st.moves;
+        if (progress) progress->update(0.5 + 0.5 * (it + 1) / options.boundary_dmo.max_iterations);
+        if (st.moves == 0) break;
       }
-      const std::vector<Vec2> before = xy;
-      const DmoStats st = outer_solver.optimize(std::span<Vec2>(xy), metric, one);
-      rep.fold_returned += fold_guard.revert(xy, before);
-      rep.boundary_before_mask.iterations += 1;
-      rep.boundary_before_mask.updates += st.updates;
-      rep.boundary_before_mask.moves += st.moves;
-      if (progress) progress->update(0.5 + 0.5 * (it + 1) / options.boundary_dmo.max_iterations);
-      if (st.moves == 0) break;
-    }
-    // The mean ratio is improved per vertex; a wiggle sweep of the interior keeps both sides consistent.
-    interior_solver.optimize(std::span<Vec2>(xy), dmo::MeanRatio{}, options.wiggle_dmo);
-  });
+      // The mean ratio is improved per vertex; a wiggle sweep of the interior keeps both sides consistent.
+      interior_solver->optimize(std::span<Vec2>(xy), dmo::MeanRatio{}, options.wiggle_dmo);
+    });
+  }
 
-  // 2. Masking.
-  res.active.assign(tris.size(), 1);
-  if (options.masks && !coast.empty()) {
+  /// 2. Masking.
+  void mask() {
+    res.active.assign(tris.size(), 1);
+    if (!options.masks || coast.empty()) return;
     step("mask", [&] {
       res.mask = mask_grid(xy, tris, coast, options.mask, water, progress);
       res.active = res.mask.active;
     });
   }
 
-  // 3. Boundary adaptation.
-  BoundaryChains chains = trace_active_boundary(nv, tris, res.active);
-  const std::vector<Vec2> xy_at_mask = water ? xy : std::vector<Vec2>{};
-  std::vector<std::uint8_t> slot_active(rings.ring.size(), 0);
-  const auto refresh_slot_active = [&] {
-    for (std::size_t k = 0; k < slots.slot_triangle.size(); ++k)
-      if (slots.slot_triangle[k] >= 0) slot_active[k] = res.active[slots.slot_triangle[k]];
-  };
-  refresh_slot_active();
-  // An active triangle below mean ratio q (the polish and release steps collect the vertices of these).
-  const auto active_below = [&](std::size_t t, double q) {
-    const auto& tr = tris[t];
-    return res.active[t] && mean_ratio(xy[tr[0]], xy[tr[1]], xy[tr[2]]) < q;
-  };
-  std::vector<int> active_interior, masked_only;
-  std::vector<std::uint8_t> on_chain(nv, 0);
-  for (const int v : chains.vertices)
-    on_chain[v] = 1;
-  for (int v = 0; v < nv; ++v) {
-    if (rings.kind[v] != OneRings::Closed || on_chain[v]) continue;
-    bool any = false, all = true;
-    for (int k = rings.offsets[v]; k + 1 < rings.offsets[v + 1]; ++k) {
-      any = any || slot_active[k];
-      all = all && slot_active[k];
+  /// 3. Boundary adaptation: the chains of the active boundary, the vertex sets and the coast each chain vertex may
+  /// be fitted to; then fitting and sliding.
+  void prepare_fitting() {
+    chains = trace_active_boundary(nv, tris, res.active);
+    if (water) xy_at_mask = xy;
+    slot_active.assign(rings.ring.size(), 0);
+    refresh_slot_active();
+    on_chain.assign(nv, 0);
+    for (const int v : chains.vertices)
+      on_chain[v] = 1;
+    for (int v = 0; v < nv; ++v) {
+      if (rings.kind[v] != OneRings::Closed || on_chain[v]) continue;
+      bool any = false, all = true;
+      for (int k = rings.offsets[v]; k + 1 < rings.offsets[v + 1]; ++k) {
+        any = any || slot_active[k];
+        all = all && slot_active[k];
+      }
+      if (all)
+        active_interior.push_back(v);
+      else if (!any)
+        masked_only.push_back(v);
     }
-    if (all)
-      active_interior.push_back(v);
-    else if (!any)
-      masked_only.push_back(v);
-  }
-  // Per chain vertex, its nearest coast segment: seeds the contour projection's queries (speed only).
-  std::vector<int> contour_seed(nv, -1);
-  const auto refresh_contour_seeds = [&](std::span<const int> verts) {
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < verts.size(); ++i)
-      contour_seed[verts[i]] = coast.nearest(xy[verts[i]], contour_seed[verts[i]]).segment;
-  };
-  // The coast each active-boundary vertex may be fitted to: that of the water its active triangles hold.
-  CoastAllowance allowance;
-  const CoastAllowance* allowed = nullptr;
-  std::vector<int> edge_segment;
-  if (water && !res.mask.pieces.piece_start.empty()) edge_segment = coast_segments_of_edges(*water, coast);
-  if (water && !res.mask.pieces.piece_start.empty() && !chains.vertices.empty()) {
-    std::vector<double> reach(chains.vertices.size());
-    for (std::size_t i = 0; i < chains.vertices.size(); ++i) {
-      double longest = 0.0;
-      for (const int w : rings.fan(chains.vertices[i]))
-        longest = std::max(longest, distance(xy[chains.vertices[i]], xy[w]));
-      reach[i] = options.fit_reach * longest;
+    contour_seed.assign(nv, -1);
+    // The coast each active-boundary vertex may be fitted to: that of the water its active triangles hold.
+    if (water && !res.mask.pieces.piece_start.empty()) edge_segment = coast_segments_of_edges(*water, coast);
+    if (water && !res.mask.pieces.piece_start.empty() && !chains.vertices.empty()) {
+      std::vector<double> reach(chains.vertices.size());
+      for (std::size_t i = 0; i < chains.vertices.size(); ++i) {
+        double longest = 0.0;
+        for (const int w : rings.fan(chains.vertices[i]))
+          longest = std::max(longest, distance(xy[chains.vertices[i]], xy[w]));
+        reach[i] = options.fit_reach * longest;
+      }
+      allowance = coast_allowance(xy, tris, res.active, chains.vertices, reach, res.mask.pieces, *water, edge_segment);
+      allowed = &allowance;
     }
-    allowance = coast_allowance(xy, tris, res.active, chains.vertices, reach, res.mask.pieces, *water, edge_segment);
-    allowed = &allowance;
+    active_solver.emplace(rings, active_interior);
+    relax = options.wiggle_dmo;
+    relax.max_iterations = options.relax_iterations;
   }
-  const DmoSolver active_solver(rings, active_interior);
-  DmoParams relax = options.wiggle_dmo;
-  relax.max_iterations = options.relax_iterations;
-  if (!coast.empty() && !chains.vertices.empty()) {
+  void fit() {
+    if (coast.empty() || chains.vertices.empty()) return;
     step("fit", [&] {
       BoundaryFitOptions fit = options.fit;
       if (!options.masks) fit.min_quality = std::min(fit.min_quality, options.unmasked_min_quality);
@@ -244,7 +230,7 @@ AdaptResult adapt_grid(BlockGrid& grid, const Coastline& coast, const ScalarGrid
       std::optional<DmoSolver> band; // with rings = −1 the band is the whole active interior: its solver as it is
       const DmoSolver& fit_relax_solver =
           options.fit_relax_rings < 0
-              ? active_solver
+              ? *active_solver
               : band.emplace(rings, ring_band(rings, chains.vertices, active_interior, options.fit_relax_rings));
       for (int r = 0; r < rounds; ++r) {
         std::vector<Vec2> before = xy;
@@ -259,9 +245,12 @@ AdaptResult adapt_grid(BlockGrid& grid, const Coastline& coast, const ScalarGrid
         if (r + 1 >= options.fit_rounds && (m.on_contour == m.boundary_vertices || m.mapped + m.partial == 0)) break;
       }
     });
+  }
+  void slide() {
+    if (coast.empty() || chains.vertices.empty()) return;
     step("slide", [&] {
       const DmoSolver slide_solver(rings, chains.vertices);
-      const ActiveFanDensity<decltype(h)> metric{{rings.ring.data(), slot_active.data()}, h, options.slide_q_hat};
+      const ActiveFanDensity<SizeAt> metric{{rings.ring.data(), slot_active.data()}, h, options.slide_q_hat};
       const std::vector<Vec2> before = xy;
       refresh_contour_seeds(chains.vertices);
       DmoParams params = options.slide_dmo;
@@ -273,26 +262,210 @@ AdaptResult adapt_grid(BlockGrid& grid, const Coastline& coast, const ScalarGrid
     });
   }
 
-  // 4. Interior again, then the masked part.
-  step("density_final", [&] {
-    ProgressRange part(progress, 0.0, 0.8);
-    DmoParams params = options.density_final_dmo;
-    params.progress = part.get();
-    rep.density_final = active_solver.optimize(std::span<Vec2>(xy), density, params);
-    active_solver.optimize(std::span<Vec2>(xy), dmo::MeanRatio{}, options.wiggle_dmo);
-  });
-  if (!masked_only.empty()) {
+  /// 4. The interior again, then the masked part.
+  void density_final() {
+    step("density_final", [&] {
+      ProgressRange part(progress, 0.0, 0.8);
+      DmoParams params = options.density_final_dmo;
+      params.progress = part.get();
+      rep.density_final = active_solver->optimize(std::span<Vec2>(xy), density, params);
+      active_solver->optimize(std::span<Vec2>(xy), dmo::MeanRatio{}, options.wiggle_dmo);
+    });
+  }
+  void masked_part() {
+    if (masked_only.empty()) return;
     step("masked", [&] {
       const DmoSolver masked_solver(rings, masked_only);
       rep.masked = masked_solver.optimize(std::span<Vec2>(xy), dmo::MeanRatio{}, options.masked_dmo);
     });
   }
-  // 5. Polish: the mean ratio alone around the worst active triangles. The density metric stops caring at q̂, and the
-  // slide ran before the final density pass moved the interior next to the coast, so the worst triangles of the
-  // grid sit at q̂ or on the coast; a few local mean-ratio sweeps lift them without touching the rest.
-  // The polish, again after the closure repair: interior vertices (all their triangles active, not on the active
-  // boundary) by the mean ratio, active-boundary vertices along their allowed coast.
-  const auto run_polish = [&](const std::vector<std::uint8_t>* region) {
+
+  /// 5. Polish: the mean ratio alone around the worst active triangles. The density metric stops caring at q̂, and
+  /// the slide ran before the final density pass moved the interior next to the coast, so the worst triangles of the
+  /// grid sit at q̂ or on the coast; a few local mean-ratio sweeps lift them without touching the rest.
+  void polish() {
+    if (options.polish_quality > 0.0 && options.polish_rounds > 0) step("polish", [&] { run_polish(nullptr); });
+  }
+
+  /// 6. Ears below the floor: water tips the grid cannot resolve, their three vertices pinned on the coast.
+  void clip() {
+    if (!options.masks || coast.empty() || !(options.clip_quality > 0.0) || res.mask.active.empty()) return;
+    step("clip", [&] {
+      const int clipped = clip_sliver_ears(xy, tris, rings, slots, res.active, options.clip_quality);
+      if (clipped > 0) {
+        res.mask.active = res.active;
+        res.mask.counts.slivers_clipped = clipped;
+        res.mask.active_triangles -= clipped;
+        res.mask.masked_fraction = double(res.active.size() - res.mask.active_triangles) / double(res.active.size());
+      }
+    });
+  }
+
+  /// Boundary vertices of active triangles still below the release floor may leave the coast a little.
+  void release() {
+    if (release_below() > 0.0 && !coast.empty() && !chains.vertices.empty()) step("release", [&] { run_release(); });
+  }
+
+  /// 7. The closure at the fitted positions: what fitting moved onto land or across a jetty is masked, and the new
+  /// boundary fitted (adapt/closure_repair.hpp).
+  void closure() {
+    if (!options.masks || !water || res.mask.pieces.piece_start.empty() || options.closure_rounds <= 0) return;
+    step("closure", [&] {
+      const auto nbrs = triangle_neighbours(nv, tris);
+      // Round 1 looks at the active triangles that moved since masking, later rounds at those the last round's
+      // fitting moved and the neighbours of what it masked. A triangle that was all water at masking with a margin
+      // larger than its vertices' moves still is; the others get the exact hint (water_hints).
+      std::vector<std::uint8_t> check(tris.size(), 0), need_hint(tris.size(), 0);
+      std::vector<WaterHint> hint(tris.size(), WaterHint::AllLand);
+      std::vector<Vec2> last = xy_at_mask;
+      ClosureRepairOptions copt;
+      copt.closure_distance = options.mask.closure_distance;
+      copt.land_fraction = options.closure_land_fraction;
+      std::vector<int> masked_last;
+      // One check: the active triangles moved since `last` and the neighbours of what the last check masked.
+      const auto check_round = [&](WaterPieces& now) {
+        const int nt = static_cast<int>(tris.size());
+        std::vector<double> moved(nv), since_mask(nv);
+#pragma omp parallel for schedule(static)
+        for (int v = 0; v < nv; ++v) {
+      moved[v] = distance(xy[v], last[v]);
+      since_mask[v] = distance(xy[v], xy_at_mask[v]);
+    }
+#pragma omp parallel for schedule(static)
+        for (int t = 0; t < nt; ++t) {
+      need_hint[t] = 0;
+      check[t] = res.active[t] && std::max({moved[tris[t][0]], moved[tris[t][1]], moved[tris[t][2]]}) > 0.0;
+    }
+    for (const int t : masked_last)
+      for (const int n : nbrs[t])
+        if (n >= 0 && res.active[n]) check[n] = 1;
+#pragma omp parallel for schedule(static)
+        for (int t = 0; t < nt; ++t) {
+      bool look = res.active[t] && check[t];
+      for (const int n : nbrs[t])
+        look = look || (n >= 0 && check[n] && res.active[t]);
+      if (!look) continue;
+      const double m = std::max({since_mask[tris[t][0]], since_mask[tris[t][1]], since_mask[tris[t][2]]});
+      if (res.mask.water_margin[t] >= 0.0 && m < res.mask.water_margin[t])
+        hint[t] = WaterHint::AllWater;
+      else
+        need_hint[t] = 1;
+    }
+    {
+      const std::vector<WaterHint> exact = water_hints(xy, tris, coast, need_hint, nbrs);
+#pragma omp parallel for schedule(static)
+          for (int t = 0; t < nt; ++t)
+            if (need_hint[t]) hint[t] = exact[t];
+    }
+    const ClosureRepairStats cs =
+        repair_closure(xy, tris, nbrs, res.active, *water, hint, check, copt, &now, &masked_last);
+    rep.closure.bridges += cs.bridges;
+    rep.closure.conflicts += cs.conflicts;
+    rep.closure.land += cs.land;
+    rep.closure.kept_land = cs.kept_land;
+    rep.closure.manifold += cs.manifold;
+    last = xy;
+    return cs;
+      };
+      for (int r = 0; r < options.closure_rounds; ++r) {
+        WaterPieces now;
+        const ClosureRepairStats cs = check_round(now);
+        if (cs.masked() == 0) break;
+        ++rep.closure_rounds;
+        // The new active boundary onto the coast of its own water: the vertices that joined it are fitted.
+        refresh_slot_active();
+        chains = trace_active_boundary(nv, tris, res.active, nbrs);
+        BoundaryChains joined;
+        for (const int v : chains.vertices)
+          if (!on_chain[v]) joined.vertices.push_back(v);
+        std::fill(on_chain.begin(), on_chain.end(), 0);
+        for (const int v : chains.vertices)
+          on_chain[v] = 1;
+        if (joined.vertices.empty()) continue;
+        std::vector<double> reach(joined.vertices.size());
+        for (std::size_t i = 0; i < joined.vertices.size(); ++i) {
+          double longest = 0.0;
+          for (const int w : rings.fan(joined.vertices[i]))
+            longest = std::max(longest, distance(xy[joined.vertices[i]], xy[w]));
+          reach[i] = options.fit_reach * longest;
+        }
+        allowance = coast_allowance(xy, tris, res.active, joined.vertices, reach, now, *water, edge_segment,
+                                    allowed ? &allowance : nullptr);
+        allowed = &allowance;
+        const std::vector<Vec2> before = xy;
+        map_boundary_to_contour(xy, rings, slots, res.active, chains, coast, options.fit, allowed, joined.vertices);
+        rep.fold_returned += fold_guard.revert(xy, before);
+        if (options.polish_quality > 0.0 && options.polish_rounds > 0) {
+          // Around the vertices just fitted: the triangles of their 2-rings.
+          std::vector<std::uint8_t> near(nv, 0), region(tris.size(), 0);
+          for (const int v : joined.vertices) {
+            near[v] = 1;
+            for (const int w : rings.fan(v))
+              near[w] = 1;
+          }
+          for (std::size_t t = 0; t < tris.size(); ++t)
+            region[t] = near[tris[t][0]] || near[tris[t][1]] || near[tris[t][2]];
+          run_polish(&region);
+        }
+      }
+      if (rep.closure_rounds > 0) {
+        if (release_below() > 0.0 && !chains.vertices.empty()) run_release();
+        // The release and the last round's fitting and polish are checked once more; what they moved onto land or
+        // across a barrier is masked, its new boundary left where it is (no fitting follows).
+        WaterPieces now;
+        if (check_round(now).masked() > 0) ++rep.closure_rounds;
+        refresh_slot_active();
+      }
+      int masked_now = 0;
+      for (std::size_t t = 0; t < tris.size(); ++t)
+        masked_now += res.mask.active[t] && !res.active[t];
+      if (masked_now > 0) {
+        res.mask.active = res.active;
+        res.mask.counts.closure_repaired += masked_now;
+        res.mask.active_triangles -= masked_now;
+        res.mask.masked_fraction = double(res.active.size() - res.mask.active_triangles) / double(res.active.size());
+      }
+    });
+  }
+
+  /// The distances of the final active boundary to the coast, and the result.
+  AdaptResult finish() {
+    const BoundaryFitStats fin =
+        res.mask.counts.slivers_clipped > 0 || res.mask.counts.closure_repaired > 0
+            ? boundary_distance_stats(xy, rings, trace_active_boundary(nv, tris, res.active), coast, options.fit)
+            : boundary_distance_stats(xy, rings, chains, coast, options.fit);
+    rep.boundary_vertices = fin.boundary_vertices;
+    rep.boundary_on_contour = fin.on_contour;
+    rep.boundary_max_distance = fin.max_distance;
+    rep.boundary_max_relative = fin.max_relative;
+    return std::move(res);
+  }
+
+private:
+  template <class F> void step(const char* name, F&& fn) {
+    StageClock clock(progress, rep.timings, name);
+    fn();
+    clock.done("");
+  }
+  void refresh_slot_active() {
+    for (std::size_t k = 0; k < slots.slot_triangle.size(); ++k)
+      if (slots.slot_triangle[k] >= 0) slot_active[k] = res.active[slots.slot_triangle[k]];
+  }
+  /// An active triangle below mean ratio q (the polish and release steps collect the vertices of these).
+  bool active_below(std::size_t t, double q) const {
+    const auto& tr = tris[t];
+    return res.active[t] && mean_ratio(xy[tr[0]], xy[tr[1]], xy[tr[2]]) < q;
+  }
+  /// Per chain vertex, its nearest coast segment: seeds the contour projection's queries (speed only).
+  void refresh_contour_seeds(std::span<const int> verts) {
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < verts.size(); ++i)
+      contour_seed[verts[i]] = coast.nearest(xy[verts[i]], contour_seed[verts[i]]).segment;
+  }
+  /// The polish, also after the closure repair: interior vertices (all their triangles active, not on the active
+  /// boundary) by the mean ratio, active-boundary vertices along their allowed coast; around every active triangle
+  /// below the floor, or only those flagged in `region`.
+  void run_polish(const std::vector<std::uint8_t>* region) {
     std::vector<std::uint8_t> polished(nv, 0), mark(nv, 0);
     DmoParams slide = options.polish_dmo;
     slide.grid_size = options.slide_dmo.grid_size;
@@ -347,34 +520,21 @@ AdaptResult adapt_grid(BlockGrid& grid, const Coastline& coast, const ScalarGrid
       if (moves == 0) break;
     }
     rep.polish_vertices += static_cast<int>(std::count(polished.begin(), polished.end(), 1));
-  };
-  if (options.polish_quality > 0.0 && options.polish_rounds > 0) step("polish", [&] { run_polish(nullptr); });
-  // 6. Ears below the floor: water tips the grid cannot resolve, their three vertices pinned on the coast.
-  if (options.masks && !coast.empty() && options.clip_quality > 0.0 && !res.mask.active.empty()) {
-    step("clip", [&] {
-      const int clipped = clip_sliver_ears(xy, tris, rings, slots, res.active, options.clip_quality);
-      if (clipped > 0) {
-        res.mask.active = res.active;
-        res.mask.counts.slivers_clipped = clipped;
-        res.mask.active_triangles -= clipped;
-        res.mask.masked_fraction = double(res.active.size() - res.mask.active_triangles) / double(res.active.size());
-      }
-    });
   }
-
-  // Without masks the grid boundary is the domain boundary: only near-degenerate triangles (below the mapping floor
-  // of that mode) free it.
-  const double release_below =
-      options.masks ? options.release_quality : std::min(options.release_quality, options.unmasked_min_quality);
-  // The release, again after the closure repair when that fitted new boundary vertices.
-  const auto run_release = [&] {
+  /// Without masks the grid boundary is the domain boundary: only near-degenerate triangles (below the mapping floor
+  /// of that mode) free it.
+  double release_below() const {
+    return options.masks ? options.release_quality : std::min(options.release_quality, options.unmasked_min_quality);
+  }
+  /// The release, also after the closure repair when that fitted new boundary vertices.
+  void run_release() {
     std::vector<std::uint8_t> mark(nv, 0);
     refresh_slot_active(); // clipping may have masked ears
     // A poor triangle's coast vertices; for one without any (its vertices are inside, hemmed in by fans that
     // reach the coast: the Danube delta at 8000 × 32, q 0.349), also its own vertices and the coast vertices of
     // their rings, since the polish could not lift it with the coast held.
     for (std::size_t t = 0; t < tris.size(); ++t) {
-      if (!active_below(t, release_below)) continue;
+      if (!active_below(t, release_below())) continue;
       const auto& tr = tris[t];
       if (on_chain[tr[0]] || on_chain[tr[1]] || on_chain[tr[2]]) {
         for (const int v : tr)
@@ -408,138 +568,63 @@ AdaptResult adapt_grid(BlockGrid& grid, const Coastline& coast, const ScalarGrid
     const OffLand<ActiveFanMeanRatio> metric{fan_metric, &coast, stay.empty() ? nullptr : stay.data(), reach.data()};
     DmoSolver(rings, free).optimize(std::span<Vec2>(xy), metric, options.release_dmo);
     rep.fold_returned += fold_guard.revert(xy, before);
-  };
-  if (release_below > 0.0 && !coast.empty() && !chains.vertices.empty()) step("release", run_release);
-  // 7. The closure at the fitted positions: what fitting moved onto land or across a jetty is masked, and the new
-  // boundary fitted (adapt/closure_repair.hpp).
-  if (options.masks && water && !res.mask.pieces.piece_start.empty() && options.closure_rounds > 0) {
-    step("closure", [&] {
-      const auto nbrs = triangle_neighbours(nv, tris);
-      // Round 1 looks at the active triangles that moved since masking, later rounds at those the last round's
-      // fitting moved and the neighbours of what it masked. A triangle that was all water at masking with a margin
-      // larger than its vertices' moves still is; the others get the exact hint (water_hints).
-      std::vector<std::uint8_t> check(tris.size(), 0), need_hint(tris.size(), 0);
-      std::vector<WaterHint> hint(tris.size(), WaterHint::AllLand);
-      std::vector<Vec2> last = xy_at_mask;
-      ClosureRepairOptions copt;
-      copt.closure_distance = options.mask.closure_distance;
-      copt.land_fraction = options.closure_land_fraction;
-      std::vector<int> masked_last;
-      // One check: the active triangles moved since `last` and the neighbours of what the last check masked.
-      const auto check_round = [&](WaterPieces& now) {
-        const int nt = static_cast<int>(tris.size());
-        std::vector<double> moved(nv), since_mask(nv);
-#pragma omp parallel for schedule(static)
-        for (int v = 0; v < nv; ++v) {
-          moved[v] = distance(xy[v], last[v]);
-          since_mask[v] = distance(xy[v], xy_at_mask[v]);
-        }
-#pragma omp parallel for schedule(static)
-        for (int t = 0; t < nt; ++t) {
-          need_hint[t] = 0;
-          check[t] = res.active[t] && std::max({moved[tris[t][0]], moved[tris[t][1]], moved[tris[t][2]]}) > 0.0;
-        }
-        for (const int t : masked_last)
-          for (const int n : nbrs[t])
-            if (n >= 0 && res.active[n]) check[n] = 1;
-#pragma omp parallel for schedule(static)
-        for (int t = 0; t < nt; ++t) {
-          bool look = res.active[t] && check[t];
-          for (const int n : nbrs[t])
-            look = look || (n >= 0 && check[n] && res.active[t]);
-          if (!look) continue;
-          const double m = std::max({since_mask[tris[t][0]], since_mask[tris[t][1]], since_mask[tris[t][2]]});
-          if (res.mask.water_margin[t] >= 0.0 && m < res.mask.water_margin[t])
-            hint[t] = WaterHint::AllWater;
-          else
-            need_hint[t] = 1;
-        }
-        {
-          const std::vector<WaterHint> exact = water_hints(xy, tris, coast, need_hint, nbrs);
-#pragma omp parallel for schedule(static)
-          for (int t = 0; t < nt; ++t)
-            if (need_hint[t]) hint[t] = exact[t];
-        }
-        const ClosureRepairStats cs =
-            repair_closure(xy, tris, nbrs, res.active, *water, hint, check, copt, &now, &masked_last);
-        rep.closure.bridges += cs.bridges;
-        rep.closure.conflicts += cs.conflicts;
-        rep.closure.land += cs.land;
-        rep.closure.kept_land = cs.kept_land;
-        rep.closure.manifold += cs.manifold;
-        last = xy;
-        return cs;
-      };
-      for (int r = 0; r < options.closure_rounds; ++r) {
-        WaterPieces now;
-        const ClosureRepairStats cs = check_round(now);
-        if (cs.masked() == 0) break;
-        ++rep.closure_rounds;
-        // The new active boundary onto the coast of its own water: the vertices that joined it are fitted.
-        refresh_slot_active();
-        chains = trace_active_boundary(nv, tris, res.active, nbrs);
-        BoundaryChains joined;
-        for (const int v : chains.vertices)
-          if (!on_chain[v]) joined.vertices.push_back(v);
-        std::fill(on_chain.begin(), on_chain.end(), 0);
-        for (const int v : chains.vertices)
-          on_chain[v] = 1;
-        if (joined.vertices.empty()) continue;
-        std::vector<double> reach(joined.vertices.size());
-        for (std::size_t i = 0; i < joined.vertices.size(); ++i) {
-          double longest = 0.0;
-          for (const int w : rings.fan(joined.vertices[i]))
-            longest = std::max(longest, distance(xy[joined.vertices[i]], xy[w]));
-          reach[i] = options.fit_reach * longest;
-        }
-        allowance = coast_allowance(xy, tris, res.active, joined.vertices, reach, now, *water, edge_segment,
-                                    allowed ? &allowance : nullptr);
-        allowed = &allowance;
-        const std::vector<Vec2> before = xy;
-        map_boundary_to_contour(xy, rings, slots, res.active, chains, coast, options.fit, allowed, joined.vertices);
-        rep.fold_returned += fold_guard.revert(xy, before);
-        if (options.polish_quality > 0.0 && options.polish_rounds > 0) {
-          // Around the vertices just fitted: the triangles of their 2-rings.
-          std::vector<std::uint8_t> near(nv, 0), region(tris.size(), 0);
-          for (const int v : joined.vertices) {
-            near[v] = 1;
-            for (const int w : rings.fan(v))
-              near[w] = 1;
-          }
-          for (std::size_t t = 0; t < tris.size(); ++t)
-            region[t] = near[tris[t][0]] || near[tris[t][1]] || near[tris[t][2]];
-          run_polish(&region);
-        }
-      }
-      if (rep.closure_rounds > 0) {
-        if (release_below > 0.0 && !chains.vertices.empty()) run_release();
-        // The release and the last round's fitting and polish are checked once more; what they moved onto land or
-        // across a barrier is masked, its new boundary left where it is (no fitting follows).
-        WaterPieces now;
-        if (check_round(now).masked() > 0) ++rep.closure_rounds;
-        refresh_slot_active();
-      }
-      int masked_now = 0;
-      for (std::size_t t = 0; t < tris.size(); ++t)
-        masked_now += res.mask.active[t] && !res.active[t];
-      if (masked_now > 0) {
-        res.mask.active = res.active;
-        res.mask.counts.closure_repaired += masked_now;
-        res.mask.active_triangles -= masked_now;
-        res.mask.masked_fraction = double(res.active.size() - res.mask.active_triangles) / double(res.active.size());
-      }
-    });
   }
 
-  const BoundaryFitStats fin =
-      res.mask.counts.slivers_clipped > 0 || res.mask.counts.closure_repaired > 0
-          ? boundary_distance_stats(xy, rings, trace_active_boundary(nv, tris, res.active), coast, options.fit)
-          : boundary_distance_stats(xy, rings, chains, coast, options.fit);
-  rep.boundary_vertices = fin.boundary_vertices;
-  rep.boundary_on_contour = fin.on_contour;
-  rep.boundary_max_distance = fin.max_distance;
-  rep.boundary_max_relative = fin.max_relative;
-  return res;
+  BlockGrid& grid;
+  const Coastline& coast;
+  const ScalarGrid& size;
+  const AdaptOptions& options;
+  Progress* progress;
+  const InputWater* water;
+  AdaptResult res;
+  AdaptReport& rep = res.report;
+  const std::vector<std::array<int, 3>> tris;
+  const int nv;
+  const OneRings rings;
+  const FanTriangles slots;
+  const BoundaryFoldGuard fold_guard;
+  std::vector<Vec2>& xy;
+  ScalarGrid multiplier;
+  const SizeAt h;
+  const dmo::DensityMeanRatio<SizeAt> density;
+  const SizeOnLandAt h_in;
+  const dmo::DensityMeanRatio<SizeOnLandAt> density_in;
+  std::vector<int> interior, outer;
+  std::optional<DmoSolver> interior_solver;
+  // From prepare_fitting on.
+  BoundaryChains chains;
+  std::vector<Vec2> xy_at_mask;
+  std::vector<std::uint8_t> slot_active;
+  std::vector<int> active_interior, masked_only;
+  std::vector<std::uint8_t> on_chain;
+  std::vector<int> contour_seed;
+  CoastAllowance allowance;
+  const CoastAllowance* allowed = nullptr;
+  std::vector<int> edge_segment;
+  std::optional<DmoSolver> active_solver;
+  DmoParams relax;
+};
+
+} // namespace
+
+AdaptResult adapt_grid(BlockGrid& grid, const Coastline& coast, const ScalarGrid& size, const AdaptOptions& options,
+                       Progress* progress, const InputWater* water) {
+  options.validate();
+  if (size.empty()) throw std::invalid_argument("adapt_grid: empty size field");
+  Adaptation a(grid, coast, size, options, progress, water);
+  a.density_pass();
+  a.pull_to_coast();
+  a.mask();
+  a.prepare_fitting();
+  a.fit();
+  a.slide();
+  a.density_final();
+  a.masked_part();
+  a.polish();
+  a.clip();
+  a.release();
+  a.closure();
+  return a.finish();
 }
 
 } // namespace bsgen
