@@ -705,6 +705,118 @@ double sample_fraction(const Coastline& coast, Vec2 a, Vec2 b, Vec2 c, int level
   return static_cast<double>(outside) / (static_cast<double>(m) * m);
 }
 
+/// Rule 0, the closure: every bridge, and of every conflict edge with both sides still in, the side with less water
+/// (ties: the higher index). Returns the net number masked.
+int mask_closure(Masker& mk, const WaterPieces& pieces) {
+  const int nt = static_cast<int>(mk.active.size());
+  std::vector<std::uint8_t> drop(mk.forbidden);
+  for (int t = 0; t < nt; ++t)
+    for (int k = 0; k < 3 && !drop[t]; ++k) {
+      const int u = mk.tp.nbr[t][k];
+      if (!((mk.conflict[t] >> k) & 1) || u < 0 || drop[u]) continue;
+      const double wt = pieces.water_area[t], wu = pieces.water_area[u];
+      drop[wt < wu || (wt == wu && t > u) ? t : u] = 1;
+    }
+  std::vector<int> list;
+  for (int t = 0; t < nt; ++t)
+    if (drop[t]) list.push_back(t);
+  return mk.apply(list);
+}
+
+/// Rule 1: triangles whose three vertices and centroid are outside. Returns the net number masked.
+int mask_outside(Masker& mk, const std::vector<Tri>& triangles, const std::vector<std::uint8_t>& outside,
+                 const std::vector<double>& centroid_sdf) {
+  std::vector<int> list;
+  for (int t = 0; t < static_cast<int>(triangles.size()); ++t) {
+    const Tri& v = triangles[t];
+    if (outside[v[0]] && outside[v[1]] && outside[v[2]] && centroid_sdf[t] > 0.0) list.push_back(t);
+  }
+  return mk.apply(list);
+}
+
+/// Rule 2: active triangles with more than `major_outside` of their area outside. Returns the net number masked.
+int mask_major_outside(Masker& mk, double major_outside) {
+  std::vector<int> list;
+  for (int t = 0; t < static_cast<int>(mk.active.size()); ++t)
+    if (mk.active[t] && mk.frac[t] > major_outside) list.push_back(t);
+  return mk.apply(list);
+}
+
+/// Rule 3, in Jacobi passes until stable: the active triangles of an outside active-boundary vertex farther from the
+/// coast than all its active neighbours (only near islands with opt.vertex_rule_islands_only). Adds to
+/// counts.vertex_rule and counts.vertices_masked.
+void mask_by_vertex_rule(Masker& mk, const std::vector<Vec2>& nodes, const std::vector<Tri>& triangles,
+                         const std::vector<std::uint8_t>& outside, const std::vector<double>& sdf, MaskCounts& counts) {
+  const int nv = static_cast<int>(nodes.size());
+  const Coastline& coast = mk.coast;
+  std::vector<std::uint8_t> candidate(outside);
+  if (mk.opt.vertex_rule_islands_only)
+#pragma omp parallel for schedule(dynamic, 256)
+    for (int v = 0; v < nv; ++v)
+      if (candidate[v]) {
+        const int s = coast.nearest(nodes[v]).segment;
+        candidate[v] = s >= 0 && coast.loops()[coast.segments()[s].loop].is_island();
+      }
+  std::vector<std::uint8_t> bvert;
+  for (;;) {
+    mk.boundary_flags(bvert, nullptr);
+    std::vector<int> list;
+    int nverts = 0;
+    for (int v = 0; v < nv; ++v) {
+      if (!bvert[v] || !candidate[v]) continue;
+      bool all_closer = true;
+      bool any_active = false;
+      for (int t : mk.tp.tris_of(v)) {
+        if (!mk.active[t]) continue;
+        any_active = true;
+        for (int u : triangles[t])
+          if (u != v && !(std::fabs(sdf[u]) < sdf[v])) all_closer = false;
+      }
+      if (!any_active || !all_closer) continue;
+      ++nverts;
+      for (int t : mk.tp.tris_of(v))
+        if (mk.active[t] && !mk.locked[t]) list.push_back(t);
+    }
+    std::sort(list.begin(), list.end());
+    list.erase(std::unique(list.begin(), list.end()), list.end());
+    const int net = mk.apply(list);
+    if (net <= 0) break;
+    counts.vertex_rule += net;
+    counts.vertices_masked += nverts;
+  }
+}
+
+/// Rule 5: active triangles with three active-boundary vertices and two or more active-boundary edges whose image on
+/// the coast (each vertex at its nearest contour point) is worse than opt.zigzag_quality. Returns the net number
+/// masked (rule 4 follows).
+int mask_zigzags(Masker& mk, const std::vector<Vec2>& nodes, const std::vector<Tri>& triangles) {
+  const int nt = static_cast<int>(triangles.size());
+  std::vector<std::uint8_t> bvert, bedges;
+  mk.boundary_flags(bvert, &bedges);
+  // Three nearest-coast queries per candidate: flagged in parallel, listed in index order.
+  std::vector<std::uint8_t> zigzag(nt, 0);
+#pragma omp parallel
+  {
+    int seed = -1; // the thread's previous answer (speed only; nearest() is exact)
+#pragma omp for schedule(dynamic, 1024)
+    for (int t = 0; t < nt; ++t) {
+      const Tri& v = triangles[t];
+      if (!mk.active[t] || mk.locked[t] || bedges[t] < 2 || !bvert[v[0]] || !bvert[v[1]] || !bvert[v[2]]) continue;
+      Vec2 q[3];
+      for (int k = 0; k < 3; ++k) {
+        const NearestHit hit = mk.coast.nearest(nodes[v[k]], seed);
+        seed = hit.segment;
+        q[k] = hit.point;
+      }
+      zigzag[t] = mean_ratio(q[0], q[1], q[2]) < mk.opt.zigzag_quality;
+    }
+  }
+  std::vector<int> list;
+  for (int t = 0; t < nt; ++t)
+    if (zigzag[t]) list.push_back(t);
+  return mk.apply(list);
+}
+
 } // namespace
 
 double outside_area_fraction(const Coastline& coast, Vec2 a, Vec2 b, Vec2 c, int level) {
@@ -900,106 +1012,15 @@ MaskResult mask_grid(const std::vector<Vec2>& nodes, const std::vector<std::arra
           res.counts.conflict_edges += ((mk.conflict[t] >> k) & 1) && tp.nbr[t][k] > t;
     }
   }
-  // Rule 0.
-  if (mk.closure()) {
-    std::vector<std::uint8_t> drop(mk.forbidden);
-    for (int t = 0; t < nt; ++t)
-      for (int k = 0; k < 3 && !drop[t]; ++k) {
-        const int u = tp.nbr[t][k];
-        if (!((mk.conflict[t] >> k) & 1) || u < 0 || drop[u]) continue;
-        const double wt = res.pieces.water_area[t], wu = res.pieces.water_area[u];
-        drop[wt < wu || (wt == wu && t > u) ? t : u] = 1;
-      }
-    std::vector<int> list;
-    for (int t = 0; t < nt; ++t)
-      if (drop[t]) list.push_back(t);
-    res.counts.closure = mk.apply(list);
-  }
-
-  // Rule 1.
-  {
-    std::vector<int> list;
-    for (int t = 0; t < nt; ++t) {
-      const Tri& v = triangles[t];
-      if (outside[v[0]] && outside[v[1]] && outside[v[2]] && csdf[t] > 0.0) list.push_back(t);
-    }
-    res.counts.outside = mk.apply(list);
-  }
-  // Rule 2.
-  {
-    std::vector<int> list;
-    for (int t = 0; t < nt; ++t)
-      if (mk.active[t] && mk.frac[t] > opt.major_outside) list.push_back(t);
-    res.counts.major_outside = mk.apply(list);
-  }
-  // Rule 3, Jacobi passes until stable.
-  if (opt.vertex_rule) {
-    std::vector<std::uint8_t> candidate(outside);
-    if (opt.vertex_rule_islands_only)
-#pragma omp parallel for schedule(dynamic, 256)
-      for (int v = 0; v < nv; ++v)
-        if (candidate[v]) {
-          const int s = coast.nearest(nodes[v]).segment;
-          candidate[v] = s >= 0 && coast.loops()[coast.segments()[s].loop].is_island();
-        }
-    std::vector<std::uint8_t> bvert;
-    for (;;) {
-      mk.boundary_flags(bvert, nullptr);
-      std::vector<int> list;
-      int nverts = 0;
-      for (int v = 0; v < nv; ++v) {
-        if (!bvert[v] || !candidate[v]) continue;
-        bool all_closer = true;
-        bool any_active = false;
-        for (int t : tp.tris_of(v)) {
-          if (!mk.active[t]) continue;
-          any_active = true;
-          for (int u : triangles[t])
-            if (u != v && !(std::fabs(res.sdf[u]) < res.sdf[v])) all_closer = false;
-        }
-        if (!any_active || !all_closer) continue;
-        ++nverts;
-        for (int t : tp.tris_of(v))
-          if (mk.active[t] && !mk.locked[t]) list.push_back(t);
-      }
-      std::sort(list.begin(), list.end());
-      list.erase(std::unique(list.begin(), list.end()), list.end());
-      const int net = mk.apply(list);
-      if (net <= 0) break;
-      res.counts.vertex_rule += net;
-      res.counts.vertices_masked += nverts;
-    }
-  }
+  if (mk.closure()) res.counts.closure = mask_closure(mk, res.pieces);
+  res.counts.outside = mask_outside(mk, triangles, outside, csdf);
+  res.counts.major_outside = mask_major_outside(mk, opt.major_outside);
+  if (opt.vertex_rule) mask_by_vertex_rule(mk, nodes, triangles, outside, res.sdf, res.counts);
   report(0.8);
-  // Rule 4.
-  mk.manifold(res.counts);
+  mk.manifold(res.counts); // rule 4
   report(0.85);
-  // Rule 5, then rule 4 again.
   if (opt.zigzag_rule) {
-    std::vector<std::uint8_t> bvert, bedges;
-    mk.boundary_flags(bvert, &bedges);
-    // Three nearest-coast queries per candidate: flagged in parallel, listed in index order.
-    std::vector<std::uint8_t> zigzag(nt, 0);
-#pragma omp parallel
-    {
-      int seed = -1; // the thread's previous answer (speed only; nearest() is exact)
-#pragma omp for schedule(dynamic, 1024)
-      for (int t = 0; t < nt; ++t) {
-        const Tri& v = triangles[t];
-        if (!mk.active[t] || mk.locked[t] || bedges[t] < 2 || !bvert[v[0]] || !bvert[v[1]] || !bvert[v[2]]) continue;
-        Vec2 q[3];
-        for (int k = 0; k < 3; ++k) {
-          const NearestHit hit = coast.nearest(nodes[v[k]], seed);
-          seed = hit.segment;
-          q[k] = hit.point;
-        }
-        zigzag[t] = mean_ratio(q[0], q[1], q[2]) < opt.zigzag_quality;
-      }
-    }
-    std::vector<int> list;
-    for (int t = 0; t < nt; ++t)
-      if (zigzag[t]) list.push_back(t);
-    res.counts.zigzag = mk.apply(list);
+    res.counts.zigzag = mask_zigzags(mk, nodes, triangles);
     mk.manifold(res.counts);
   }
 
