@@ -207,13 +207,7 @@ public:
     // The coast each active-boundary vertex may be fitted to: that of the water its active triangles hold.
     if (water && !res.mask.pieces.piece_start.empty()) edge_segment = coast_segments_of_edges(*water, coast);
     if (water && !res.mask.pieces.piece_start.empty() && !chains.vertices.empty()) {
-      std::vector<double> reach(chains.vertices.size());
-      for (std::size_t i = 0; i < chains.vertices.size(); ++i) {
-        double longest = 0.0;
-        for (const int w : rings.fan(chains.vertices[i]))
-          longest = std::max(longest, distance(xy[chains.vertices[i]], xy[w]));
-        reach[i] = options.fit_reach * longest;
-      }
+      const std::vector<double> reach = fit_reach(chains.vertices);
       allowance = coast_allowance(xy, tris, res.active, chains.vertices, reach, res.mask.pieces, *water, edge_segment);
       allowed = &allowance;
     }
@@ -328,44 +322,44 @@ public:
         std::vector<double> moved(nv), since_mask(nv);
 #pragma omp parallel for schedule(static)
         for (int v = 0; v < nv; ++v) {
-      moved[v] = distance(xy[v], last[v]);
-      since_mask[v] = distance(xy[v], xy_at_mask[v]);
-    }
+          moved[v] = distance(xy[v], last[v]);
+          since_mask[v] = distance(xy[v], xy_at_mask[v]);
+        }
 #pragma omp parallel for schedule(static)
         for (int t = 0; t < nt; ++t) {
-      need_hint[t] = 0;
-      check[t] = res.active[t] && std::max({moved[tris[t][0]], moved[tris[t][1]], moved[tris[t][2]]}) > 0.0;
-    }
-    for (const int t : masked_last)
-      for (const int n : nbrs[t])
-        if (n >= 0 && res.active[n]) check[n] = 1;
+          need_hint[t] = 0;
+          check[t] = res.active[t] && std::max({moved[tris[t][0]], moved[tris[t][1]], moved[tris[t][2]]}) > 0.0;
+        }
+        for (const int t : masked_last)
+          for (const int n : nbrs[t])
+            if (n >= 0 && res.active[n]) check[n] = 1;
 #pragma omp parallel for schedule(static)
         for (int t = 0; t < nt; ++t) {
-      bool look = res.active[t] && check[t];
-      for (const int n : nbrs[t])
-        look = look || (n >= 0 && check[n] && res.active[t]);
-      if (!look) continue;
-      const double m = std::max({since_mask[tris[t][0]], since_mask[tris[t][1]], since_mask[tris[t][2]]});
-      if (res.mask.water_margin[t] >= 0.0 && m < res.mask.water_margin[t])
-        hint[t] = WaterHint::AllWater;
-      else
-        need_hint[t] = 1;
-    }
-    {
-      const std::vector<WaterHint> exact = water_hints(xy, tris, coast, need_hint, nbrs);
+          bool look = res.active[t] && check[t];
+          for (const int n : nbrs[t])
+            look = look || (n >= 0 && check[n] && res.active[t]);
+          if (!look) continue;
+          const double m = std::max({since_mask[tris[t][0]], since_mask[tris[t][1]], since_mask[tris[t][2]]});
+          if (res.mask.water_margin[t] >= 0.0 && m < res.mask.water_margin[t])
+            hint[t] = WaterHint::AllWater;
+          else
+            need_hint[t] = 1;
+        }
+        {
+          const std::vector<WaterHint> exact = water_hints(xy, tris, coast, need_hint, nbrs);
 #pragma omp parallel for schedule(static)
           for (int t = 0; t < nt; ++t)
             if (need_hint[t]) hint[t] = exact[t];
-    }
-    const ClosureRepairStats cs =
-        repair_closure(xy, tris, nbrs, res.active, *water, hint, check, copt, &now, &masked_last);
-    rep.closure.bridges += cs.bridges;
-    rep.closure.conflicts += cs.conflicts;
-    rep.closure.land += cs.land;
-    rep.closure.kept_land = cs.kept_land;
-    rep.closure.manifold += cs.manifold;
-    last = xy;
-    return cs;
+        }
+        const ClosureRepairStats cs =
+            repair_closure(xy, tris, nbrs, res.active, *water, hint, check, copt, &now, &masked_last);
+        rep.closure.bridges += cs.bridges;
+        rep.closure.conflicts += cs.conflicts;
+        rep.closure.land += cs.land;
+        rep.closure.kept_land = cs.kept_land;
+        rep.closure.manifold += cs.manifold;
+        last = xy;
+        return cs;
       };
       for (int r = 0; r < options.closure_rounds; ++r) {
         WaterPieces now;
@@ -382,13 +376,7 @@ public:
         for (const int v : chains.vertices)
           on_chain[v] = 1;
         if (joined.vertices.empty()) continue;
-        std::vector<double> reach(joined.vertices.size());
-        for (std::size_t i = 0; i < joined.vertices.size(); ++i) {
-          double longest = 0.0;
-          for (const int w : rings.fan(joined.vertices[i]))
-            longest = std::max(longest, distance(xy[joined.vertices[i]], xy[w]));
-          reach[i] = options.fit_reach * longest;
-        }
+        const std::vector<double> reach = fit_reach(joined.vertices);
         allowance = coast_allowance(xy, tris, res.active, joined.vertices, reach, now, *water, edge_segment,
                                     allowed ? &allowance : nullptr);
         allowed = &allowance;
@@ -450,6 +438,17 @@ private:
   void refresh_slot_active() {
     for (std::size_t k = 0; k < slots.slot_triangle.size(); ++k)
       if (slots.slot_triangle[k] >= 0) slot_active[k] = res.active[slots.slot_triangle[k]];
+  }
+  /// How far each of `verts` may be fitted: fit_reach × its longest spoke.
+  std::vector<double> fit_reach(std::span<const int> verts) const {
+    std::vector<double> reach(verts.size());
+    for (std::size_t i = 0; i < verts.size(); ++i) {
+      double longest = 0.0;
+      for (const int w : rings.fan(verts[i]))
+        longest = std::max(longest, distance(xy[verts[i]], xy[w]));
+      reach[i] = options.fit_reach * longest;
+    }
+    return reach;
   }
   /// An active triangle below mean ratio q (the polish and release steps collect the vertices of these).
   bool active_below(std::size_t t, double q) const {
