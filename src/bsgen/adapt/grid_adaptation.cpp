@@ -287,10 +287,8 @@ public:
     step("clip", [&] {
       const int clipped = clip_sliver_ears(xy, tris, rings, slots, res.active, options.clip_quality);
       if (clipped > 0) {
-        res.mask.active = res.active;
         res.mask.counts.slivers_clipped = clipped;
-        res.mask.active_triangles -= clipped;
-        res.mask.masked_fraction = double(res.active.size() - res.mask.active_triangles) / double(res.active.size());
+        record_masked(clipped);
       }
     });
   }
@@ -408,10 +406,8 @@ public:
       for (std::size_t t = 0; t < tris.size(); ++t)
         masked_now += res.mask.active[t] && !res.active[t];
       if (masked_now > 0) {
-        res.mask.active = res.active;
         res.mask.counts.closure_repaired += masked_now;
-        res.mask.active_triangles -= masked_now;
-        res.mask.masked_fraction = double(res.active.size() - res.mask.active_triangles) / double(res.active.size());
+        record_masked(masked_now);
       }
     });
   }
@@ -434,6 +430,13 @@ private:
     StageClock clock(progress, rep.timings, name);
     fn();
     clock.done("");
+  }
+  /// A step after masking masked `count` more triangles (res.active): the mask result follows, its active count
+  /// and masked fraction with it.
+  void record_masked(int count) {
+    res.mask.active = res.active;
+    res.mask.active_triangles -= count;
+    res.mask.masked_fraction = double(res.active.size() - res.mask.active_triangles) / double(res.active.size());
   }
   void refresh_slot_active() {
     for (std::size_t k = 0; k < slots.slot_triangle.size(); ++k)

@@ -709,18 +709,16 @@ double sample_fraction(const Coastline& coast, Vec2 a, Vec2 b, Vec2 c, int level
 std::vector<std::uint8_t> outside_vertices(const std::vector<Vec2>& nodes, const std::vector<Tri>& triangles,
                                            const std::vector<double>& sdf, double tolerance) {
   const int nv = static_cast<int>(nodes.size());
+  std::vector<double> h(nv, std::numeric_limits<double>::infinity());
+  for (const Tri& t : triangles)
+    for (int k = 0; k < 3; ++k) {
+      const double l = distance(nodes[t[k]], nodes[t[(k + 1) % 3]]);
+      h[t[k]] = std::min(h[t[k]], l);
+      h[t[(k + 1) % 3]] = std::min(h[t[(k + 1) % 3]], l);
+    }
   std::vector<std::uint8_t> outside(nv, 0);
-  {
-    std::vector<double> h(nv, std::numeric_limits<double>::infinity());
-    for (const Tri& t : triangles)
-      for (int k = 0; k < 3; ++k) {
-        const double l = distance(nodes[t[k]], nodes[t[(k + 1) % 3]]);
-        h[t[k]] = std::min(h[t[k]], l);
-        h[t[(k + 1) % 3]] = std::min(h[t[(k + 1) % 3]], l);
-      }
-    for (int v = 0; v < nv; ++v)
-      outside[v] = sdf[v] > tolerance * (std::isfinite(h[v]) ? h[v] : 0.0);
-  }
+  for (int v = 0; v < nv; ++v)
+    outside[v] = sdf[v] > tolerance * (std::isfinite(h[v]) ? h[v] : 0.0);
   return outside;
 }
 

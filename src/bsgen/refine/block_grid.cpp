@@ -237,8 +237,9 @@ std::string check_block_grid(const BlockGrid& grid, EmbeddingCheck* embedding) {
     // Folds: every triangle counter-clockwise, and still two of them may cover the same area where the grid boundary
     // crosses another part of the grid (mesh/embedding.hpp).
     const std::vector<std::array<int, 3>> tris = grid.triangles();
-    EmbeddingCheck ec = check_embedding(grid.xy, tris);
-    if (embedding) *embedding = ec;
+    EmbeddingCheck own;
+    EmbeddingCheck& ec = embedding ? *embedding : own;
+    ec = check_embedding(grid.xy, tris);
     if (!ec.unfolded()) {
       if (!ec.overlapping.empty()) {
         const auto [i, j] = ec.overlapping.front();
