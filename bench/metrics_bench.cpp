@@ -97,7 +97,7 @@ void BM_SizeFieldOnly(benchmark::State& state) {
   REQUIRE_MESH(state);
   const auto h = bsgen::vertex_mean_edge_length(*mesh);
   const bsgen::ScalarGrid geometry = bsgen::field_grid(*mesh, h, {});
-  bsgen::HarmonicReport r;
+  bsgen::HarmonicResult r;
   for (auto _ : state)
     benchmark::DoNotOptimize(bsgen::build_field(*mesh, h, geometry, {}, &r));
   state.counters["levels"] = r.levels;

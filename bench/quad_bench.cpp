@@ -27,7 +27,7 @@ BENCHMARK(BM_MatchGrid)->Arg(50)->Arg(71)->Arg(100)->Unit(benchmark::kMillisecon
 void BM_BlossomQuadGrid(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const OceanMesh m = bench::jittered_grid(n, n, 7);
-  BlossomQuadReport rep;
+  BlossomQuadResult rep;
   for (auto _ : state)
     benchmark::DoNotOptimize(blossom_quad(m, &rep));
   state.counters["triangles"] = static_cast<double>(m.triangles.size());
@@ -45,7 +45,7 @@ void real_mesh(benchmark::State& state, const char* name) {
   Diagnostics diag;
   OceanMesh m = io::read_fort14(path.string(), diag);
   split_for_even_parity(m);
-  BlossomQuadReport rep;
+  BlossomQuadResult rep;
   for (auto _ : state)
     benchmark::DoNotOptimize(blossom_quad(m, &rep));
   state.counters["triangles"] = static_cast<double>(m.triangles.size());

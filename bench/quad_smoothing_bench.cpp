@@ -31,7 +31,7 @@ QuadMesh jittered_quad_grid(int n, double jitter, unsigned seed) {
   return m;
 }
 
-void report(benchmark::State& state, const QuadSmoothingReport& r) {
+void report(benchmark::State& state, const QuadSmoothingResult& r) {
   state.counters["quads"] = static_cast<double>(r.after.count);
   state.counters["nonconvex_before"] = static_cast<double>(r.before.nonconvex);
   state.counters["nonconvex_after"] = static_cast<double>(r.after.nonconvex);
@@ -44,7 +44,7 @@ void report(benchmark::State& state, const QuadSmoothingReport& r) {
 void BM_SmoothJitteredGrid(benchmark::State& state) {
   // Jitter 0.3 keeps every quad of the unit grid simple CCW (corners move less than half a cell diagonal apart).
   const QuadMesh raw = jittered_quad_grid(45, 0.3, 5);
-  QuadSmoothingReport r;
+  QuadSmoothingResult r;
   for (auto _ : state) {
     QuadMesh m = raw;
     r = smooth_quad_mesh(m);
@@ -69,7 +69,7 @@ void BM_SmoothPipeline(benchmark::State& state, const char* name) {
     o.quad_smoothing.enabled = false;
     raw = build_block_structure(lm->metric, o).quads;
   }
-  QuadSmoothingReport r;
+  QuadSmoothingResult r;
   for (auto _ : state) {
     QuadMesh m = raw;
     r = smooth_quad_mesh(m);

@@ -30,7 +30,7 @@ const QuadMesh& blocks4000() {
 void BM_Refine4000(benchmark::State& state) {
   const QuadMesh& q = blocks4000();
   const int n = static_cast<int>(state.range(0));
-  RefinementReport rep;
+  RefinementResult rep;
   for (auto _ : state) {
     BlockGrid g = refine_blocks(q, {.n = n}, &rep);
     benchmark::DoNotOptimize(g.xy.data());
@@ -81,7 +81,7 @@ void BM_RefineBahamas(benchmark::State& state) {
   split_for_even_parity(m);
   const QuadMesh q = blossom_quad(m);
   const int n = static_cast<int>(state.range(0));
-  RefinementReport rep;
+  RefinementResult rep;
   for (auto _ : state) {
     BlockGrid g = refine_blocks(q, {.n = n}, &rep);
     benchmark::DoNotOptimize(g.xy.data());

@@ -22,9 +22,11 @@ function(bsgen_add_fuzz_targets)
   # whole instrumented library has; the pipeline and config targets need all of it.
   set(src ${CMAKE_SOURCE_DIR}/src/bsgen)
   file(GLOB core_sources CONFIGURE_DEPENDS ${src}/core/*.cpp)
+  # The Gmsh reader is split over io/gmsh*.cpp.
+  file(GLOB gmsh_sources CONFIGURE_DEPENDS ${src}/io/gmsh*.cpp)
   add_library(bsgen_fuzz_readers STATIC
               ${core_sources} ${src}/io/atomic_file.cpp ${src}/io/text_reader.cpp ${src}/io/fort14.cpp
-              ${src}/io/fort15.cpp ${src}/io/fort17.cpp ${src}/io/gmsh.cpp ${src}/mesh/boundary.cpp
+              ${src}/io/fort15.cpp ${src}/io/fort17.cpp ${gmsh_sources} ${src}/mesh/boundary.cpp
               ${src}/mesh/ocean_mesh.cpp ${src}/mesh/topology.cpp ${src}/mesh/validate.cpp
               ${src}/mesh/segment_repair.cpp ${src}/geometry/projection.cpp)
   target_include_directories(bsgen_fuzz_readers PUBLIC ${CMAKE_SOURCE_DIR}/src)

@@ -1,4 +1,4 @@
-// ADCIRC output of the final grid (issue 5 item 3): active mesh, grid.14, grid.15.
+// ADCIRC output of the final grid: active mesh, grid.14, grid.15.
 
 #include "bsgen/output/adcirc_output.hpp"
 
@@ -140,10 +140,7 @@ TEST(AdcircOutput, ActiveMeshIsAValidAdcircMesh) {
 
 TEST(AdcircOutput, GeographicInputGoesBackToLonLat) {
   const GeneratedGrid& g = archipelago();
-  CoordinateSystem crs;
-  crs.kind = CoordinateKind::Geographic;
-  crs.projection.lon0_deg = -77.0;
-  crs.projection.lat0_deg = 24.5;
+  const CoordinateSystem crs = test::archipelago_lonlat();
   std::vector<int> old_of;
   const OceanMesh m = output::active_mesh(g, crs, &old_of);
   EXPECT_EQ(m.crs.kind, CoordinateKind::Geographic);
@@ -198,62 +195,20 @@ TEST(AdcircOutput, Grid14RoundTripsAndLoads) {
   EXPECT_FALSE(lm.fort15.has_value());
 }
 
-// A plain fort.15 with NBFR 2 and tables for 3 open nodes (as in fort15_test), stations after the tables.
-const char* const kPlain = R"(test run                         ! RUNDES
-run01                            ! RUNID
-1                                ! NFOVER
-0                                ! NABOUT
-1                                ! NSCREEN
-0                                ! IHOT
-1                                ! ICS
-0                                ! IM
-1                                ! NOLIBF
-2                                ! NOLIFA
-1                                ! NOLICA
-1                                ! NOLICAT
-0                                ! NWP
-0                                ! NCOR
-0                                ! NTIP
-0                                ! NWS
-1                                ! NRAMP
-9.81                             ! G
-0.005                            ! TAU0
-2.0                              ! DTDP
-0.0                              ! STATIM
-0.0                              ! REFTIM
-3.5                              ! RNDAY
-0.5                              ! DRAMP
-0.35 0.30 0.35                   ! A00 B00 C00
-0.05 0 0 0.01                    ! H0 ...
--70.5 40.25                      ! SLAM0 SFEA0
-0.0025                           ! CF
-5.0                              ! ESLM
-0.0                              ! CORI
-0                                ! NTIF
-2                                ! NBFR
-M2
-0.000140518902509 0.98 12.5
-K1
-0.000072921158358 1.05 -3.0
-M2
-0.5 10.0
-0.6 11.0
-0.7 12.0
-K1
-0.1 200.0
-0.2 201.0
-0.3 202.0
-110.0                            ! ANGINN
-1 0.0 3.5 30                     ! NOUTE TOUTSE TOUTFE NSPOOLE
-2                                ! NSTAE
-1000.0 2000.0                    ! Pier A
-3000.0 4000.0                    ! Buoy B
-0 0.0 3.5 30                     ! NOUTV TOUTSV TOUTFV NSPOOLV
-0                                ! NSTAV
-1 0.0 3.5 300                    ! NOUTGE
-0 0.0 3.5 300                    ! NOUTGV
-0                                ! NFREQ
-)";
+// A plain fort.15 with NBFR 2 and tables for 3 open nodes (fort15_test's, in metres: no nodal attribute, Coriolis,
+// tidal potential or lines after NFREQ), stations after the tables.
+std::string plain_fort15() {
+  test::PlainFort15 f;
+  f.ics = 1;
+  f.nodal_attributes = {};
+  f.ncor = 0;
+  f.ntip = 0;
+  f.tidal_potential = {};
+  f.elevation_stations = {{"Pier A", "1000.0 2000.0"}, {"Buoy B", "3000.0 4000.0"}};
+  f.with_tail = false;
+  return f.text();
+}
+const std::string kPlain = plain_fort15();
 
 TEST(AdcircOutput, Grid15RewritesTheForcingTables) {
   const GeneratedGrid& g = archipelago();

@@ -143,7 +143,7 @@ TEST(CoarseLevelStart, MovesTheInteriorOnlyAndKeepsTheGridUntangled) {
   // A size field that grows fast along x: the density sweeps must move the interior.
   const dmo::DensityMeanRatio density{[](Vec2 p) { return 0.05 + 0.2 * std::fabs(p.x); }, 0.35};
   const DmoParams params{.max_iterations = 10, .compute_stats = false};
-  const CoarseStartStats s = start_from_coarse_levels(g, rings, 2, params, density);
+  const CoarseStartResult s = start_from_coarse_levels(g, rings, 2, params, density);
   EXPECT_EQ(s.levels, 2);
   EXPECT_EQ(s.prolongated, 2);
   EXPECT_GT(s.updates, 0);
@@ -183,7 +183,7 @@ TEST(CoarseLevelStart, UndoesAProlongationThatWouldFold) {
   ASSERT_EQ(check_block_grid(g), "");
   const std::vector<Vec2> before = g.xy;
   const OneRings rings = build_one_rings(g.num_nodes(), g.triangles());
-  const CoarseStartStats s = start_from_coarse_levels(g, rings, 1, DmoParams{.compute_stats = false}, dmo::MeanRatio{});
+  const CoarseStartResult s = start_from_coarse_levels(g, rings, 1, DmoParams{.compute_stats = false}, dmo::MeanRatio{});
   EXPECT_EQ(s.levels, 1);
   EXPECT_EQ(s.prolongated, 0);
   EXPECT_EQ(g.xy, before);

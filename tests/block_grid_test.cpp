@@ -87,7 +87,7 @@ TEST(BlockGrid, SingleSquareCountsPositionsAndTriangles) {
   for (int n : {2, 3, 5, 9}) {
     SCOPED_TRACE(n);
     const QuadMesh m = make_quads({{10, 20}, {12, 20}, {12, 22}, {10, 22}}, {{{0, 1, 2, 3}}});
-    RefinementReport rep;
+    RefinementResult rep;
     const BlockGrid g = refine_blocks(m, {.n = n}, &rep);
     ASSERT_EQ(check_block_grid(g), "");
     EXPECT_EQ(g.num_nodes(), n * n);

@@ -21,7 +21,7 @@ using namespace bsgen;
 
 namespace {
 
-/// The properties issue 3 demands of every result.
+/// The properties every result must have.
 void expect_valid_blocks(const OceanMesh& input, const BlockStructure& bs, int blocks, const std::string& what) {
   SCOPED_TRACE(what);
   const QuadMesh& q = bs.quads;

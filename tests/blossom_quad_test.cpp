@@ -78,7 +78,7 @@ OceanMesh random_grid(int nx, int ny, unsigned seed, double jitter = 0.3, bool h
 
 TEST(BlossomQuad, TwoByTwoGridGivesFourSquares) {
   OceanMesh m = test::grid_mesh(2, 2);
-  BlossomQuadReport rep;
+  BlossomQuadResult rep;
   QuadMesh q = blossom_quad(m, &rep);
   ASSERT_EQ(q.quads.size(), 4u);
   expect_valid_conversion(m, q);
@@ -98,7 +98,7 @@ TEST(BlossomQuad, StarNeedsExternalEdgeAndMerging) {
   m.xy = {{0, 0}, {2, 0}, {1, 1.7}, {1, -1}, {2.2, 1.3}, {-0.2, 1.3}};
   m.depth = {1, 2, 3, 4, 5, 6};
   m.triangles = {{0, 1, 2}, {1, 0, 3}, {2, 1, 4}, {0, 2, 5}};
-  BlossomQuadReport rep;
+  BlossomQuadResult rep;
   QuadMesh q = blossom_quad(m, &rep);
   ASSERT_EQ(q.quads.size(), 2u);
   expect_valid_conversion(m, q);
@@ -128,7 +128,7 @@ TEST(BlossomQuad, RandomPerturbedGrids) {
   for (unsigned seed = 1; seed <= 6; ++seed) {
     const bool hole = seed % 2 == 0;
     OceanMesh m = random_grid(20, 20, seed, 0.3, hole);
-    BlossomQuadReport rep;
+    BlossomQuadResult rep;
     QuadMesh q = blossom_quad(m, &rep);
     SCOPED_TRACE("seed " + std::to_string(seed));
     expect_valid_conversion(m, q);
@@ -163,7 +163,7 @@ TEST(BlossomQuad, RandomGridsWithEarsForceExternalEdgesAndMerging) {
     ASSERT_TRUE(diag.warnings.empty());
     EXPECT_THROW(match_triangles(m), QuadConversionError); // odd
     ASSERT_EQ(split_for_even_parity(m), 1);
-    BlossomQuadReport rep;
+    BlossomQuadResult rep;
     QuadMesh q = blossom_quad(m, &rep);
     expect_valid_conversion(m, q);
     EXPECT_GE(rep.matching.external_pairs, 1);
@@ -175,7 +175,7 @@ TEST(BlossomQuad, RandomGridsWithEarsForceExternalEdgesAndMerging) {
 TEST(BlossomQuad, ArchipelagoExample) {
   OceanMesh m = make_example({"archipelago", 0.0, 3});
   split_for_even_parity(m);
-  BlossomQuadReport rep;
+  BlossomQuadResult rep;
   QuadMesh q = blossom_quad(m, &rep);
   expect_valid_conversion(m, q);
   EXPECT_LE(rep.quality.nonconvex, q.quads.size() / 20);
@@ -191,7 +191,7 @@ void convert_real(const std::string& name, std::size_t expected_triangles) {
   OceanMesh m = io::read_fort14(path.string(), diag);
   ASSERT_EQ(m.triangles.size(), expected_triangles);
   split_for_even_parity(m);
-  BlossomQuadReport rep;
+  BlossomQuadResult rep;
   QuadMesh q = blossom_quad(m, &rep);
   expect_valid_conversion(m, q);
   std::cout << name << ": " << m.triangles.size() << " triangles -> " << q.quads.size() << " quads; external pairs "

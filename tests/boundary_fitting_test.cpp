@@ -114,7 +114,7 @@ TEST(BoundaryFitting, MapsAndSmoothsOntoTheCoastWithoutTangling) {
   const BoundaryChains chains = trace_active_boundary(c.grid.num_nodes(), c.tris, active);
   BoundaryFitOptions o;
   o.min_quality = 0.2;
-  BoundaryFitStats s;
+  BoundaryFitResult s;
   for (int r = 0; r < 5; ++r) {
     s = map_boundary_to_contour(c.grid.xy, c.rings, c.slots, active, chains, c.coast, o);
     smooth_boundary_on_contour(c.grid.xy, c.rings, c.slots, active, chains, c.coast, o);
@@ -141,7 +141,7 @@ TEST(BoundaryFitting, NeverDegeneratesATriangle) {
   std::vector<std::uint8_t> active(c.tris.size(), 1);
   const BoundaryChains chains = trace_active_boundary(c.grid.num_nodes(), c.tris, active);
   const double q0 = min_quality(c.grid.xy, c.tris);
-  const BoundaryFitStats s = map_boundary_to_contour(c.grid.xy, c.rings, c.slots, active, chains, coast, {});
+  const BoundaryFitResult s = map_boundary_to_contour(c.grid.xy, c.rings, c.slots, active, chains, coast, {});
   EXPECT_GT(s.rejected + s.partial, 0);
   EXPECT_GE(min_quality(c.grid.xy, c.tris), std::min(0.3, q0) - 1e-12);
 }

@@ -7,28 +7,24 @@
 #include "bsgen/adapt/boundary_pull.hpp"
 #include "bsgen/fields/signed_distance.hpp"
 #include "bsgen/metrics/quality.hpp"
+#include "test_support.hpp"
 
 namespace bsgen {
 namespace {
 
-/// An n × n grid of squares over [lo, hi]², each cut into two CCW triangles.
-struct Grid {
-  std::vector<Vec2> xy;
-  std::vector<std::array<int, 3>> tris;
-  OneRings rings;
+/// The points and triangles of an n × n grid of squares over [lo, hi]², each cut into two CCW triangles.
+OceanMesh square_lattice(int n, double lo, double hi) {
+  OceanMesh m = test::grid_mesh(n, n, (hi - lo) / n);
+  for (Vec2& p : m.xy)
+    p = {lo + p.x, lo + p.y};
+  return m;
+}
+
+/// square_lattice with its one-rings and its boundary vertices.
+struct Grid : test::RingedTriangles {
   std::vector<int> boundary;
-  Grid(int n, double lo, double hi) {
-    const double s = (hi - lo) / n;
-    for (int j = 0; j <= n; ++j)
-      for (int i = 0; i <= n; ++i)
-        xy.push_back({lo + i * s, lo + j * s});
-    const auto id = [n](int i, int j) { return j * (n + 1) + i; };
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) {
-        tris.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-        tris.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-      }
-    rings = build_one_rings(static_cast<int>(xy.size()), tris);
+  Grid(int n, double lo, double hi) : Grid(square_lattice(n, lo, hi)) {}
+  explicit Grid(OceanMesh m) : RingedTriangles(std::move(m.xy), std::move(m.triangles)) {
     for (int v = 0; v < static_cast<int>(xy.size()); ++v)
       if (rings.kind[v] == OneRings::Open) boundary.push_back(v);
   }
@@ -48,7 +44,7 @@ TEST(BoundaryPull, PullsALandMarginOntoTheCoast) {
   // The grid overhangs the water square by a fifth of an element on every side.
   Grid g(10, -0.02, 1.02);
   const Coastline coast = square_coast(0.0, 1.0);
-  const BoundaryPullStats st = pull_boundary_to_coast(g.xy, g.rings, g.boundary, coast);
+  const BoundaryPullResult st = pull_boundary_to_coast(g.xy, g.rings, g.boundary, coast);
   EXPECT_EQ(st.candidates, 40);
   EXPECT_EQ(st.pulled, 40);
   EXPECT_GE(st.reached, 36); // the corners may stop short
@@ -101,7 +97,7 @@ TEST(BoundaryPull, KeepsBoundaryEdgesOutOfTheWater) {
     return n;
   };
   ASSERT_EQ(crossings(), 0);
-  const BoundaryPullStats st = pull_boundary_to_coast(g.xy, g.rings, g.boundary, coast);
+  const BoundaryPullResult st = pull_boundary_to_coast(g.xy, g.rings, g.boundary, coast);
   EXPECT_GT(st.pulled, 0);
   EXPECT_EQ(crossings(), 0);
   for (int i = 1; i < 5; ++i) // bottom-row vertices between slots cannot rise to the coast at y = 0
@@ -112,7 +108,7 @@ TEST(BoundaryPull, LeavesWaterAndCoastVerticesAlone) {
   Grid g(4, 0.0, 1.0);
   const std::vector<Vec2> before = g.xy;
   const Coastline coast = square_coast(-0.5, 1.5); // the whole grid is water
-  const BoundaryPullStats st = pull_boundary_to_coast(g.xy, g.rings, g.boundary, coast);
+  const BoundaryPullResult st = pull_boundary_to_coast(g.xy, g.rings, g.boundary, coast);
   EXPECT_EQ(st.candidates, 0);
   EXPECT_EQ(g.xy, before);
   const Coastline on = square_coast(0.0, 1.0); // the grid boundary is the coast
@@ -128,7 +124,7 @@ TEST(BoundaryPull, DoesNotHeadForWaterBehindItsFan) {
   for (Vec2& p : g.xy)
     p.y *= 0.3;
   const Coastline coast = Coastline::from_loops({PolylineLoop{{{-1, -1}, {2, -1}, {2, -0.05}, {-1, -0.05}}, {}}});
-  const BoundaryPullStats st = pull_boundary_to_coast(g.xy, g.rings, g.boundary, coast);
+  const BoundaryPullResult st = pull_boundary_to_coast(g.xy, g.rings, g.boundary, coast);
   EXPECT_EQ(st.candidates, static_cast<int>(g.boundary.size()));
   for (int i = 1; i < 5; ++i) // interior columns of the bottom row
     EXPECT_DOUBLE_EQ(g.xy[i].y, 0.0) << "bottom vertex " << i << " left its fan behind";

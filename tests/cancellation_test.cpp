@@ -1,4 +1,4 @@
-// Cancellation (issue 7): Ctrl-C during a run leaves no temporary and no half-written file.
+// Cancellation: Ctrl-C during a run leaves no temporary and no half-written file.
 
 #include <gtest/gtest.h>
 

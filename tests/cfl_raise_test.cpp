@@ -76,7 +76,7 @@ TEST(CflRaise, SpreadsASqueezedColumnAndLeavesTheBoundary) {
   const auto depth_at = [](Vec2) { return 16.0; };
   const double target = 20.0; // 80 m edges
   EXPECT_NEAR(min_quotient(s, depth, active), 10.0, 1e-9);
-  const CflRaiseReport r = raise_cfl(s.xy, s.tris, active, depth, depth_at, target);
+  const CflRaiseResult r = raise_cfl(s.xy, s.tris, active, depth, depth_at, target);
   EXPECT_EQ(r.below_before, 14); // between columns 3 and 4 the triangles with a 40 m edge: 2 a row, 1 in the end rows
   EXPECT_NEAR(r.min_before, 10.0, 1e-9);
   EXPECT_GE(r.min_after, 0.95 * target) << "min " << r.min_after;
@@ -114,7 +114,7 @@ TEST(CflRaise, MaskedNeighboursHoldVerticesBack) {
     if (c.x < 340.0) active[t] = 0;
   }
   const std::vector<Vec2> before = s.xy;
-  const CflRaiseReport r = raise_cfl(
+  const CflRaiseResult r = raise_cfl(
       s.xy, s.tris, active, depth, [](Vec2) { return 16.0; }, 30.0);
   EXPECT_GT(r.below_before, 0); // the active strip right of column 4 has 160 m edges: 40 < 30 · 4 only there
   for (int j = 1; j < s.k; ++j)
@@ -129,7 +129,7 @@ TEST(CflRaise, NeverMovesAVertexOntoDryGround) {
   for (std::size_t v = 0; v < s.xy.size(); ++v)
     depth[v] = depth_at(s.xy[v]);
   const std::vector<std::uint8_t> active(s.tris.size(), 1);
-  const CflRaiseReport r = raise_cfl(s.xy, s.tris, active, depth, depth_at, 20.0);
+  const CflRaiseResult r = raise_cfl(s.xy, s.tris, active, depth, depth_at, 20.0);
   EXPECT_GT(r.moved_vertices, 0);
   for (int j = 1; j < s.k; ++j) {
     EXPECT_LE(s.xy[s.node(4, j)].x, 345.0);

@@ -71,7 +71,7 @@ TEST(ChannelClosing, RemovesTheDeadEndCanalAndKeepsTheStrait) {
   const Coastline coast = build_coastline(mesh);
   ChannelClosingOptions opt;
   opt.max_width = [](Vec2) { return 500.0; };
-  const ChannelClosingStats st = close_dead_end_channels(hm, coast, opt);
+  const ChannelClosingResult st = close_dead_end_channels(hm, coast, opt);
   const Counts c = count_faces(hm);
   EXPECT_EQ(c.strait, 2 * 2 * 60) << "the strait joins two basins: it stays whole";
   EXPECT_EQ(c.basins, 2 * 2 * 30 * 30);
@@ -93,7 +93,7 @@ TEST(ChannelClosing, KeepsChannelsWiderThanTheLimit) {
   HalfedgeMesh hm = to_halfedge(mesh);
   ChannelClosingOptions opt;
   opt.max_width = [](Vec2) { return 150.0; }; // the channels are 200 m wide
-  const ChannelClosingStats st = close_dead_end_channels(hm, build_coastline(mesh), opt);
+  const ChannelClosingResult st = close_dead_end_channels(hm, build_coastline(mesh), opt);
   EXPECT_EQ(st.triangles_removed, 0u);
   EXPECT_EQ(count_faces(hm).canal, 2 * 2 * 30);
 }
@@ -111,7 +111,7 @@ TEST(ChannelClosing, OpeningsWithinTheMergeDistanceAreOneMouth) {
     ChannelClosingOptions opt;
     opt.max_width = [](Vec2) { return 700.0; };
     if (merge > 0) opt.merge_distance = [merge](Vec2) { return merge; };
-    const ChannelClosingStats st = close_dead_end_channels(hm, build_coastline(mesh), opt);
+    const ChannelClosingResult st = close_dead_end_channels(hm, build_coastline(mesh), opt);
     if (merge > 0) {
       EXPECT_GT(st.triangles_removed, 100u);
       hm.mesh.garbage_collection();

@@ -31,16 +31,8 @@ std::vector<std::string> error_lines(const std::string& out) {
   return lines;
 }
 
-class Cli : public ::testing::Test {
-protected:
-  void SetUp() override {
-    mesh_ = (dir_ / "a.14").string();
-    std::string out;
-    ASSERT_EQ(run_command(cli_path() + " -q example archipelago -o " + mesh_, &out), 0) << out;
-  }
-  TempDir dir_;
-  std::string mesh_;
-};
+/// A fresh folder with the archipelago example as `mesh_`.
+class Cli : public test::ArchipelagoMeshTest {};
 
 TEST(CliVersion, VersionFromTheProjectEverywhere) {
   std::string out;

@@ -16,10 +16,6 @@
 namespace bsgen {
 namespace {
 
-std::vector<Vec2> square(double x0, double y0, double x1, double y1) {
-  return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
-}
-
 // The (distance², id) minimum over all segments, computed the slow way.
 std::pair<double, int> brute_nearest(const Coastline& c, Vec2 p) {
   double best = INFINITY;
@@ -32,17 +28,6 @@ std::pair<double, int> brute_nearest(const Coastline& c, Vec2 p) {
     }
   }
   return {best, id};
-}
-
-std::vector<Vec2> random_points(const BBox& box, int n, unsigned seed, double grow = 0.2) {
-  std::mt19937_64 rng(seed);
-  const Vec2 e = box.size();
-  std::uniform_real_distribution<double> ux(box.lo.x - grow * e.x, box.hi.x + grow * e.x);
-  std::uniform_real_distribution<double> uy(box.lo.y - grow * e.y, box.hi.y + grow * e.y);
-  std::vector<Vec2> pts(n);
-  for (auto& p : pts)
-    p = {ux(rng), uy(rng)};
-  return pts;
 }
 
 // Every segment has water on its left: a point just left of its midpoint is in a triangle, just right is not.
@@ -62,9 +47,9 @@ void expect_water_on_left(const Coastline& c, const OceanMesh& mesh, double offs
 
 TEST(Coastline, FromLoopsNormalisesOrientation) {
   // Outer square given clockwise, island given counter-clockwise: both wrong, both fixed.
-  auto outer = square(0, 0, 9, 9);
+  auto outer = test::rectangle(0, 0, 9, 9);
   std::reverse(outer.begin(), outer.end());
-  const Coastline c = Coastline::from_loops({{outer, {}}, {square(3, 3, 6, 6), {}}});
+  const Coastline c = Coastline::from_loops({{outer, {}}, {test::rectangle(3, 3, 6, 6), {}}});
   ASSERT_EQ(c.loops().size(), 2u);
   ASSERT_EQ(c.size(), 8u);
   EXPECT_DOUBLE_EQ(c.loops()[0].signed_area, 81.0);
@@ -101,7 +86,7 @@ TEST(Coastline, FromLoopsKeepsKindsWhenReversing) {
 
 TEST(Coastline, FromLoopsRejectsBadInput) {
   EXPECT_THROW(Coastline::from_loops({{{{0, 0}, {1, 0}}, {}}}), OptionError);
-  EXPECT_THROW(Coastline::from_loops({{square(0, 0, 1, 1), {BoundaryKind::Land}}}), OptionError);
+  EXPECT_THROW(Coastline::from_loops({{test::rectangle(0, 0, 1, 1), {BoundaryKind::Land}}}), OptionError);
   EXPECT_THROW(Coastline::from_loops({{{{0, 0}, {1, 0}, {NAN, 1}}, {}}}), OptionError);
 }
 
@@ -152,7 +137,7 @@ TEST(Coastline, ClockwiseTrianglesAreReoriented) {
 }
 
 TEST(Coastline, NearestOnHandPicked) {
-  const Coastline c = Coastline::from_loops({{square(0, 0, 9, 9), {}}, {square(3, 3, 6, 6), {}}});
+  const Coastline c = Coastline::from_loops({{test::rectangle(0, 0, 9, 9), {}}, {test::rectangle(3, 3, 6, 6), {}}});
   auto h = c.nearest({1, 2});
   EXPECT_DOUBLE_EQ(h.distance, 1.0);
   EXPECT_EQ(h.point, (Vec2{0, 2}));
@@ -180,7 +165,7 @@ TEST(Coastline, NearestEqualsBruteForceOnArchipelago) {
   const OceanMesh mesh = make_example({"archipelago", 0.0, 1});
   const Coastline c = build_coastline(mesh);
   EXPECT_EQ(c.loops().size(), 8u); // mainland + 7 islands
-  auto pts = random_points(c.bbox(), 3000, 7);
+  auto pts = test::random_points(c.bbox(), 3000, 7, 0.2);
   // Points on and next to the contour, and far away.
   for (int s = 0; s < static_cast<int>(c.size()); s += 7) {
     pts.push_back(c.segments()[s].a);
@@ -206,7 +191,7 @@ TEST(Coastline, NearestEqualsBruteForceOnArchipelago) {
 TEST(Coastline, NearestClusterEqualsNearest) {
   const OceanMesh mesh = make_example({"archipelago", 0.0, 1});
   const Coastline c = build_coastline(mesh);
-  const auto centres = random_points(c.bbox(), 300, 5, 0.05);
+  const auto centres = test::random_points(c.bbox(), 300, 5, 0.05);
   const double span = std::max(c.bbox().size().x, c.bbox().size().y);
   std::vector<Vec2> pts(64);
   std::vector<NearestHit> hits(64);
@@ -236,7 +221,7 @@ TEST(Coastline, NearestClusterEqualsNearest) {
 TEST(Coastline, WithinEqualsBruteForce) {
   const OceanMesh mesh = make_example({"archipelago", 0.0, 2});
   const Coastline c = build_coastline(mesh);
-  const auto pts = random_points(c.bbox(), 200, 11, 0.05);
+  const auto pts = test::random_points(c.bbox(), 200, 11, 0.05);
   for (const Vec2 p : pts) {
     const double r = 4000.0;
     const auto w = c.within(p, r);
@@ -258,7 +243,7 @@ TEST(Coastline, WithinEqualsBruteForce) {
 TEST(Coastline, KindAtVertexTieUsesBisector) {
   // Square domain [0, 6]²; the right side x = 6 is OpenSea. Near the corner (6, 6), the nearest point is the corner
   // for every point in the quadrant x > 6, y > 6: the bisector y − 6 = x − 6 decides.
-  PolylineLoop loop{square(0, 0, 6, 6),
+  PolylineLoop loop{test::rectangle(0, 0, 6, 6),
                     {BoundaryKind::Land, BoundaryKind::OpenSea, BoundaryKind::Land, BoundaryKind::Land}};
   const Coastline c = Coastline::from_loops({loop});
   EXPECT_EQ(c.kind_at({6.3, 6.1}), BoundaryKind::OpenSea); // below the bisector: beside the open side's end
@@ -281,12 +266,7 @@ TEST(Coastline, KindAtVertexTieUsesBisector) {
 TEST(Coastline, KindAtOnMeshWithOpenSea) {
   // Grid mesh 0..6 with the right side listed as an open boundary.
   OceanMesh mesh = test::grid_mesh(6, 6, 1.0, false);
-  BoundarySegment open;
-  open.source = SegmentSource::OpenList;
-  open.kind = BoundaryKind::OpenSea;
-  for (int j = 0; j <= 6; ++j)
-    open.nodes.push_back(j * 7 + 6);
-  mesh.segments.push_back(open);
+  mesh.segments.push_back(test::open_segment({6, 13, 20, 27, 34, 41, 48})); // the nodes j * 7 + 6
   const Coastline c = build_coastline(mesh);
   int n_open = 0;
   for (const auto& s : c.segments())
@@ -315,8 +295,7 @@ TEST(Coastline, HarbourArcsHaveTheirKinds) {
 
 TEST(Coastline, BahamasKindsAndOrientation) {
   BSGEN_REQUIRE_MESH(path, "bahamas.14");
-  Diagnostics diag;
-  const OceanMesh mesh = io::read_fort14(path.string(), diag);
+  const OceanMesh mesh = test::read_fort14_file(path);
   const Coastline c = build_coastline(mesh);
   EXPECT_EQ(c.loops().size(), 2u); // mainland + 1 island
   int open = 0;

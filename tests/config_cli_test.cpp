@@ -18,16 +18,8 @@ using bsgen::test::run_command;
 using bsgen::test::TempDir;
 using bsgen::test::write_file;
 
-class ConfigCli : public ::testing::Test {
-protected:
-  void SetUp() override {
-    mesh_ = (dir_ / "a.14").string();
-    std::string out;
-    ASSERT_EQ(run_command(cli_path() + " -q example archipelago -o " + mesh_, &out), 0) << out;
-  }
-  TempDir dir_;
-  std::string mesh_;
-};
+/// A fresh folder with the archipelago example as `mesh_`.
+class ConfigCli : public bsgen::test::ArchipelagoMeshTest {};
 
 TEST_F(ConfigCli, EffectiveConfigRepeatsTheRunAndCommandLineOverrides) {
   std::string out;

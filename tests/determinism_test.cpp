@@ -1,4 +1,4 @@
-// Determinism of `bsgen generate` (issue 7): the same input and options give byte-identical files whatever the
+// Determinism of `bsgen generate`: the same input and options give byte-identical files whatever the
 // thread count and from one run to the next. Only report.json's `timings_s` (wall-clock seconds) may differ, and
 // config.toml's `threads=` line: the effective configuration records the --threads option given (it does not change
 // the grid). Three real-mesh runs (~6 s each in Release): a Slow suite, so the sanitizer pass skips it (the

@@ -124,7 +124,7 @@ TEST(DmoMeanRatio, RaisesMinQualityMonotonicallyOnJitteredGrid) {
   one.max_iterations = 1;
   double prev = q_start;
   for (int sweep = 0; sweep < 15; ++sweep) {
-    const DmoStats st = solver.optimize(std::span<Vec2>(m.pos), dmo::MeanRatio{}, one);
+    const DmoResult st = solver.optimize(std::span<Vec2>(m.pos), dmo::MeanRatio{}, one);
     const double q = min_mean_ratio(m.pos, m.tris);
     // Every accepted move raises the minimum over the moved fan, so the global minimum never drops.
     EXPECT_GE(q, prev) << "sweep " << sweep;
@@ -153,7 +153,7 @@ TEST(DmoMeanRatio, SingleVertexStepNeverLowersItsQuality) {
 TEST(DmoMeanRatio, FullRunConvergesAndReportsStats) {
   TestMesh m = grid(30, 1.0, 0.4, 11);
   const std::vector<Vec2> start = m.pos;
-  const DmoStats st = optimize_mesh(m.pos, m.tris, m.interior, dmo::MeanRatio{});
+  const DmoResult st = optimize_mesh(m.pos, m.tris, m.interior, dmo::MeanRatio{});
   EXPECT_TRUE(st.converged);
   EXPECT_LT(st.iterations, 100);
   EXPECT_GT(st.moves, 0);
@@ -199,7 +199,7 @@ TEST(DmoMeanRatio, EquilateralLatticeDoesNotMove) {
   for (bool use_float : {true, false}) {
     DmoParams p;
     p.float_candidates = use_float;
-    const DmoStats st = optimize_mesh(m.pos, m.tris, m.interior, dmo::MeanRatio{}, p);
+    const DmoResult st = optimize_mesh(m.pos, m.tris, m.interior, dmo::MeanRatio{}, p);
     EXPECT_EQ(st.moves, 0);
     EXPECT_EQ(st.iterations, 1);
     EXPECT_TRUE(st.converged);
@@ -240,8 +240,8 @@ TEST(DmoIso, ScaleInvariant) {
     p = p * s + shift;
   DmoParams params;
   params.max_iterations = 10;
-  const DmoStats sa = optimize_mesh(a.pos, a.tris, a.interior, dmo::Iso{}, params);
-  const DmoStats sb = optimize_mesh(b.pos, b.tris, b.interior, dmo::Iso{}, params);
+  const DmoResult sa = optimize_mesh(a.pos, a.tris, a.interior, dmo::Iso{}, params);
+  const DmoResult sb = optimize_mesh(b.pos, b.tris, b.interior, dmo::Iso{}, params);
   EXPECT_GT(sa.moves, 0);
   EXPECT_NEAR(sa.mean_quality_after, sb.mean_quality_after, 1e-3);
   EXPECT_NEAR(sa.min_quality_after, sb.min_quality_after, 1e-3);
@@ -301,7 +301,7 @@ TEST(DmoDensity, EdgeLengthsFollowTheSizeFunction) {
   const LengthFit before = length_fit(m, h);
   const OneRings rings = build_one_rings(int(m.pos.size()), m.tris);
   const DmoSolver solver(rings, m.interior);
-  const DmoStats st = solver.optimize(std::span<Vec2>(m.pos), dmo::DensityMeanRatio<GradedSize>{h, 0.3});
+  const DmoResult st = solver.optimize(std::span<Vec2>(m.pos), dmo::DensityMeanRatio<GradedSize>{h, 0.3});
   const LengthFit after = length_fit(m, h);
   EXPECT_GT(st.moves, 0);
   // A uniform grid: lengths are uncorrelated with h before; afterwards they follow it (measured: 0.0 -> 0.43,
@@ -319,7 +319,7 @@ TEST(DmoDensity, EdgeLengthsFollowTheSizeFunction) {
   // A final mean-ratio sweep keeps (improves) the shapes.
   DmoParams one;
   one.max_iterations = 1;
-  const DmoStats st2 = solver.optimize(std::span<Vec2>(m.pos), dmo::MeanRatio{}, one);
+  const DmoResult st2 = solver.optimize(std::span<Vec2>(m.pos), dmo::MeanRatio{}, one);
   EXPECT_GE(st2.min_quality_after, st2.min_quality_before);
 }
 
@@ -344,8 +344,8 @@ TEST(DmoDensity, SizeCacheIsBitIdenticalToSampling) {
     p.max_iterations = 6;
     const dmo::DensityMeanRatio<GradedSize> cached{GradedSize{}, 0.3};
     std::vector<Vec2> a = m.pos, b = m.pos;
-    const DmoStats sa = solver.optimize(std::span<Vec2>(a), cached, p);
-    const DmoStats sb = solver.optimize(std::span<Vec2>(b), HiddenHooks{{GradedSize{}, 0.3}}, p);
+    const DmoResult sa = solver.optimize(std::span<Vec2>(a), cached, p);
+    const DmoResult sb = solver.optimize(std::span<Vec2>(b), HiddenHooks{{GradedSize{}, 0.3}}, p);
     EXPECT_GT(sa.moves, 0);
     EXPECT_EQ(sa.moves, sb.moves);
     EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec2)), 0);
@@ -418,9 +418,9 @@ template <class Metric> void expect_thread_independent(const Metric& metric, boo
   std::vector<Vec2> p1 = m.pos, p2 = m.pos;
   const int saved = omp_get_max_threads();
   omp_set_num_threads(1);
-  const DmoStats s1 = solver.optimize(std::span<Vec2>(p1), metric, p);
+  const DmoResult s1 = solver.optimize(std::span<Vec2>(p1), metric, p);
   omp_set_num_threads(2);
-  const DmoStats s2 = solver.optimize(std::span<Vec2>(p2), metric, p);
+  const DmoResult s2 = solver.optimize(std::span<Vec2>(p2), metric, p);
   omp_set_num_threads(saved);
   EXPECT_GT(s1.moves, 0);
   EXPECT_EQ(std::memcmp(p1.data(), p2.data(), p1.size() * sizeof(Vec2)), 0);
@@ -448,7 +448,7 @@ TEST(DmoColoring, CallerSuppliedColoringIsUsedAndChecked) {
     labels[v] = (v % m.n + v / m.n) % 3;
   const DmoSolver solver(rings, coloring_from_labels(labels));
   EXPECT_EQ(solver.coloring().n_colors(), 3);
-  const DmoStats st = solver.optimize(std::span<Vec2>(m.pos), dmo::MeanRatio{});
+  const DmoResult st = solver.optimize(std::span<Vec2>(m.pos), dmo::MeanRatio{});
   EXPECT_GT(st.min_quality_after, st.min_quality_before + 0.2);
   // (i − j) mod 3 puts the diagonal neighbours (i±1, j±1) in the same class.
   for (int v : m.interior)
@@ -479,7 +479,7 @@ TEST(DmoBoundary, ProjectionKeepsBoundaryVerticesOnTheCurve) {
   };
   const double q0 = min_mean_ratio(m.pos, m.tris);
   const DmoSolver solver(rings, free);
-  const DmoStats st = solver.optimize(std::span<Vec2>(m.pos), dmo::MeanRatio{}, DmoParams{}, OntoBottom{&m});
+  const DmoResult st = solver.optimize(std::span<Vec2>(m.pos), dmo::MeanRatio{}, DmoParams{}, OntoBottom{&m});
   EXPECT_GT(min_mean_ratio(m.pos, m.tris), q0);
   int moved_bottom = 0;
   for (int v : bottom) {
@@ -496,7 +496,7 @@ TEST(DmoConstrained, RejectedCandidatesAreNeverTaken) {
   // Only moves that do not increase x are admissible.
   auto left_only = [](Vec2 x, Vec2 from) { return x.x <= from.x; };
   const dmo::Constrained metric{dmo::MeanRatio{}, left_only};
-  const DmoStats st = optimize_mesh(m.pos, m.tris, m.interior, metric);
+  const DmoResult st = optimize_mesh(m.pos, m.tris, m.interior, metric);
   EXPECT_GT(st.moves, 0);
   for (std::size_t v = 0; v < m.pos.size(); ++v)
     EXPECT_LE(m.pos[v].x, start[v].x);

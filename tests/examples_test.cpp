@@ -147,7 +147,7 @@ TEST(ExamplesMesher, SquareWithIslandKindsAndOrientation) {
   d.size = [](Vec2 p) { return 5.0 + 0.1 * p.x; };
   d.depth = [](Vec2 p) { return 1.0 + p.x; };
   d.title = "square";
-  MesherStats st;
+  MesherResult st;
   const OceanMesh m = mesh_polygon_domain(d, {}, &st);
   expect_valid(m);
   EXPECT_GE(min_quality(m), 0.5);

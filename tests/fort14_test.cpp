@@ -324,6 +324,7 @@ struct LineEdit {
 void PrintTo(const LineEdit& e, std::ostream* os) { *os << "line " << e.index + 1 << " = \"" << e.text << "\""; }
 
 std::vector<LineEdit> line_edits() {
+  // The NE NP line.
   std::vector<LineEdit> edits{
       {"NodeCountLargerThanNodeLines", 1, "8 10", 12, "NP"},
       {"NodeCountSmallerThanNodeLines", 1, "8 8", 11, "NE/NP"},
@@ -332,20 +333,33 @@ std::vector<LineEdit> line_edits() {
       {"NegativeCount", 1, "8 -9", 2, "negative"},
       {"NonNumericCount", 1, "8 nine", 2, "integer"},
       {"MissingCount", 1, "8", 2, "fields"},
+  };
+  const auto add = [&edits](std::initializer_list<LineEdit> more) { edits.insert(edits.end(), more); };
+  // Fields that are no numbers.
+  add({
       {"NonNumericCoordinate", 4, "3 2.0 abc 12.5", 5, "expected a number"},
       {"NonNumericElementNode", 13, "3 3 2 x 6", 14, "integer"},
       {"NonNumericBoundaryCount", 22, "one", 23, "integer"},
+  });
+  // Element lines naming nodes that are not there, or not three.
+  add({
       {"ElementNodeOutOfRange", 16, "5 3 4 5 12", 17, "out of range"},
       {"ElementNodeMissing", 16, "5 3 4 0 8", 17, "does not exist"},
       {"ElementNotATriangle", 12, "2 4 1 5 4 2", 13, "triangles"},
+  });
+  // Nodes that repeat an id or a position, or flatten a triangle.
+  add({
       {"DuplicateNodeId", 6, "2 1.0 1.0 14.5", 7, "duplicate node id 2"},               // reuses id 2 (line 4)
       {"DuplicateCoordinates", 10, "9 0.0 2.0 18.5", 11, "duplicate node coordinates"}, // at node 7
       {"DegenerateTriangle", 6, "5 0.5 0.0 14.5", 12, "degenerate"}, // node 5 onto the bottom edge: 1 2 5 collinear
+  });
+  // Boundary lists naming a missing node or an interior edge.
+  add({
       {"OpenBoundaryNamesMissingNode", 23, "10", 24, "does not exist"},
       {"LandBoundaryNamesMissingNode", 30, "0", 31, "does not exist"},
       {"OpenBoundaryNamesInteriorEdge", 23, "5", 24, "boundary edge"}, // 1 → 5 is an interior diagonal
       {"LandBoundaryNamesInteriorEdge", 31, "5", 32, "boundary edge"}, // 9 → 5
-  };
+  });
   // Coordinates and depths that are not finite numbers.
   for (const auto& [bad, tag] : std::vector<std::pair<std::string, std::string>>{
            {"nan", "Nan"}, {"NaN", "NaN"}, {"inf", "Inf"}, {"-inf", "MinusInf"}, {"1e999", "Overflow"}}) {

@@ -1,7 +1,9 @@
 #include "bsgen/io/fort15.hpp"
 
-#include <fstream>
-#include <sstream>
+#include <optional>
+#include <tuple>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -30,97 +32,16 @@ std::string strip_comments(const std::string& text) {
   return out;
 }
 
-/// The NETA line of a fort.14 (the line after NOPE), read with a tiny local parser.
-int fort14_neta(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::string line;
-  std::getline(in, line);
-  std::getline(in, line);
-  long ne = 0, np = 0;
-  std::istringstream(line) >> ne >> np;
-  for (long i = 0; i < ne + np + 1; ++i)
-    std::getline(in, line); // nodes, elements, NOPE
-  int neta = -1;
-  std::getline(in, line);
-  std::istringstream(line) >> neta;
-  return neta;
-}
-
-/// Expects an InputError whose location is `line` and whose message contains `part`.
+/// Expects an InputError whose location is `line` and whose message contains `part` and names the line.
 template <class F> void expect_fort15_error(F&& f, std::size_t line, const std::string& part) {
-  try {
-    f();
-    ADD_FAILURE() << "no InputError (expected line " << line << ": " << part << ")";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.line(), line) << e.what();
-    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find(":" + std::to_string(line) + ":"), std::string::npos) << e.what();
+  if (const auto e = test::expect_input_error(f, line, part)) {
+    EXPECT_NE(std::string(e->what()).find(":" + std::to_string(line) + ":"), std::string::npos) << e->what();
   }
 }
 
-// A hand-written plain ADCIRC fort.15: NWP 1 attribute, NTIF 1, NBFR 2 with 3 open-boundary nodes, 2 stations.
-const char* const kPlain = R"(test run                         ! RUNDES
-run01                            ! RUNID
-1                                ! NFOVER
-0                                ! NABOUT
-1                                ! NSCREEN
-0                                ! IHOT
-2                                ! ICS
-0                                ! IM
-1                                ! NOLIBF
-2                                ! NOLIFA
-1                                ! NOLICA
-1                                ! NOLICAT
-1                                ! NWP
-mannings_n_at_sea_floor
-1                                ! NCOR
-1                                ! NTIP
-0                                ! NWS
-1                                ! NRAMP
-9.81                             ! G
-0.005                            ! TAU0
-2.0                              ! DTDP
-0.0                              ! STATIM
-0.0                              ! REFTIM
-3.5                              ! RNDAY
-0.5                              ! DRAMP
-0.35 0.30 0.35                   ! A00 B00 C00
-0.05 0 0 0.01                    ! H0 ...
--70.5 40.25                      ! SLAM0 SFEA0
-0.0025                           ! CF
-5.0                              ! ESLM
-0.0                              ! CORI
-1                                ! NTIF
-M2                               ! TIPOTAG
-0.242334 0.000140518902509 0.69 1.0 0.0
-2                                ! NBFR
-M2
-0.000140518902509 0.98 12.5
-K1
-0.000072921158358 1.05 -3.0
-M2
-0.5 10.0
-0.6 11.0
-0.7 12.0
-K1
-0.1 200.0
-0.2 201.0
-0.3 202.0
-110.0                            ! ANGINN
-1 0.0 3.5 30                     ! NOUTE TOUTSE TOUTFE NSPOOLE
-2                                ! NSTAE
--70.1 40.1                       ! Pier A
--70.2 40.2                       ! Buoy B
-0 0.0 3.5 30                     ! NOUTV TOUTSV TOUTFV NSPOOLV
-0                                ! NSTAV
-1 0.0 3.5 300                    ! NOUTGE
-0 0.0 3.5 300                    ! NOUTGV
-0                                ! NFREQ
-0.0 3.5 30 0.0                   ! THAS THAF NHAINC FMV
-0 0 0 0                          ! NHALE NHALV NHAGE NHAGV
-0 0                              ! NHSTAR NHSINC
-1 0 1.0E-5 25                    ! ITITER ISLDIA CONVCR ITMAX
-)";
+// The plain ADCIRC fort.15 of test::PlainFort15: NWP 1 attribute, NTIF 1, NBFR 2 with 3 open-boundary nodes, 2
+// stations.
+const std::string kPlain = test::PlainFort15{}.text();
 
 } // namespace
 
@@ -294,56 +215,191 @@ TEST(Fort15Errors, NonNumericNanTruncatedAndCounts) {
   EXPECT_THROW(read_fort15("/nonexistent/fort.15", d), InputError);
 }
 
-TEST(Fort15Shared, Bahamas) {
+/// A station whose position or name a shared file's case checks (unset: not checked).
+struct StationCheck {
+  std::size_t index;
+  std::optional<double> x, y;
+  std::optional<std::string> name;
+};
+
+/// What a shared DG-ADCIRC fort.15 gives: read with the NETA its fort.14 declares (when it has one), the header
+/// values, the constituents and the stations. Unset optionals and empty names are not checked.
+struct SharedFort15 {
+  std::string name; ///< the case's name
+  std::string file;
+  std::string mesh{}; ///< the fort.14 whose NETA the file is read with; "": read without
+  long neta = -1;
+  std::optional<std::string> rundes{}, runid{};
+  int ics = 0;
+  double slam0 = 0.0;
+  std::optional<double> sfea0{};
+  std::optional<std::vector<std::string>> tidal_potential{}; ///< the constituents' names
+  std::vector<std::string> forcing{};                        ///< the boundary constituents' names
+  std::vector<std::pair<std::size_t, double>> frequencies{}; ///< (boundary constituent, frequency)
+  std::optional<bool> forcing_tables{};
+  std::size_t elevation_stations = 0, velocity_stations = 0;
+  std::vector<StationCheck> stations{}; ///< elevation stations
+};
+
+void PrintTo(const SharedFort15& c, std::ostream* os) { *os << c.file; }
+
+std::vector<SharedFort15> shared_fort15_files() {
+  using Names = std::vector<std::string>;
+  // Bahamas' station_1: the first-line comment describes the columns.
+  return {
+      {.name = "Bahamas",
+       .file = "bahamas.15",
+       .mesh = "bahamas.14",
+       .neta = 39,
+       .rundes = "BAHAMA_G02",
+       .runid = "R02",
+       .ics = 1,
+       .slam0 = 282.5,
+       .sfea0 = 24.0,
+       .tidal_potential = Names{},
+       .forcing = {"O1", "K1", "N2", "M2", "S2"},
+       .frequencies = {{0, 0.000067597751162},
+                       {1, 0.000072921165921},
+                       {2, 0.000137879713787},
+                       {3, 0.000140518917083},
+                       {4, 0.000145444119418}},
+       .forcing_tables = false,
+       .elevation_stations = 4,
+       .velocity_stations = 4,
+       .stations = {{0, 38666.66, std::nullopt, "station_1"}, {3, std::nullopt, 41149.62, std::nullopt}}},
+      {.name = "GulfOfMexico",
+       .file = "gulf_of_mexico.15",
+       .mesh = "gulf_of_mexico.14",
+       .neta = 20,
+       .ics = 2,
+       .slam0 = -94.5,
+       .sfea0 = 29.0,
+       .tidal_potential = Names{"K1", "O1", "P1", "M2", "S2"},
+       .forcing = {"K1", "O1", "P1", "M2", "S2"},
+       .frequencies = {{2, 0.000072522946}},
+       .forcing_tables = false,
+       .elevation_stations = 20,
+       .velocity_stations = 30,
+       .stations = {{0, -81.800003, 24.716, "station_1"}}},
+      {.name = "WesternNorthAtlantic",
+       .file = "wnat_east.15",
+       .mesh = "wnat_east.14",
+       .neta = 77,
+       .runid = "RUN GG4",
+       .ics = 2,
+       .slam0 = 265.5,
+       .sfea0 = 29.0,
+       .tidal_potential = Names{"M2"},
+       .forcing = {"M2"},
+       .frequencies = {{0, 0.000140518917083}},
+       .forcing_tables = false,
+       .elevation_stations = 147,
+       .velocity_stations = 147,
+       .stations = {{0, -66.116666666667, std::nullopt, std::nullopt}, {146, std::nullopt, 36.588590, "station_147"}}},
+      {.name = "Galveston",
+       .file = "galveston_utm.15",
+       .neta = -1,
+       .rundes = "GALVESTON BAY",
+       .ics = 1,
+       .slam0 = 282.5,
+       .forcing = {"", "", "", "M2", ""},
+       .elevation_stations = 0,
+       .velocity_stations = 0},
+  };
+}
+
+/// Reads a shared file of the table with the NETA its fort.14 declares (checked first), or without NETA.
+Fort15 read_shared_fort15(const std::filesystem::path& path, const std::filesystem::path& mesh, long neta,
+                          Diagnostics& d) {
+  if (mesh.empty()) return read_fort15(path.string(), d);
+  EXPECT_EQ(test::read_mini14(mesh).neta, neta);
+  return read_fort15(path.string(), d, static_cast<int>(neta));
+}
+
+class Fort15SharedFile : public ::testing::TestWithParam<SharedFort15> {};
+
+TEST_P(Fort15SharedFile, ReadsAsDgAdcirc) {
+  const SharedFort15& c = GetParam();
+  BSGEN_REQUIRE_MESH(path, c.file);
+  std::filesystem::path mesh;
+  if (!c.mesh.empty()) {
+    BSGEN_REQUIRE_MESH(found, c.mesh);
+    mesh = found;
+  }
+  Diagnostics d;
+  const Fort15 f = read_shared_fort15(path, mesh, c.neta, d);
+  EXPECT_EQ(f.variant, Fort15Variant::Dg);
+  if (c.rundes) {
+    EXPECT_EQ(f.rundes, *c.rundes);
+  }
+  if (c.runid) {
+    EXPECT_EQ(f.runid, *c.runid);
+  }
+  EXPECT_EQ(f.ics, c.ics);
+  EXPECT_DOUBLE_EQ(f.slam0, c.slam0);
+  if (c.sfea0) {
+    EXPECT_DOUBLE_EQ(f.sfea0, *c.sfea0);
+  }
+  if (c.tidal_potential) {
+    ASSERT_EQ(f.tidal_potential.size(), c.tidal_potential->size());
+    for (std::size_t k = 0; k < c.tidal_potential->size(); ++k)
+      EXPECT_EQ(f.tidal_potential[k].name, (*c.tidal_potential)[k]);
+  }
+  ASSERT_EQ(f.boundary_forcing.size(), c.forcing.size());
+  for (std::size_t k = 0; k < c.forcing.size(); ++k)
+    if (!c.forcing[k].empty()) {
+      EXPECT_EQ(f.boundary_forcing[k].name, c.forcing[k]);
+    }
+  for (const auto& [k, frequency] : c.frequencies)
+    EXPECT_DOUBLE_EQ(f.boundary_forcing[k].frequency, frequency);
+  if (c.forcing_tables) {
+    EXPECT_EQ(f.has_forcing_tables, *c.forcing_tables);
+  }
+  ASSERT_EQ(f.elevation_stations.size(), c.elevation_stations);
+  for (const StationCheck& s : c.stations) {
+    if (s.x) {
+      EXPECT_DOUBLE_EQ(f.elevation_stations[s.index].x, *s.x);
+    }
+    if (s.y) {
+      EXPECT_DOUBLE_EQ(f.elevation_stations[s.index].y, *s.y);
+    }
+    if (s.name) {
+      EXPECT_EQ(f.elevation_stations[s.index].name, *s.name);
+    }
+  }
+  EXPECT_EQ(f.velocity_stations.size(), c.velocity_stations);
+}
+
+INSTANTIATE_TEST_SUITE_P(Shared, Fort15SharedFile, ::testing::ValuesIn(shared_fort15_files()),
+                         [](const auto& info) { return info.param.name; });
+
+TEST(Fort15Shared, BahamasControlsLineRangesAndNoComments) {
   BSGEN_REQUIRE_MESH(path, "bahamas.15");
   BSGEN_REQUIRE_MESH(mesh, "bahamas.14");
-  const int neta = fort14_neta(mesh);
-  EXPECT_EQ(neta, 39);
   Diagnostics d;
-  const Fort15 f = read_fort15(path.string(), d, neta);
-  EXPECT_EQ(f.variant, Fort15Variant::Dg);
-  EXPECT_EQ(f.rundes, "BAHAMA_G02");
-  EXPECT_EQ(f.runid, "R02");
-  EXPECT_EQ(f.ics, 1);
-  EXPECT_DOUBLE_EQ(f.slam0, 282.5);
-  EXPECT_DOUBLE_EQ(f.sfea0, 24.0);
-  EXPECT_DOUBLE_EQ(f.g, 9.81);
-  EXPECT_DOUBLE_EQ(f.dt, 5.0);
-  EXPECT_DOUBLE_EQ(f.rnday, 12.0);
-  EXPECT_DOUBLE_EQ(f.dramp, 2.0);
-  EXPECT_DOUBLE_EQ(f.h0, 0.25);
-  EXPECT_DOUBLE_EQ(f.tau, 0.0001);
-  EXPECT_DOUBLE_EQ(f.cf, 0.009);
-  EXPECT_DOUBLE_EQ(f.cori, 3.19e-5);
+  const Fort15 f = read_fort15(path.string(), d, static_cast<int>(test::read_mini14(mesh).neta));
+  const std::vector<std::tuple<const char*, double, double>> controls{
+      {"G", f.g, 9.81},   {"DT", f.dt, 5.0},      {"RNDAY", f.rnday, 12.0}, {"DRAMP", f.dramp, 2.0},
+      {"H0", f.h0, 0.25}, {"TAU", f.tau, 0.0001}, {"CF", f.cf, 0.009},      {"CORI", f.cori, 3.19e-5}};
+  for (const auto& [name, value, expected] : controls)
+    EXPECT_DOUBLE_EQ(value, expected) << name;
   ASSERT_EQ(f.quadrature_points.size(), 3u);
   EXPECT_DOUBLE_EQ(f.quadrature_points[2][0], 0.5);
   EXPECT_EQ(f.islope, 2);
   EXPECT_DOUBLE_EQ(f.convcr, 1e-5);
-  EXPECT_TRUE(f.tidal_potential.empty());
-  const std::vector<std::string> names = {"O1", "K1", "N2", "M2", "S2"};
-  const std::vector<double> freq = {0.000067597751162, 0.000072921165921, 0.000137879713787, 0.000140518917083,
-                                    0.000145444119418};
   ASSERT_EQ(f.boundary_forcing.size(), 5u);
-  for (std::size_t k = 0; k < 5; ++k) {
-    EXPECT_EQ(f.boundary_forcing[k].name, names[k]);
-    EXPECT_DOUBLE_EQ(f.boundary_forcing[k].frequency, freq[k]);
-    EXPECT_DOUBLE_EQ(f.boundary_forcing[k].nodal_factor, 1.0);
-    EXPECT_TRUE(f.boundary_forcing[k].amplitude.empty()); // the forcing is in bahamas.17
+  for (const auto& c : f.boundary_forcing) {
+    EXPECT_DOUBLE_EQ(c.nodal_factor, 1.0);
+    EXPECT_TRUE(c.amplitude.empty()); // the forcing is in bahamas.17
   }
-  EXPECT_FALSE(f.has_forcing_tables);
   EXPECT_TRUE(f.forcing_table_lines.empty());
   ASSERT_EQ(f.elevation_stations.size(), 4u);
-  EXPECT_EQ(f.elevation_stations[0].name, "station_1"); // the first-line comment describes the columns
-  EXPECT_DOUBLE_EQ(f.elevation_stations[0].x, 38666.66);
-  EXPECT_DOUBLE_EQ(f.elevation_stations[3].y, 41149.62);
-  EXPECT_EQ(f.velocity_stations.size(), 4u);
   EXPECT_NE(f.lines[f.boundary_forcing_lines.begin].find("NBFR"), std::string::npos);
   EXPECT_NE(f.lines[f.elevation_station_lines.begin].find("NOUTE"), std::string::npos);
   EXPECT_NE(f.lines[f.elevation_station_lines.end - 1].find("59594.66"), std::string::npos);
   EXPECT_NE(f.lines[f.tail_begin].find("hot start"), std::string::npos);
   EXPECT_EQ(f.tail_begin + 1, f.lines.size());
   EXPECT_TRUE(d.warnings.empty());
-
   // The same file without any comment is still recognised by its structure.
   Diagnostics d2;
   const Fort15 g = read_fort15_text("bahamas-nocomment.15", strip_comments(test::read_text_file(path)), d2);
@@ -392,80 +448,30 @@ TEST(Fort15Shared, BahamasWithTablesAppended) {
                       "ends after 39 lines, expected 40");
 }
 
-TEST(Fort15Shared, GulfOfMexico) {
+TEST(Fort15Shared, GulfOfMexicoTidalPotentialAndHotStart) {
   BSGEN_REQUIRE_MESH(path, "gulf_of_mexico.15");
   BSGEN_REQUIRE_MESH(mesh, "gulf_of_mexico.14");
-  const int neta = fort14_neta(mesh);
-  EXPECT_EQ(neta, 20);
   Diagnostics d;
-  const Fort15 f = read_fort15(path.string(), d, neta);
-  EXPECT_EQ(f.variant, Fort15Variant::Dg);
-  EXPECT_EQ(f.ics, 2);
-  EXPECT_DOUBLE_EQ(f.slam0, -94.5);
-  EXPECT_DOUBLE_EQ(f.sfea0, 29.0);
+  const Fort15 f = read_fort15(path.string(), d, static_cast<int>(test::read_mini14(mesh).neta));
   EXPECT_EQ(f.ihot_file, "OUTPUT/GOM.hot");
   EXPECT_EQ(f.ncor, 1);
   EXPECT_DOUBLE_EQ(f.h0, 2e-3);
-  const std::vector<std::string> names = {"K1", "O1", "P1", "M2", "S2"};
   ASSERT_EQ(f.tidal_potential.size(), 5u);
   ASSERT_EQ(f.boundary_forcing.size(), 5u);
-  for (std::size_t k = 0; k < 5; ++k) {
-    EXPECT_EQ(f.tidal_potential[k].name, names[k]);
-    EXPECT_EQ(f.boundary_forcing[k].name, names[k]);
+  for (std::size_t k = 0; k < 5; ++k)
     EXPECT_DOUBLE_EQ(f.tidal_potential[k].amigt, f.boundary_forcing[k].frequency);
-  }
   EXPECT_DOUBLE_EQ(f.tidal_potential[0].tpk, 0.141565);
   EXPECT_DOUBLE_EQ(f.tidal_potential[0].etrf, 0.736);
-  EXPECT_DOUBLE_EQ(f.boundary_forcing[2].frequency, 0.000072522946);
-  EXPECT_FALSE(f.has_forcing_tables);
-  ASSERT_EQ(f.elevation_stations.size(), 20u);
-  EXPECT_DOUBLE_EQ(f.elevation_stations[0].x, -81.800003);
-  EXPECT_DOUBLE_EQ(f.elevation_stations[0].y, 24.716);
-  EXPECT_EQ(f.elevation_stations[0].name, "station_1");
-  EXPECT_EQ(f.velocity_stations.size(), 30u);
 }
 
-TEST(Fort15Shared, WesternNorthAtlantic) {
-  BSGEN_REQUIRE_MESH(path, "wnat_east.15");
-  BSGEN_REQUIRE_MESH(mesh, "wnat_east.14");
-  const int neta = fort14_neta(mesh);
-  EXPECT_EQ(neta, 77);
-  Diagnostics d;
-  const Fort15 f = read_fort15(path.string(), d, neta);
-  EXPECT_EQ(f.variant, Fort15Variant::Dg);
-  EXPECT_EQ(f.runid, "RUN GG4");
-  EXPECT_EQ(f.ics, 2);
-  EXPECT_DOUBLE_EQ(f.slam0, 265.5);
-  EXPECT_DOUBLE_EQ(f.sfea0, 29.0);
-  ASSERT_EQ(f.tidal_potential.size(), 1u);
-  EXPECT_EQ(f.tidal_potential[0].name, "M2");
-  ASSERT_EQ(f.boundary_forcing.size(), 1u);
-  EXPECT_EQ(f.boundary_forcing[0].name, "M2");
-  EXPECT_DOUBLE_EQ(f.boundary_forcing[0].frequency, 0.000140518917083);
-  EXPECT_FALSE(f.has_forcing_tables);
-  ASSERT_EQ(f.elevation_stations.size(), 147u);
-  EXPECT_DOUBLE_EQ(f.elevation_stations[0].x, -66.116666666667);
-  EXPECT_DOUBLE_EQ(f.elevation_stations[146].y, 36.588590);
-  EXPECT_EQ(f.elevation_stations[146].name, "station_147");
-  EXPECT_EQ(f.velocity_stations.size(), 147u);
-}
-
-TEST(Fort15Shared, Galveston) {
+TEST(Fort15Shared, GalvestonHotStartWithoutQuadrature) {
   BSGEN_REQUIRE_MESH(path, "galveston_utm.15");
   Diagnostics d;
   const Fort15 f = read_fort15(path.string(), d);
-  EXPECT_EQ(f.variant, Fort15Variant::Dg);
-  EXPECT_EQ(f.rundes, "GALVESTON BAY");
   EXPECT_EQ(f.ihot, 1);
   EXPECT_EQ(f.ihot_file, "swe/initialConditions/galv10dStartup_lin.mat");
-  EXPECT_EQ(f.ics, 1);
-  EXPECT_DOUBLE_EQ(f.slam0, 282.5);
   EXPECT_TRUE(f.quadrature_points.empty());
   EXPECT_DOUBLE_EQ(f.statim, 10.0);
-  EXPECT_EQ(f.boundary_forcing.size(), 5u);
-  EXPECT_EQ(f.boundary_forcing[3].name, "M2");
-  EXPECT_TRUE(f.elevation_stations.empty());
-  EXPECT_TRUE(f.velocity_stations.empty());
   EXPECT_NE(f.lines[f.tail_begin].find("hot start"), std::string::npos);
 }
 

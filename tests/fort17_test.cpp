@@ -1,10 +1,8 @@
 #include "bsgen/io/fort17.hpp"
 
 #include <algorithm>
-#include <fstream>
 #include <map>
 #include <set>
-#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -17,64 +15,7 @@ using bsgen::io::read_fort17_text;
 
 namespace {
 
-/// The parts of a fort.14 these tests need, read with a tiny local parser (0-based nodes).
-struct Mini14 {
-  std::vector<std::array<int, 3>> triangles;
-  std::vector<std::vector<int>> open_segments;
-  std::vector<std::vector<int>> land_segments;
-};
-
-std::vector<long> ints_of(const std::string& line) {
-  std::istringstream in(line.substr(0, line.find('!')));
-  std::vector<long> v;
-  for (long x; in >> x;)
-    v.push_back(x);
-  return v;
-}
-
-Mini14 read_mini14(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::string line;
-  std::getline(in, line);
-  std::getline(in, line);
-  const auto nn = ints_of(line);
-  Mini14 m;
-  for (long i = 0; i < nn.at(1); ++i)
-    std::getline(in, line);
-  for (long i = 0; i < nn.at(0); ++i) {
-    std::getline(in, line);
-    const auto v = ints_of(line);
-    m.triangles.push_back(
-        {static_cast<int>(v.at(2) - 1), static_cast<int>(v.at(3) - 1), static_cast<int>(v.at(4) - 1)});
-  }
-  for (auto* segs : {&m.open_segments, &m.land_segments}) {
-    std::getline(in, line);
-    const long nseg = ints_of(line).at(0);
-    std::getline(in, line); // total nodes
-    for (long s = 0; s < nseg; ++s) {
-      std::getline(in, line);
-      const long n = ints_of(line).at(0);
-      segs->emplace_back();
-      for (long j = 0; j < n; ++j) {
-        std::getline(in, line);
-        segs->back().push_back(static_cast<int>(ints_of(line).at(0) - 1));
-      }
-    }
-  }
-  return m;
-}
-
 std::array<int, 2> key(int a, int b) { return {std::min(a, b), std::max(a, b)}; }
-
-template <class F> void expect_fort17_error(F&& f, std::size_t line, const std::string& part) {
-  try {
-    f();
-    ADD_FAILURE() << "no InputError (expected line " << line << ": " << part << ")";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.line(), line) << e.what();
-    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
-  }
-}
 
 // Unit square split along 1-3: triangles (1,2,3) and (1,3,4); edge j of a triangle is opposite its vertex j.
 // Edges: 1=(2,3) 2=(3,1) interior 3=(1,2) 4=(3,4) 5=(4,1). Sea: edges 3 and 4; land: 1 and 5.
@@ -158,40 +99,40 @@ TEST(Fort17Square, RadiationAndRiverKinds) {
 TEST(Fort17Errors, BadInputsNameTheLine) {
   Diagnostics d;
   auto rd = [&](const std::string& text) { read_fort17_text("bad.17", text, d); };
-  expect_fort17_error([&] { rd(with(3, "2 3 x 1 2")); }, 3, "expected an integer");
-  expect_fort17_error([&] { rd(with(20, "0.6 nan")); }, 20, "not a finite number");
-  expect_fort17_error([&] { rd(with(1, "6")); }, 7, "edge line"); // the first element line is read as a sixth edge
-  expect_fort17_error([&] { rd(with(3, "1 3 1 1 2")); }, 3, "edge id 1 listed twice");
-  expect_fort17_error([&] { rd(with(8, "2 4 5 3")); }, 8, "does not border it");
-  expect_fort17_error([&] { rd(with(10, "1 3")); }, 10, "interior list names boundary edge 3");
-  expect_fort17_error([&] { rd(with(13, "2 3")); }, 17, "edge 3 listed twice");
-  expect_fort17_error([&] { rd(with(11, "7 ! land")); }, 11, "exceeds");
-  expect_fort17_error([&] { rd(with(3, "2 3 1 1 99")); }, 3, "out of range");
+  test::expect_input_error([&] { rd(with(3, "2 3 x 1 2")); }, 3, "expected an integer");
+  test::expect_input_error([&] { rd(with(20, "0.6 nan")); }, 20, "not a finite number");
+  test::expect_input_error([&] { rd(with(1, "6")); }, 7, "edge line"); // the first element line is read as a sixth edge
+  test::expect_input_error([&] { rd(with(3, "1 3 1 1 2")); }, 3, "edge id 1 listed twice");
+  test::expect_input_error([&] { rd(with(8, "2 4 5 3")); }, 8, "does not border it");
+  test::expect_input_error([&] { rd(with(10, "1 3")); }, 10, "interior list names boundary edge 3");
+  test::expect_input_error([&] { rd(with(13, "2 3")); }, 17, "edge 3 listed twice");
+  test::expect_input_error([&] { rd(with(11, "7 ! land")); }, 11, "exceeds");
+  test::expect_input_error([&] { rd(with(3, "2 3 1 1 99")); }, 3, "out of range");
   // Truncated: the last constituent lacks its second value.
   auto l = test::split_lines(kSquare);
   l.pop_back();
-  expect_fort17_error([&] { rd(test::join_lines(l)); }, 21, "has 1 of 2 open-sea values");
+  test::expect_input_error([&] { rd(test::join_lines(l)); }, 21, "has 1 of 2 open-sea values");
   // Truncated inside the element list.
   l = {l.begin(), l.begin() + 7};
-  expect_fort17_error([&] { rd(test::join_lines(l)); }, 7, "unexpected end of file");
+  test::expect_input_error([&] { rd(test::join_lines(l)); }, 7, "unexpected end of file");
   // Forcing values with no sea edges.
   l = test::split_lines(kSquare);
   l.at(16 - 1) = "0 ! sea";
   l.erase(l.begin() + 16, l.begin() + 18);
-  expect_fort17_error([&] { rd(test::join_lines(l)); }, 17, "no open-sea edges");
+  test::expect_input_error([&] { rd(test::join_lines(l)); }, 17, "no open-sea edges");
   // A land entry naming the interior edge (the interior list emptied first).
   l = test::split_lines(kSquare);
   l.at(9 - 1) = "0 ! interior";
   l.erase(l.begin() + 9);
   l.at(11 - 1) = "1 2";
-  expect_fort17_error([&] { rd(test::join_lines(l)); }, 11, "land list names interior edge 2");
+  test::expect_input_error([&] { rd(test::join_lines(l)); }, 11, "land list names interior edge 2");
   EXPECT_THROW(read_fort17("/nonexistent/fort.17", d), InputError);
 }
 
 TEST(Fort17Shared, BahamasMatchesTheMesh) {
   BSGEN_REQUIRE_MESH(path, "bahamas.17");
   BSGEN_REQUIRE_MESH(mesh14, "bahamas.14");
-  const Mini14 m = read_mini14(mesh14);
+  const test::Mini14 m = test::read_mini14(mesh14);
   ASSERT_EQ(m.triangles.size(), 1696u);
   std::map<std::array<int, 2>, int> uses;
   for (const auto& t : m.triangles)

@@ -1,4 +1,4 @@
-// End-to-end tests of the final grid (issue 4): structured refinement, DMO, masking, boundary fitting.
+// End-to-end tests of the final grid: structured refinement, DMO, masking, boundary fitting.
 // Suites named *Slow* run only in the Release CI pass (the sanitizer pass excludes them).
 
 #include <gtest/gtest.h>
@@ -25,7 +25,7 @@ struct Case {
 
 Case run(const OceanMesh& metric, int blocks, int n, bool masks = true, double outside_size_factor = 0.0) {
   Options o;
-  if (outside_size_factor > 0.0) o.adapt.outside_size_factor = outside_size_factor;
+  if (outside_size_factor > 0.0) o.adapt.density.outside_size_factor = outside_size_factor;
   o.blocks = blocks;
   o.refine.n = n;
   o.adapt.masks = masks;
@@ -55,7 +55,7 @@ void expect_valid_grid(const Case& c, int blocks, int n) {
     ASSERT_TRUE(std::isfinite(d));
 }
 
-/// Masked runs: the issue's targets.
+/// Masked runs: the quality targets of the final grid.
 void expect_masked_targets(const Case& c, double max_mu = 0.15) {
   EXPECT_GE(c.r.active_quality.min, 0.30);
   EXPECT_LE(c.r.masked_fraction, max_mu);
@@ -65,7 +65,7 @@ void expect_masked_targets(const Case& c, double max_mu = 0.15) {
   EXPECT_LT(c.r.active_cfl.max, c.r.input_cfl.max * 10);
   // The active boundary follows the coast: 95 % of its points within 0.25 h of it, and all mapped vertices on it.
   EXPECT_LT(c.r.fidelity.grid_to_coast.p95_relative, 0.25);
-  const AdaptReport& a = c.g.adapt.report;
+  const AdaptStepsResult& a = c.g.adapt.report;
   EXPECT_GE(a.boundary_on_contour, a.boundary_vertices * 98 / 100);
   EXPECT_EQ(count_non_manifold_vertices(c.g.grid.num_nodes(), c.g.grid.triangles(), c.g.adapt.active), 0);
 }
@@ -89,7 +89,7 @@ TEST(Generate, ArchipelagoWithoutMasksPutsTheBoundaryOnTheCoast) {
   const Case c = run(m, 60, 5, false);
   expect_valid_grid(c, 60, 5);
   EXPECT_EQ(c.r.active_triangles, c.r.triangles);
-  const AdaptReport& a = c.g.adapt.report;
+  const AdaptStepsResult& a = c.g.adapt.report;
   EXPECT_EQ(a.boundary_on_contour, a.boundary_vertices);
 }
 
@@ -146,7 +146,7 @@ TEST(GenerateSlowNoMasks, WnatLiftsABlockCornerFlatOnTheCoast) {
   expect_valid_grid(c, 1171, 9);
   EXPECT_EQ(c.r.active_triangles, c.r.triangles);
   EXPECT_GE(c.r.active_quality.min, 0.1); // 0.148; the mapping floor without masks is 0.1
-  const AdaptReport& a = c.g.adapt.report;
+  const AdaptStepsResult& a = c.g.adapt.report;
   EXPECT_GT(a.released_vertices, 0);
   EXPECT_LE(a.released_vertices, 20);
   EXPECT_GE(a.boundary_on_contour, a.boundary_vertices * 99 / 100);
@@ -154,7 +154,7 @@ TEST(GenerateSlowNoMasks, WnatLiftsABlockCornerFlatOnTheCoast) {
   EXPECT_LT(c.r.fidelity.grid_to_coast.p95_relative, 0.05);
 }
 
-/// The issue's four real cases with masks, and without.
+/// The four real acceptance cases with masks, and without.
 struct RealCase {
   const char* mesh;
   int blocks;
@@ -185,7 +185,7 @@ TEST_P(GenerateSlow, MeetsTheTargets) {
   }
   const Case u = run(lm.metric, rc.blocks, rc.n, false);
   expect_valid_grid(u, rc.blocks, rc.n);
-  const AdaptReport& a = u.g.adapt.report;
+  const AdaptStepsResult& a = u.g.adapt.report;
   // Without masks a boundary vertex stays off the coast where reaching it would fold the grid (Gulf of Mexico 300:
   // 1546 of 1568 on the coast and no overlapping triangles, where putting 1565 there folded 47 pairs).
   EXPECT_GE(a.boundary_on_contour, a.boundary_vertices * 98 / 100);

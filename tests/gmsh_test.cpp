@@ -19,17 +19,18 @@ using bsgen::io::read_gmsh;
 
 namespace {
 
-// Unit square, two CCW triangles; bottom edge "open boundary" (tag 1), the other three "coast" (tag 2).
-const std::string kSquare22 = R"($MeshFormat
-2.2 0 8
-$EndMeshFormat
-$PhysicalNames
+// The physical names of both unit-square files: the bottom edge "open boundary" (tag 1), the other three sides
+// "coast" (tag 2), the water (tag 3).
+const std::string kSquareNames = R"($PhysicalNames
 3
 1 1 "open boundary"
 1 2 "coast"
 2 3 "water"
 $EndPhysicalNames
-$Nodes
+)";
+
+// Unit square, two CCW triangles, in 2.2.
+const std::string kSquare22 = "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n" + kSquareNames + R"($Nodes
 4
 1 0 0 0
 2 1 0 0
@@ -50,16 +51,7 @@ $EndElements
 
 // The same mesh in 4.1: non-contiguous node tags spread over entity blocks, a parametric block, entities carrying
 // the physical tags.
-const std::string kSquare41 = R"($MeshFormat
-4.1 0 8
-$EndMeshFormat
-$PhysicalNames
-3
-1 1 "open boundary"
-1 2 "coast"
-2 3 "water"
-$EndPhysicalNames
-$Entities
+const std::string kSquare41 = "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n" + kSquareNames + R"($Entities
 1 2 1 0
 1 0 0 0 0
 1 0 0 0 1 0 0 1 1 2 1 -2

@@ -44,11 +44,7 @@ double circular_diff(double a, double b) {
 /// grid_mesh(4, 4) with the S side as one open segment (nodes 0 … 4, NETA order).
 OceanMesh open_square_mesh() {
   OceanMesh m = test::grid_mesh(4, 4, 1.0);
-  BoundarySegment s;
-  s.source = SegmentSource::OpenList;
-  s.kind = kO;
-  s.nodes = {0, 1, 2, 3, 4};
-  m.segments.push_back(s);
+  m.segments.push_back(test::open_segment({0, 1, 2, 3, 4}));
   return m;
 }
 

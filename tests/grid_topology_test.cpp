@@ -114,7 +114,7 @@ TEST(BarrierPaperMaskingSlow, WithoutTheClosureTheBarrierIsBreached) {
   o.blocks = 240;
   o.refine.n = 9;
   o.adapt.mask.keep_land_closed = false;
-  o.adapt.closure_rounds = 0;
+  o.adapt.closure.rounds = 0;
   const GeneratedGrid g = generate_grid(barrier_mesh(), o);
   const TopologyAudit a = measure_grid_topology(g);
   print("barrier, paper's masking", 240, 9, g, a);

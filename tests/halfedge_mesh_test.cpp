@@ -9,12 +9,7 @@ using namespace bsgen;
 
 TEST(HalfedgeMesh, RoundTripKeepsGeometryDepthAndKinds) {
   OceanMesh m = test::grid_mesh(6, 6, 1.0, true);
-  BoundarySegment open;
-  open.source = SegmentSource::OpenList;
-  open.kind = BoundaryKind::OpenSea;
-  for (int i = 0; i <= 6; ++i)
-    open.nodes.push_back(i);
-  m.segments.push_back(open);
+  m.segments.push_back(test::open_segment({0, 1, 2, 3, 4, 5, 6}));
 
   HalfedgeMesh hm = to_halfedge(m);
   EXPECT_EQ(hm.mesh.n_vertices(), m.num_nodes());

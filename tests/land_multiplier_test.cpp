@@ -8,13 +8,10 @@
 #include "bsgen/examples/example_domains.hpp"
 #include "bsgen/fields/signed_distance.hpp"
 #include "bsgen/fields/size_field.hpp"
+#include "test_support.hpp"
 
 namespace bsgen {
 namespace {
-
-std::vector<Vec2> square(double x0, double y0, double x1, double y1) {
-  return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
-}
 
 /// The definition at every node of `grid`, one query each.
 void expect_definition(const ScalarGrid& grid, const ScalarGrid& size, const Coastline& coast, double factor,
@@ -39,8 +36,9 @@ void expect_definition(const ScalarGrid& grid, const ScalarGrid& size, const Coa
 
 // Water [0, 100]² with a large island [20, 60]² and a small one [80, 82]², inside a box with land all round.
 struct LandMultiplierIslands : ::testing::Test {
-  Coastline coast =
-      Coastline::from_loops({{square(0, 0, 100, 100), {}}, {square(20, 20, 60, 60), {}}, {square(80, 80, 82, 82), {}}});
+  Coastline coast = Coastline::from_loops({{test::rectangle(0, 0, 100, 100), {}},
+                                           {test::rectangle(20, 20, 60, 60), {}},
+                                           {test::rectangle(80, 80, 82, 82), {}}});
   ScalarGrid size{BBox{{-40, -40}, {140, 140}}, 91, 91, 3.0};
 };
 

@@ -7,7 +7,6 @@
 #include <filesystem>
 #include <fstream>
 
-#include <cairo/cairo.h> // the library links Cairo; its include folder is not on the tests' path
 #include <gtest/gtest.h>
 
 #include "bsgen/adapt/masking.hpp"
@@ -15,6 +14,7 @@
 #include "bsgen/metrics/quality.hpp"
 #include "bsgen/pipeline/block_structure.hpp"
 #include "bsgen/refine/structured_refinement.hpp"
+#include "png_image.hpp"
 #include "test_support.hpp"
 
 using namespace bsgen;
@@ -62,19 +62,12 @@ PngHeader read_header(const std::filesystem::path& path) {
   return h;
 }
 
-/// The decoded image (re-read with Cairo): pixel (x, y) as 0–255 RGB.
-class Image {
+/// The decoded image: pixel (x, y) as 0–255 RGB, and where it is red.
+class Image : public test::PngImage {
 public:
-  explicit Image(const std::filesystem::path& path) : s_(cairo_image_surface_create_from_png(path.c_str())) {}
-  ~Image() { cairo_surface_destroy(s_); }
-  Image(const Image&) = delete;
-  Image& operator=(const Image&) = delete;
-  bool ok() const { return cairo_surface_status(s_) == CAIRO_STATUS_SUCCESS; }
-  int width() const { return cairo_image_surface_get_width(s_); }
-  int height() const { return cairo_image_surface_get_height(s_); }
+  using PngImage::PngImage;
   std::array<int, 3> at(int x, int y) const {
-    const unsigned char* row = cairo_image_surface_get_data(s_) + y * cairo_image_surface_get_stride(s_);
-    const auto px = *reinterpret_cast<const std::uint32_t*>(row + 4 * x); // native-endian 0xAARRGGBB
+    const auto px = rgb(x, y);
     return {int(px >> 16 & 255), int(px >> 8 & 255), int(px & 255)};
   }
   bool red(int x, int y) const {
@@ -91,21 +84,9 @@ public:
     if (cy) *cy = n > 0 ? sy / n : -1;
     return n / (double(width()) * height());
   }
-
-private:
-  cairo_surface_t* s_;
 };
 
 std::string bytes_of(const std::filesystem::path& p) { return bsgen::test::read_text_file(p); }
-
-/// Copies a picture to $BSGEN_PICTURE_KEEP (a folder) when set, to look at it.
-void keep(const std::filesystem::path& p) {
-  if (const char* dir = std::getenv("BSGEN_PICTURE_KEEP")) {
-    std::filesystem::create_directories(dir);
-    std::filesystem::copy_file(p, std::filesystem::path(dir) / p.filename(),
-                               std::filesystem::copy_options::overwrite_existing);
-  }
-}
 
 /// 3 × 2 fragments of n = 5 over [0, 3] × [0, 2]; fragment f covers the unit square of quad f.
 BlockGrid small_grid() { return refine_blocks(square_quads(3, 2), {.n = 5}); }
@@ -115,6 +96,15 @@ int fragment_of_quad(const BlockGrid& g, int q) {
   for (int f = 0; f < g.num_fragments(); ++f)
     if (g.fragments[f].quad == q) return f;
   return -1;
+}
+
+/// Every triangle of `g` active except those of the fragment of quad `q`.
+std::vector<std::uint8_t> all_active_but_quad(const BlockGrid& g, int q) {
+  std::vector<std::uint8_t> active(g.num_triangles(), 1);
+  const std::size_t U = g.triangles_per_fragment();
+  const int f = fragment_of_quad(g, q);
+  std::fill(active.begin() + f * U, active.begin() + (f + 1) * U, 0);
+  return active;
 }
 
 } // namespace
@@ -152,12 +142,8 @@ TEST(PictureGrid, ValidPngOfTheRequestedSize) {
 TEST(PictureGrid, MaskedTrianglesAreRedWhereTheyAre) {
   TempDir dir;
   const BlockGrid g = small_grid();
-  // Mask the whole fragment of quad 0 ([0,1]², bottom left) and the lower triangles of the fragment of quad 5
-  // ([2,3]×[1,2], top right) in its cells' rows 0 … 1 only (a strip along its south side).
-  std::vector<std::uint8_t> active(g.num_triangles(), 1);
-  const std::size_t U = g.triangles_per_fragment();
-  const int f0 = fragment_of_quad(g, 0);
-  std::fill(active.begin() + f0 * U, active.begin() + (f0 + 1) * U, 0);
+  // Mask the whole fragment of quad 0 ([0,1]², bottom left).
+  const std::vector<std::uint8_t> active = all_active_but_quad(g, 0);
   draw::PictureStyle style;
   style.width = 600;
   style.scale_bar = false;
@@ -185,10 +171,7 @@ TEST(PictureGrid, MaskedTrianglesAreRedWhereTheyAre) {
 TEST(PictureGrid, ZoomShowsTheDetail) {
   TempDir dir;
   const BlockGrid g = small_grid();
-  std::vector<std::uint8_t> active(g.num_triangles(), 1);
-  const std::size_t U = g.triangles_per_fragment();
-  const int f0 = fragment_of_quad(g, 0);
-  std::fill(active.begin() + f0 * U, active.begin() + (f0 + 1) * U, 0);
+  const std::vector<std::uint8_t> active = all_active_but_quad(g, 0);
   draw::PictureStyle style;
   style.width = 400;
   draw::render_grid_png((dir / "all.png").string(), g, active, {}, nullptr, style, "all");
@@ -357,7 +340,7 @@ TEST(PictureStages, SixPanelsOfTheRealPipeline) {
   style.width = 1400;
   const auto overview = dir / "bahamas_overview.png";
   draw::render_grid_png(overview.string(), g, mask.active, rank, &coast, style, "Bahamas, N_B = 53, n = 5, 4 ranks");
-  keep(overview);
+  test::keep_picture(overview);
   const PngHeader h = read_header(overview);
   EXPECT_TRUE(h.signature);
   EXPECT_EQ(h.width, 1400u);
@@ -393,7 +376,7 @@ TEST(PictureStages, SixPanelsOfTheRealPipeline) {
                                              {"final, 4 ranks", draw::GridPanel{&g, mask.active, rank}}};
   const auto stages = dir / "bahamas_stages.png";
   draw::render_stages_png(stages.string(), panels, nullptr, style, "Bahamas, N_B = 53");
-  keep(stages);
+  test::keep_picture(stages);
   const PngHeader hs = read_header(stages);
   EXPECT_TRUE(hs.signature);
   EXPECT_EQ(hs.width, 1400u);
@@ -407,10 +390,10 @@ TEST(PictureStages, SixPanelsOfTheRealPipeline) {
   style.value_max = 1.0;
   const auto qmap = dir / "bahamas_quality.png";
   draw::render_mesh_png(qmap.string(), refined, &quality, &coast, style, "Bahamas, element quality");
-  keep(qmap);
+  test::keep_picture(qmap);
   EXPECT_TRUE(read_header(qmap).signature);
   const auto hist = dir / "bahamas_histogram.png";
   draw::render_histogram_png(hist.string(), quality_stats(quality).histogram, "Bahamas, element quality");
-  keep(hist);
+  test::keep_picture(hist);
   EXPECT_TRUE(read_header(hist).signature);
 }

@@ -63,7 +63,7 @@ bool same_boundary(const QuadMesh& a, const QuadMesh& b) {
 }
 
 /// The contract's postconditions, plus the observed improvement every test case must show.
-void expect_improved(const QuadMesh& before, const QuadMesh& after, const QuadSmoothingReport& rep,
+void expect_improved(const QuadMesh& before, const QuadMesh& after, const QuadSmoothingResult& rep,
                      const QuadSmoothingOptions& o = {}, bool expect_fewer_nonconvex = true) {
   EXPECT_EQ(after.num_quads(), before.num_quads());
   EXPECT_EQ(check_quad_mesh(after), "");
@@ -114,7 +114,7 @@ std::string reflex_corners(const QuadMesh& m) {
   return out;
 }
 
-void print(const std::string& name, const QuadSmoothingReport& r) {
+void print(const std::string& name, const QuadSmoothingResult& r) {
   std::cout << name << ": nonconvex " << r.before.nonconvex << " -> " << r.after.nonconvex << ", eta min/mean "
             << r.before.min_blossom << "/" << r.before.mean_blossom << " -> " << r.after.min_blossom << "/"
             << r.after.mean_blossom << ", condition min/mean " << r.before.min_condition << "/"

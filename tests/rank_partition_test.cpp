@@ -1,4 +1,4 @@
-// Tests of the rank partition of the fragments (issue 5 item 1).
+// Tests of the rank partition of the fragments.
 
 #include "bsgen/partition/rank_partition.hpp"
 

@@ -221,7 +221,7 @@ TEST(RemeshExactCount, HitsTargetsAroundTheCount) {
     GridCase g = small_grid(8); // 128 triangles
     const std::size_t n = g.hm.mesh.n_faces();
     const std::size_t target = n + delta;
-    const ExactCountStats st = force_face_count(g.hm, g.size, target, rules);
+    const ExactCountResult st = force_face_count(g.hm, g.size, target, rules);
     EXPECT_EQ(live_faces(g.hm), target);
     if (delta > 0) {
       EXPECT_GT(st.splits, 0u);

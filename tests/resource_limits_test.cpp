@@ -1,4 +1,4 @@
-// Resource limits (issue 7): requests the machine cannot hold are refused up front, with the estimate.
+// Resource limits: requests the machine cannot hold are refused up front, with the estimate.
 
 #include <gtest/gtest.h>
 

@@ -18,21 +18,6 @@
 namespace bsgen {
 namespace {
 
-std::vector<Vec2> square(double x0, double y0, double x1, double y1) {
-  return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
-}
-
-std::vector<Vec2> random_points(const BBox& box, int n, unsigned seed, double grow = 0.1) {
-  std::mt19937_64 rng(seed);
-  const Vec2 e = box.size();
-  std::uniform_real_distribution<double> ux(box.lo.x - grow * e.x, box.hi.x + grow * e.x);
-  std::uniform_real_distribution<double> uy(box.lo.y - grow * e.y, box.hi.y + grow * e.y);
-  std::vector<Vec2> pts(n);
-  for (auto& p : pts)
-    p = {ux(rng), uy(rng)};
-  return pts;
-}
-
 double brute_distance(const Coastline& c, Vec2 p) {
   double best = INFINITY;
   for (const auto& s : c.segments())
@@ -85,7 +70,8 @@ void check_square_with_island(const Coastline& c) {
 }
 
 TEST(SignedDistance, SquareWithIslandFromLoops) {
-  check_square_with_island(Coastline::from_loops({{square(0, 0, 9, 9), {}}, {square(3, 3, 6, 6), {}}}));
+  check_square_with_island(
+      Coastline::from_loops({{test::rectangle(0, 0, 9, 9), {}}, {test::rectangle(3, 3, 6, 6), {}}}));
 }
 
 TEST(SignedDistance, SquareWithIslandFromMesh) {
@@ -94,9 +80,9 @@ TEST(SignedDistance, SquareWithIslandFromMesh) {
 
 TEST(SignedDistance, ClockwiseInputDoesNotFlipTheSign) {
   // Loops in the "wrong" orientation, and a mesh with clockwise triangles.
-  auto outer = square(0, 0, 9, 9);
+  auto outer = test::rectangle(0, 0, 9, 9);
   std::reverse(outer.begin(), outer.end());
-  auto island = square(3, 3, 6, 6);
+  auto island = test::rectangle(3, 3, 6, 6);
   std::reverse(island.begin(), island.end());
   check_square_with_island(Coastline::from_loops({{island, {}}, {outer, {}}}));
   OceanMesh mesh = test::grid_mesh(9, 9, 1.0, true);
@@ -110,8 +96,8 @@ TEST(SignedDistance, SharpVerticesAndNarrowGaps) {
   // by a 1e-6 wide water gap: where pseudo-normal signs fail. The sign must follow the polygons exactly.
   const Coastline c =
       Coastline::from_loops({{{{0, 0}, {10, 0}, {10, 10}, {5.001, 10}, {5.0005, 1}, {5.0, 10}, {0, 10}}, {}},
-                             {square(1, 2, 2, 3), {}},
-                             {square(2 + 1e-6, 2, 3, 3), {}}});
+                             {test::rectangle(1, 2, 2, 3), {}},
+                             {test::rectangle(2 + 1e-6, 2, 3, 3), {}}});
   EXPECT_LT(signed_distance(c, {5.0005, 0.999}), 0.0); // below the tip: water
   EXPECT_GT(signed_distance(c, {5.0005, 5.0}), 0.0);   // in the needle: land
   EXPECT_GT(signed_distance(c, {5.0005, 1.0 + 1e-6}), 0.0);
@@ -137,7 +123,7 @@ TEST(SignedDistance, SharpVerticesAndNarrowGaps) {
 void check_against_mesh(const OceanMesh& mesh, int n, unsigned seed) {
   const Coastline c = build_coastline(mesh);
   const TriangleLocator loc(mesh);
-  auto pts = random_points(c.bbox(), n, seed);
+  auto pts = test::random_points(c.bbox(), n, seed, 0.1);
   // Boundary vertices (sdf 0) and points very close to the contour on both sides.
   std::mt19937 rng(seed);
   for (std::size_t s = 0; s < c.size(); s += 3) {
@@ -178,26 +164,23 @@ TEST(SignedDistance, ArchipelagoMatchesBruteForceAndTriangleLocation) {
 
 TEST(SignedDistance, BahamasMatchesBruteForceAndTriangleLocation) {
   BSGEN_REQUIRE_MESH(path, "bahamas.14");
-  Diagnostics diag;
-  check_against_mesh(io::read_fort14(path.string(), diag), 20000, 5);
+  check_against_mesh(test::read_fort14_file(path), 20000, 5);
 }
 
 TEST(SignedDistance, GulfOfMexicoProjectedMatchesTriangleLocation) {
   BSGEN_REQUIRE_MESH(path, "gulf_of_mexico.14");
-  Diagnostics diag;
-  OceanMesh geo = io::read_fort14(path.string(), diag);
+  OceanMesh geo = test::read_fort14_file(path);
   geo.crs.kind = CoordinateKind::Geographic;
   check_against_mesh(project_to_metres(geo, CppProjection{-94.5, 29.0}), 5000, 6);
 }
 
 TEST(SignedDistance, MediterraneanSignMatchesTriangleLocation) {
   BSGEN_REQUIRE_MESH(path, "mediterranean.14");
-  Diagnostics diag;
-  const OceanMesh mesh = io::read_fort14(path.string(), diag);
+  const OceanMesh mesh = test::read_fort14_file(path);
   const Coastline c = build_coastline(mesh);
   EXPECT_EQ(c.loops().size(), 370u); // mainland + 369 islands
   const TriangleLocator loc(mesh);
-  const auto pts = random_points(c.bbox(), 50000, 8);
+  const auto pts = test::random_points(c.bbox(), 50000, 8, 0.1);
   const auto sdf = signed_distance(c, std::span<const Vec2>(pts));
   for (std::size_t i = 0; i < pts.size(); ++i)
     if (sdf[i] != 0.0) {
@@ -209,7 +192,7 @@ TEST(SignedDistance, MediterraneanSignMatchesTriangleLocation) {
 
 TEST(SignedDistance, BatchIsDeterministicAcrossThreadCounts) {
   const Coastline c = build_coastline(make_example({"archipelago", 0.0, 1}));
-  const auto pts = random_points(c.bbox(), 20000, 9);
+  const auto pts = test::random_points(c.bbox(), 20000, 9, 0.1);
   const int saved = omp_get_max_threads();
   omp_set_num_threads(1);
   const auto one = signed_distance(c, std::span<const Vec2>(pts));
@@ -220,7 +203,7 @@ TEST(SignedDistance, BatchIsDeterministicAcrossThreadCounts) {
 }
 
 TEST(SignedDistance, SignedNearestGivesTheProjection) {
-  const Coastline c = Coastline::from_loops({{square(0, 0, 9, 9), {}}, {square(3, 3, 6, 6), {}}});
+  const Coastline c = Coastline::from_loops({{test::rectangle(0, 0, 9, 9), {}}, {test::rectangle(3, 3, 6, 6), {}}});
   const auto r = signed_nearest(c, {4.5, 2.5});
   EXPECT_DOUBLE_EQ(r.sdf, -0.5);
   EXPECT_EQ(r.hit.point, (Vec2{4.5, 3.0}));
@@ -270,7 +253,7 @@ TEST(TriangleLocator, LocateIfMatchesALocatorOfTheSubset) {
       b.add(p);
     return b;
   }();
-  const auto extra = random_points(box, 5000, 11);
+  const auto extra = test::random_points(box, 5000, 11, 0.1);
   pts.insert(pts.end(), extra.begin(), extra.end());
   int found = 0;
   for (std::size_t i = 0; i < pts.size(); ++i) {

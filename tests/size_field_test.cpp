@@ -134,7 +134,7 @@ TEST(SizeFieldTest, ExtensionIsHarmonic) {
   EXPECT_GT(nfixed, 0u);
   HarmonicOptions ho;
   ho.tolerance = 1e-9;
-  const HarmonicReport r = harmonic_extension(g, fixed, ho);
+  const HarmonicResult r = harmonic_extension(g, fixed, ho);
   EXPECT_TRUE(r.converged);
   EXPECT_GT(r.levels, 1);
   const int nx = g.nx(), ny = g.ny();
@@ -170,8 +170,8 @@ TEST(SizeFieldTest, PairSolveBitIdenticalToSingleSolves) {
     rasterise(m, *second, gb, fixed2);
     EXPECT_EQ(fixed, fixed2);
     sa = ga, sb = gb;
-    const HarmonicReport ra = harmonic_extension(sa, fixed);
-    const HarmonicReport rb = harmonic_extension(sb, fixed);
+    const HarmonicResult ra = harmonic_extension(sa, fixed);
+    const HarmonicResult rb = harmonic_extension(sb, fixed);
     const auto r = harmonic_extension_pair(ga, gb, fixed);
     EXPECT_EQ(ga.values(), sa.values());
     EXPECT_EQ(gb.values(), sb.values());

@@ -4,19 +4,16 @@
 
 #include "bsgen/adapt/masking.hpp"
 #include "bsgen/adapt/sliver_clipping.hpp"
+#include "test_support.hpp"
 
 namespace bsgen {
 namespace {
 
-struct Grid {
-  std::vector<Vec2> xy;
-  std::vector<std::array<int, 3>> tris;
-  OneRings rings;
+/// Triangles with their one-rings and fan slots, the inputs of clip_sliver_ears.
+struct Grid : test::RingedTriangles {
   FanTriangles slots;
-  Grid(std::vector<Vec2> p, std::vector<std::array<int, 3>> t) : xy(std::move(p)), tris(std::move(t)) {
-    rings = build_one_rings(static_cast<int>(xy.size()), tris);
-    slots = build_fan_triangles(rings, tris);
-  }
+  Grid(std::vector<Vec2> p, std::vector<std::array<int, 3>> t)
+      : RingedTriangles(std::move(p), std::move(t)), slots(build_fan_triangles(rings, tris)) {}
   int clip(std::vector<std::uint8_t>& active, double floor) const {
     return clip_sliver_ears(xy, tris, rings, slots, active, floor);
   }

@@ -28,60 +28,28 @@ std::string mpirun(int np) { return fmt::format("mpirun --allow-run-as-root --ov
 /// A plain ADCIRC fort.15 for the harbour: linear (NOLIFA = NOLICA = 0), linear friction τ = 1e-4, M2 0.3048 m on
 /// every open node, ramp 0.15 days, two stations.
 std::string harbour_fort15(std::size_t neta) {
-  std::string s = R"(harbour                          ! RUNDES
-h01                              ! RUNID
-1                                ! NFOVER
-0                                ! NABOUT
-0                                ! NSCREEN
-0                                ! IHOT
-1                                ! ICS
-0                                ! IM
-0                                ! NOLIBF
-0                                ! NOLIFA
-0                                ! NOLICA
-0                                ! NOLICAT
-0                                ! NWP
-0                                ! NCOR
-0                                ! NTIP
-0                                ! NWS
-1                                ! NRAMP
-9.81                             ! G
-0.005                            ! TAU0
-10.0                             ! DTDP
-0.0                              ! STATIM
-0.0                              ! REFTIM
-1.0                              ! RNDAY
-0.15                             ! DRAMP
-0.35 0.30 0.35                   ! A00 B00 C00
-0.1 0 0 0.01                     ! H0 ...
-0.0 0.0                          ! SLAM0 SFEA0
-0.0001                           ! TAU
-0.0                              ! ESLM
-0.0                              ! CORI
-0                                ! NTIF
-1                                ! NBFR
-M2
-0.000140525700000 1.0 0.0
-M2
-)";
-  for (std::size_t i = 0; i < neta; ++i)
-    s += "0.3048 0.0\n";
-  s += R"(90.0                             ! ANGINN
-1 0.0 1.0 30                     ! NOUTE TOUTSE TOUTFE NSPOOLE
-2                                ! NSTAE
-70000.0 20000.0                  ! inner
-100000.0 100000.0                ! middle
-0 0.0 1.0 30                     ! NOUTV TOUTSV TOUTFV NSPOOLV
-0                                ! NSTAV
-0 0.0 1.0 300                    ! NOUTGE
-0 0.0 1.0 300                    ! NOUTGV
-0                                ! NFREQ
-0.0 1.0 30 0.0                   ! THAS THAF NHAINC FMV
-0 0 0 0                          ! NHALE NHALV NHAGE NHAGV
-0 0                              ! NHSTAR NHSINC
-1 0 1.0E-5 25                    ! ITITER ISLDIA CONVCR ITMAX
-)";
-  return s;
+  test::PlainFort15 f;
+  f.rundes = "harbour";
+  f.runid = "h01";
+  f.nscreen = 0;
+  f.ics = 1;
+  f.nolibf = f.nolifa = f.nolica = f.nolicat = 0;
+  f.nodal_attributes = {};
+  f.ncor = f.ntip = 0;
+  f.dtdp = "10.0";
+  f.rnday = "1.0";
+  f.dramp = "0.15";
+  f.h0 = "0.1 0 0 0.01";
+  f.slam0_sfea0 = "0.0 0.0";
+  f.friction = {"TAU", "0.0001"};
+  f.eslm = "0.0";
+  f.tidal_potential = {};
+  f.boundary_forcing = {{"M2", "0.000140525700000 1.0 0.0"}};
+  f.forcing_tables = {{"M2", std::vector<std::string>(neta, "0.3048 0.0")}};
+  f.anginn = "90.0";
+  f.elevation_stations = {{"inner", "70000.0 20000.0"}, {"middle", "100000.0 100000.0"}};
+  f.noutge = 0;
+  return f.text();
 }
 
 struct Harbour {

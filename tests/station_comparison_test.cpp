@@ -218,12 +218,9 @@ TEST(StationComparison, StationsAreMatchedByNameAndUnmatchedOnesReported) {
   EXPECT_NE(text.find("only in B (not compared): onlyB"), std::string::npos) << text;
 
   const auto other = parse_station_series("c.csv", "time_s,x,y\n0,1,2\n");
-  try {
-    compare_stations(a, other, {});
-    FAIL() << "no error without common stations";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("no station in common with c.csv"), std::string::npos) << e.what();
-  }
+  const auto e = test::input_error_of([&] { compare_stations(a, other, {}); }, "an error without common stations");
+  ASSERT_TRUE(e);
+  EXPECT_NE(std::string(e->what()).find("no station in common with c.csv"), std::string::npos) << e->what();
 }
 
 TEST(StationComparison, OnlyTheOverlapAndTimesAfterTheSpinUpCount) {
@@ -249,12 +246,9 @@ TEST(StationComparison, OnlyTheOverlapAndTimesAfterTheSpinUpCount) {
   EXPECT_THROW(compare_stations(a, b, {.skip_hours = NAN}), OptionError);
 
   const auto c = parse_station_series("c.csv", "time_s,s\n200000,1\n300000,1\n");
-  try {
-    compare_stations(a, c, {});
-    FAIL() << "no error for disjoint time ranges";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("does not overlap c.csv"), std::string::npos) << e.what();
-  }
+  const auto e = test::input_error_of([&] { compare_stations(a, c, {}); }, "an error for disjoint time ranges");
+  ASSERT_TRUE(e);
+  EXPECT_NE(std::string(e->what()).find("does not overlap c.csv"), std::string::npos) << e->what();
 }
 
 TEST(StationComparison, EndTimesRoundOffApartStillOverlap) {

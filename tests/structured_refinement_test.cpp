@@ -82,7 +82,7 @@ std::vector<Vec2> bilinear_grid(const QuadMesh& m, int q, int n) {
 }
 
 /// Every promise of refine_blocks, checked against the quad mesh.
-void expect_valid_refinement(const QuadMesh& m, const BlockGrid& g, const RefinementReport& rep, int n) {
+void expect_valid_refinement(const QuadMesh& m, const BlockGrid& g, const RefinementResult& rep, int n) {
   ASSERT_EQ(check_block_grid(g), "");
   ASSERT_EQ(g.num_fragments(), static_cast<int>(m.quads.size()));
   EXPECT_EQ(g.num_triangles(), m.quads.size() * std::size_t(2 * (n - 1) * (n - 1)));
@@ -155,7 +155,7 @@ TEST(StructuredRefinement, OrientationPicksTheBetterDiagonal) {
   // triangles, so rotation 0 (SE–NW = quad corners 1–3) wins; with corner 0 at the obtuse angle, rotation 1 wins.
   const double h = std::sqrt(3.0) / 2.0;
   const QuadMesh a = single_quad({Vec2{0, 0}, {1, 0}, {1.5, h}, {0.5, h}});
-  RefinementReport rep;
+  RefinementResult rep;
   BlockGrid g = refine_blocks(a, {.n = 2}, &rep);
   EXPECT_EQ(g.fragments[0].rotation, 0);
   EXPECT_NEAR(rep.quality.min, 1.0, 1e-12);
@@ -167,7 +167,7 @@ TEST(StructuredRefinement, OrientationPicksTheBetterDiagonal) {
   EXPECT_GT(rep.blocks[0].chosen.min, rep.blocks[0].other.min);
   EXPECT_EQ(check_block_grid(g), "");
   // Forcing rotation 0 gives the worse one.
-  RefinementReport first;
+  RefinementResult first;
   refine_blocks(b, {.n = 5, .orientation = OrientationRule::First}, &first);
   EXPECT_LT(first.quality.min, rep.quality.min);
 }
@@ -185,7 +185,7 @@ TEST(StructuredRefinement, NonConvexQuadHasNoInvertedTriangle) {
     EXPECT_LT(structured_quality(bil, n, 0).min, 0.0);
     EXPECT_LT(structured_quality(bil, n, 1).min, 0.0);
     for (OrientationRule rule : {OrientationRule::MeanRatio, OrientationRule::MaxAngle, OrientationRule::First}) {
-      RefinementReport rep;
+      RefinementResult rep;
       const BlockGrid g = refine_blocks(m, {.n = n, .orientation = rule}, &rep);
       ASSERT_EQ(check_block_grid(g), "");
       // The SE–NW diagonal must pass through the reflex corner: rotation 1 (SE = quad corner 2).
@@ -214,7 +214,7 @@ TEST(StructuredRefinement, NonConvexBlockInsideAMesh) {
   m.boundary = unshared_sides(m, quad_adjacency(m));
   ASSERT_EQ(check_quad_mesh(m), "");
   for (int n : {5, 9}) {
-    RefinementReport rep;
+    RefinementResult rep;
     const BlockGrid g = refine_blocks(m, {.n = n}, &rep);
     expect_valid_refinement(m, g, rep, n);
     EXPECT_EQ(rep.nonconvex_blocks, 1);
@@ -231,7 +231,7 @@ TEST(StructuredRefinement, JitteredGridsThroughBlossomQuad) {
       const QuadMesh qm = blossom_quad(tri);
       for (int n : {2, 5, 9}) {
         SCOPED_TRACE(testing::Message() << "seed " << seed << " hole " << hole << " n " << n);
-        RefinementReport rep;
+        RefinementResult rep;
         const BlockGrid g = refine_blocks(qm, {.n = n}, &rep);
         expect_valid_refinement(qm, g, rep, n);
         if (hole) {
@@ -255,7 +255,7 @@ TEST(StructuredRefinement, BahamasN5AndN9) {
   ASSERT_EQ(qm.quads.size(), 848u);
   for (int n : {5, 9}) {
     SCOPED_TRACE(n);
-    RefinementReport rep, authors;
+    RefinementResult rep, authors;
     const BlockGrid g = refine_blocks(qm, {.n = n}, &rep);
     expect_valid_refinement(qm, g, rep, n);
     EXPECT_EQ(g.num_triangles(), 848u * 2 * (n - 1) * (n - 1));
@@ -271,7 +271,7 @@ TEST(StructuredRefinement, BahamasN5AndN9) {
     EXPECT_GE(rep.quality.min, authors.quality.min);
     EXPECT_GE(rep.quality.mean, authors.quality.mean - 1e-3);
     // Without the repair of poor blocks the placement is purely bilinear, valid, and not better.
-    RefinementReport plain;
+    RefinementResult plain;
     const BlockGrid gp = refine_blocks(qm, {.n = n, .repair_below = 0.0}, &plain);
     EXPECT_EQ(check_block_grid(gp), "");
     EXPECT_EQ(plain.repaired_blocks, 0);

@@ -156,6 +156,11 @@ QuadMesh square_quads(Vec2 origin, int nx, int ny, double h) {
   }
   return m;
 }
+OceanMesh read_fort14_file(const std::filesystem::path& path) {
+  Diagnostics diag;
+  return io::read_fort14(path.string(), diag);
+}
+
 OceanMesh load_metric(const std::string& path, std::optional<CppProjection> centre) {
   Diagnostics diag;
   OceanMesh om = io::read_fort14(path, diag);
@@ -185,6 +190,167 @@ const GeneratedGrid& archipelago_grid() {
     return generate_grid(make_example({"archipelago", 4500.0, 1}), o);
   }();
   return g;
+}
+
+CoordinateSystem archipelago_lonlat() {
+  CoordinateSystem crs;
+  crs.kind = CoordinateKind::Geographic;
+  crs.projection.lon0_deg = -77.0;
+  crs.projection.lat0_deg = 24.5;
+  return crs;
+}
+
+BoundarySegment open_segment(std::vector<int> nodes) {
+  BoundarySegment open;
+  open.source = SegmentSource::OpenList;
+  open.kind = BoundaryKind::OpenSea;
+  open.nodes = std::move(nodes);
+  return open;
+}
+
+std::vector<Vec2> rectangle(double x0, double y0, double x1, double y1) {
+  return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+}
+
+std::vector<Vec2> random_points(const BBox& box, int n, unsigned seed, double grow) {
+  std::mt19937_64 rng(seed);
+  const Vec2 e = box.size();
+  std::uniform_real_distribution<double> ux(box.lo.x - grow * e.x, box.hi.x + grow * e.x);
+  std::uniform_real_distribution<double> uy(box.lo.y - grow * e.y, box.hi.y + grow * e.y);
+  std::vector<Vec2> pts(n);
+  for (auto& p : pts)
+    p = {ux(rng), uy(rng)};
+  return pts;
+}
+
+RingedTriangles::RingedTriangles(std::vector<Vec2> points, std::vector<std::array<int, 3>> triangles)
+    : xy(std::move(points)), tris(std::move(triangles)) {
+  rings = build_one_rings(static_cast<int>(xy.size()), tris);
+}
+
+namespace {
+/// The integers at the start of a fort.14 line, up to a "!" comment.
+std::vector<long> leading_integers(const std::string& line) {
+  std::istringstream in(line.substr(0, line.find('!')));
+  std::vector<long> v;
+  for (long x; in >> x;)
+    v.push_back(x);
+  return v;
+}
+} // namespace
+
+Mini14 read_mini14(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  std::getline(in, line);
+  const auto ne_np = leading_integers(line);
+  Mini14 m;
+  for (long i = 0; i < ne_np.at(1); ++i)
+    std::getline(in, line);
+  for (long i = 0; i < ne_np.at(0); ++i) {
+    std::getline(in, line);
+    const auto v = leading_integers(line);
+    m.triangles.push_back(
+        {static_cast<int>(v.at(2) - 1), static_cast<int>(v.at(3) - 1), static_cast<int>(v.at(4) - 1)});
+  }
+  for (auto* segs : {&m.open_segments, &m.land_segments}) {
+    std::getline(in, line);
+    const long nseg = leading_integers(line).at(0);
+    std::getline(in, line); // total nodes
+    if (segs == &m.open_segments) m.neta = leading_integers(line).at(0);
+    for (long s = 0; s < nseg; ++s) {
+      std::getline(in, line);
+      const long n = leading_integers(line).at(0);
+      segs->emplace_back();
+      for (long j = 0; j < n; ++j) {
+        std::getline(in, line);
+        segs->back().push_back(static_cast<int>(leading_integers(line).at(0) - 1));
+      }
+    }
+  }
+  return m;
+}
+
+std::string PlainFort15::text() const {
+  std::string s;
+  const auto line = [&s](const std::string& l) { s += l + "\n"; };
+  // A value padded to 33 columns, then its "! NAME" comment.
+  const auto row = [&line](const std::string& value, const std::string& name) {
+    line(value + std::string(value.size() < 33 ? 33 - value.size() : 1, ' ') + "! " + name);
+  };
+  const auto count = [&row](std::size_t n, const std::string& name) { row(std::to_string(n), name); };
+  const std::string window = "0.0 " + rnday; // from the start to RNDAY, in days
+  row(rundes, "RUNDES");
+  row(runid, "RUNID");
+  row("1", "NFOVER");
+  row("0", "NABOUT");
+  row(std::to_string(nscreen), "NSCREEN");
+  row("0", "IHOT");
+  row(std::to_string(ics), "ICS");
+  row("0", "IM");
+  row(std::to_string(nolibf), "NOLIBF");
+  row(std::to_string(nolifa), "NOLIFA");
+  row(std::to_string(nolica), "NOLICA");
+  row(std::to_string(nolicat), "NOLICAT");
+  count(nodal_attributes.size(), "NWP");
+  for (const auto& a : nodal_attributes)
+    line(a);
+  row(std::to_string(ncor), "NCOR");
+  row(std::to_string(ntip), "NTIP");
+  row("0", "NWS");
+  row("1", "NRAMP");
+  row("9.81", "G");
+  row("0.005", "TAU0");
+  row(dtdp, "DTDP");
+  row("0.0", "STATIM");
+  row("0.0", "REFTIM");
+  row(rnday, "RNDAY");
+  row(dramp, "DRAMP");
+  row("0.35 0.30 0.35", "A00 B00 C00");
+  row(h0, "H0 ...");
+  row(slam0_sfea0, "SLAM0 SFEA0");
+  row(friction.values, friction.name);
+  row(eslm, "ESLM");
+  row("0.0", "CORI");
+  count(tidal_potential.size(), "NTIF");
+  for (const auto& c : tidal_potential) {
+    row(c.name, "TIPOTAG");
+    line(c.values);
+  }
+  count(boundary_forcing.size(), "NBFR");
+  for (const auto& c : boundary_forcing) {
+    line(c.name);
+    line(c.values);
+  }
+  for (const auto& [name, rows] : forcing_tables) {
+    line(name);
+    for (const auto& r : rows)
+      line(r);
+  }
+  row(anginn, "ANGINN");
+  row("1 " + window + " 30", "NOUTE TOUTSE TOUTFE NSPOOLE");
+  count(elevation_stations.size(), "NSTAE");
+  for (const auto& st : elevation_stations)
+    row(st.values, st.name);
+  row("0 " + window + " 30", "NOUTV TOUTSV TOUTFV NSPOOLV");
+  row("0", "NSTAV");
+  row(std::to_string(noutge) + " " + window + " 300", "NOUTGE");
+  row("0 " + window + " 300", "NOUTGV");
+  row("0", "NFREQ");
+  if (with_tail) {
+    row(window + " 30 0.0", "THAS THAF NHAINC FMV");
+    row("0 0 0 0", "NHALE NHALV NHAGE NHAGV");
+    row("0 0", "NHSTAR NHSINC");
+    row("1 0 1.0E-5 25", "ITITER ISLDIA CONVCR ITMAX");
+  }
+  return s;
+}
+
+void ArchipelagoMeshTest::SetUp() {
+  mesh_ = (dir_ / "a.14").string();
+  std::string out;
+  ASSERT_EQ(run_command(cli_path() + " -q example archipelago -o " + mesh_, &out), 0) << out;
 }
 
 } // namespace bsgen::test

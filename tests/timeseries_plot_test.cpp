@@ -3,7 +3,6 @@
 
 #include "bsgen/draw/timeseries_plot.hpp"
 
-#include <cairo/cairo.h> // the library links Cairo; its include folder is not on the tests' path
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -13,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include "png_image.hpp"
 #include "test_support.hpp"
 
 using namespace bsgen;
@@ -20,55 +20,33 @@ using bsgen::test::TempDir;
 
 namespace {
 
-/// The decoded image (Cairo): distinct colours, and how many pixels lie near a colour.
-class Decoded {
+/// The decoded image: distinct colours, and how many pixels lie near a colour.
+class Decoded : public test::PngImage {
 public:
-  explicit Decoded(const std::filesystem::path& p) : s_(cairo_image_surface_create_from_png(p.c_str())) {}
-  ~Decoded() { cairo_surface_destroy(s_); }
-  Decoded(const Decoded&) = delete;
-  Decoded& operator=(const Decoded&) = delete;
-  bool ok() const { return cairo_surface_status(s_) == CAIRO_STATUS_SUCCESS; }
-  int width() const { return cairo_image_surface_get_width(s_); }
-  int height() const { return cairo_image_surface_get_height(s_); }
-  std::uint32_t at(int x, int y) const {
-    const unsigned char* row = cairo_image_surface_get_data(s_) + y * cairo_image_surface_get_stride(s_);
-    return *reinterpret_cast<const std::uint32_t*>(row + 4 * x) & 0xffffffu; // native-endian 0x00RRGGBB
-  }
+  using PngImage::PngImage;
   std::size_t distinct_colours() const {
     std::set<std::uint32_t> c;
     for (int y = 0; y < height(); ++y)
       for (int x = 0; x < width(); ++x)
-        c.insert(at(x, y));
+        c.insert(rgb(x, y));
     return c.size();
   }
   std::size_t near(int r, int g, int b, int tol = 12) const {
     std::size_t n = 0;
     for (int y = 0; y < height(); ++y)
       for (int x = 0; x < width(); ++x) {
-        const std::uint32_t p = at(x, y);
+        const std::uint32_t p = rgb(x, y);
         if (std::abs(int(p >> 16 & 255) - r) <= tol && std::abs(int(p >> 8 & 255) - g) <= tol &&
             std::abs(int(p & 255) - b) <= tol)
           ++n;
       }
     return n;
   }
-
-private:
-  cairo_surface_t* s_;
 };
 
 bool has_png_magic(const std::filesystem::path& p) {
   const std::string b = bsgen::test::read_text_file(p);
   return b.size() > 8 && b.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0;
-}
-
-/// Copies a picture to $BSGEN_PICTURE_KEEP (a folder) when set, to look at it.
-void keep(const std::filesystem::path& p) {
-  if (const char* dir = std::getenv("BSGEN_PICTURE_KEEP")) {
-    std::filesystem::create_directories(dir);
-    std::filesystem::copy_file(p, std::filesystem::path(dir) / p.filename(),
-                               std::filesystem::copy_options::overwrite_existing);
-  }
 }
 
 /// Storage for `stations` panels of two tidal series over `days` days at `dt` seconds.
@@ -114,7 +92,7 @@ TEST(TimeseriesPlot, ValidNonBlankPngWithBothSeries) {
   f.width = 1200;
   const auto path = dir / "fig.png";
   EXPECT_EQ(draw::render_timeseries_png(path.string(), f), 4u);
-  keep(path);
+  test::keep_picture(path);
   ASSERT_TRUE(has_png_magic(path));
   EXPECT_GT(std::filesystem::file_size(path), 20000u);
   const Decoded img(path);
@@ -137,14 +115,14 @@ TEST(TimeseriesPlot, PanelGridAndOmittedPanels) {
   f.width = 1000;
   const auto many = dir / "many.png";
   EXPECT_EQ(draw::render_timeseries_png(many.string(), f), 12u); // default max_panels: 12 of 15
-  keep(many);
+  test::keep_picture(many);
   f.panels.resize(12); // the same 12 panels, none omitted: no footnote line
   const auto twelve = dir / "twelve.png";
   EXPECT_EQ(draw::render_timeseries_png(twelve.string(), f), 12u);
   f.panels.resize(1);
   const auto one = dir / "one.png";
   EXPECT_EQ(draw::render_timeseries_png(one.string(), f), 1u);
-  keep(one);
+  test::keep_picture(one);
   const Decoded m(many), tw(twelve), on(one);
   ASSERT_TRUE(m.ok() && tw.ok() && on.ok());
   EXPECT_EQ(m.width(), 1000);
@@ -167,7 +145,7 @@ TEST(TimeseriesPlot, DenseSeriesAndGapsAndDeterminism) {
   const auto p1 = dir / "dense1.png", p2 = dir / "dense2.png";
   draw::render_timeseries_png(p1.string(), f);
   draw::render_timeseries_png(p2.string(), f);
-  keep(p1);
+  test::keep_picture(p1);
   EXPECT_EQ(bsgen::test::read_text_file(p1), bsgen::test::read_text_file(p2));
   const Decoded img(p1);
   ASSERT_TRUE(img.ok());

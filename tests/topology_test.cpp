@@ -49,12 +49,7 @@ TEST(Topology, BoundaryEdgesDefaultKindsAndSegmentOverride) {
   EXPECT_EQ(island, 8);
   EXPECT_EQ(land, 24);
   // Name the south side (nodes 0..6) open sea.
-  BoundarySegment open;
-  open.source = SegmentSource::OpenList;
-  open.kind = BoundaryKind::OpenSea;
-  for (int i = 0; i <= 6; ++i)
-    open.nodes.push_back(i);
-  m.segments.push_back(open);
+  m.segments.push_back(test::open_segment({0, 1, 2, 3, 4, 5, 6}));
   int sea = 0;
   for (const auto& e : boundary_edges(m))
     sea += e.kind == BoundaryKind::OpenSea;

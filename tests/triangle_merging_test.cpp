@@ -125,11 +125,7 @@ OceanMesh odd_mesh() {
   m.xy.push_back({3.0, 0.4});
   m.depth.push_back(20.0);
   m.triangles.push_back({2, 6, 5});
-  BoundarySegment seg;
-  seg.source = SegmentSource::OpenList;
-  seg.kind = BoundaryKind::OpenSea;
-  seg.nodes = {0, 1, 2};
-  m.segments.push_back(seg);
+  m.segments.push_back(test::open_segment({0, 1, 2}));
   return m;
 }
 double total_area(const OceanMesh& m) {

@@ -1,4 +1,4 @@
-// UGRID-1.0 NetCDF output (issue 5 item 4), re-read with the netCDF C API.
+// UGRID-1.0 NetCDF output, re-read with the netCDF C API.
 
 #include "bsgen/output/ugrid.hpp"
 
@@ -194,10 +194,7 @@ TEST(Ugrid, WritesAUgridMeshThatReadsBack) {
 
 TEST(Ugrid, LonLatInputAlsoGetsLonLatAndNoRankWithoutRanks) {
   const GeneratedGrid& g = archipelago();
-  CoordinateSystem crs;
-  crs.kind = CoordinateKind::Geographic;
-  crs.projection.lon0_deg = -77.0;
-  crs.projection.lat0_deg = 24.5;
+  const CoordinateSystem crs = test::archipelago_lonlat();
   const std::size_t nn = g.grid.xy.size();
   test::TempDir dir;
   const std::string path = (dir / "grid.nc").string();

@@ -258,11 +258,7 @@ TEST(VtuWrite, FromMeshShowsBoundaryKinds) {
   m.xy = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
   m.depth = {5, 6, 7, 8};
   m.triangles = {{0, 1, 2}, {0, 2, 3}};
-  BoundarySegment open;
-  open.source = SegmentSource::OpenList;
-  open.kind = BoundaryKind::OpenSea;
-  open.nodes = {0, 1};
-  m.segments.push_back(open);
+  m.segments.push_back(test::open_segment({0, 1}));
   const VtuData d = output::vtu_from_mesh(m);
   ASSERT_EQ(d.num_cells(), 6u);
   EXPECT_EQ(d.types, (std::vector<std::uint8_t>{5, 5, 3, 3, 3, 3}));

@@ -186,7 +186,7 @@ TEST(ClosureRepair, MasksLandAndBridgesAtTheCurrentPositions) {
   const std::vector<std::array<int, 3>> tris{{0, 1, 2}, {3, 4, 5}, {6, 7, 8}};
   const auto nbr = triangle_neighbours(static_cast<int>(xy.size()), tris);
   std::vector<std::uint8_t> active{1, 1, 1};
-  const ClosureRepairStats st = repair_closure(xy, tris, nbr, active, water, {}, {});
+  const ClosureRepairResult st = repair_closure(xy, tris, nbr, active, water, {}, {});
   EXPECT_EQ(st.bridges, 1);
   EXPECT_EQ(st.land, 1);
   EXPECT_EQ(active, (std::vector<std::uint8_t>{0, 0, 1}));

@@ -9,7 +9,7 @@
 
 #include "bsgen/core/resource_limits.hpp"
 #include "bsgen/core/version.hpp"
-#include "bsgen/output/grid_output.hpp"
+#include "bsgen/output/generate_files.hpp"
 #include "bsgen/output/output_folder.hpp"
 #include "bsgen/pipeline/generate.hpp"
 #include "bsgen/report/grid_report.hpp"
@@ -196,40 +196,40 @@ Action add_generate_command(CLI::App& app, const Common& common) {
       ->capture_default_str()
       ->check(at_least(1))
       ->group(adv);
-  gen->add_option("--q-hat", o.adapt.q_hat, "mean-ratio floor of the density metric q_d,mrm (paper §4.1: 0.35)")
+  gen->add_option("--q-hat", o.adapt.density.q_hat, "mean-ratio floor of the density metric q_d,mrm (paper §4.1: 0.35)")
       ->capture_default_str()
       ->check(between(0.0, 1.0))
       ->group(adv);
-  gen->add_option("--outside-size-factor", o.adapt.outside_size_factor,
+  gen->add_option("--outside-size-factor", o.adapt.density.outside_size_factor,
                   "size field multiplier on land before masking (1 = the paper's plain field)")
       ->capture_default_str()
       ->check(between(1.0, 100.0))
       ->group(adv);
-  gen->add_option("--density-iterations", o.adapt.density_dmo.max_iterations,
+  gen->add_option("--density-iterations", o.adapt.density.first.max_iterations,
                   "DMO sweeps with the density metric on the grid before masking, at most")
       ->capture_default_str()
       ->check(at_least(0))
       ->group(adv);
-  gen->add_option("--coarse-levels", o.adapt.density_coarse_levels,
+  gen->add_option("--coarse-levels", o.adapt.density.coarse_levels,
                   "coarser grid levels (every second node per block edge) whose density sweeps start the first "
                   "pass (0 = the paper's single level)")
       ->capture_default_str()
       ->check(between(0, 8))
       ->group(adv);
-  gen->add_option("--final-density-iterations", o.adapt.density_final_dmo.max_iterations,
+  gen->add_option("--final-density-iterations", o.adapt.density.final_pass.max_iterations,
                   "DMO sweeps with the density metric over the active interior after fitting, at most")
       ->capture_default_str()
       ->check(at_least(0))
       ->group(adv);
-  gen->add_option("--fit-rounds", o.adapt.fit_rounds, "boundary-fitting rounds (map, smooth, relax)")
+  gen->add_option("--fit-rounds", o.adapt.fit.rounds, "boundary-fitting rounds (map, smooth, relax)")
       ->capture_default_str()
       ->check(at_least(0))
       ->group(adv);
-  gen->add_option("--slide-q-hat", o.adapt.slide_q_hat, "mean-ratio floor while sliding boundary vertices")
+  gen->add_option("--slide-q-hat", o.adapt.slide.q_hat, "mean-ratio floor while sliding boundary vertices")
       ->capture_default_str()
       ->check(between(0.0, 1.0))
       ->group(adv);
-  gen->add_option("--pull-rounds", o.adapt.pull_rounds,
+  gen->add_option("--pull-rounds", o.adapt.pull.rounds,
                   "rounds of pulling the grid boundary from land onto the coast before masking (0 = off)")
       ->capture_default_str()
       ->check(between(0, 100))
@@ -250,7 +250,7 @@ Action add_generate_command(CLI::App& app, const Common& common) {
       ->capture_default_str()
       ->check(CLI::Range(0.1, 100.0))
       ->group(adv);
-  gen->add_option("--closure-rounds", o.adapt.closure_rounds,
+  gen->add_option("--closure-rounds", o.adapt.closure.rounds,
                   "rounds of checking the closure again after fitting (bridges, conflicts, land triangles; 0 = off)")
       ->capture_default_str()
       ->check(CLI::Range(0, 100))
@@ -264,17 +264,17 @@ Action add_generate_command(CLI::App& app, const Common& common) {
       ->capture_default_str()
       ->check(between(0.0, 10.0))
       ->group(adv);
-  gen->add_option("--polish-quality", o.adapt.polish_quality,
+  gen->add_option("--polish-quality", o.adapt.polish.quality,
                   "mean-ratio DMO around active triangles below this after fitting (0 = off)")
       ->capture_default_str()
       ->check(between(0.0, 0.99))
       ->group(adv);
-  gen->add_option("--clip-quality", o.adapt.clip_quality,
+  gen->add_option("--clip-quality", o.adapt.clip.quality,
                   "mask coast ears (two edges on the active boundary) below this mean ratio (0 = keep them)")
       ->capture_default_str()
       ->check(between(0.0, 0.99))
       ->group(adv);
-  gen->add_option("--release-quality", o.adapt.release_quality,
+  gen->add_option("--release-quality", o.adapt.release.quality,
                   "boundary vertices of active triangles still below this may leave the coast a little (0 = never)")
       ->capture_default_str()
       ->check(between(0.0, 0.99))
@@ -300,28 +300,9 @@ Action add_generate_command(CLI::App& app, const Common& common) {
     const auto lm = io::load_mesh(s->mesh, load_options(s->load), diag);
     print_warnings(diag, common);
     ProgressBar bar(common.quiet);
-    const GeneratedGrid g =
-        generate_grid(lm.metric, opt, &bar, {lm.fort15 ? &*lm.fort15 : nullptr, lm.fort17 ? &*lm.fort17 : nullptr});
-    // The measures of report.json and the summary, the coastline fidelity and the topology audit against the input
-    // included, before the files: each uses every thread (beside the writers the audit ran on one core and was the
-    // longest job by far).
-    GridReport r = measure_grid(g, lm.metric);
-    r.topology = measure_grid_topology(g);
-    nlohmann::json report = report_json(r, g);
-    report["fidelity"]["topology"] = topology_json(r.topology, g);
-    report["unrepresentable"] = unrepresentable_json(r.topology, g);
-    report["timings_s"]["topology_audit"] = r.topology.seconds;
-    report["input"]["file"] = s->mesh;
     output::OutputContext ctx;
-    ctx.name = fs::path(s->mesh).stem().string();
-    ctx.input_crs = lm.input.crs;
-    ctx.fort15 = lm.fort15 ? &*lm.fort15 : nullptr;
-    ctx.fort17 = lm.fort17 ? &*lm.fort17 : nullptr;
-    ctx.input = &lm.metric;
     ctx.title = grid_title(s->mesh, lm.input.title, s->options.blocks, s->u, s->options.partition.ranks, s->no_masks);
     ctx.drop_outside_stations = s->outside_stations == "drop";
-    std::vector<std::string> notes;
-    ctx.notes = &notes;
     ctx.stages = s->stages;
     if (!z.empty()) {
       BBox box;
@@ -332,12 +313,12 @@ Action add_generate_command(CLI::App& app, const Common& common) {
     // The effective configuration (every option, defaults included): `bsgen --config OUT/config.toml generate`
     // repeats the run.
     ctx.config_toml = effective_config(app, *gen);
-    const auto files = output::write_generated_grid(folder.staging(), g, r, report, ctx);
+    const output::GridFilesResult run = output::generate_grid_files(lm, opt, folder.staging(), ctx, &bar);
     folder.commit();
     if (!common.quiet) {
-      for (const std::string& n : notes)
+      for (const std::string& n : run.notes)
         spdlog::warn("{}", n);
-      print_summary(s->out, files, g, r);
+      print_summary(s->out, run.files, run.grid, run.report);
     }
     return 0;
   };

@@ -39,11 +39,10 @@ std::vector<std::string> config_first(int argc, char** argv, std::string& config
 }
 
 /// glibc hands blocks above a dynamic threshold (128 KiB at first) to mmap and returns freed heap tops to the kernel,
-/// so each stage's fresh arrays (meshes, grids, per-node fields of 1–30 MB) page-faulted in again: about 80,000 faults
-/// at 4000 × 128, which on these VMs cost 0.2–0.4 s of a 6–9 s run. Below 32 MiB (glibc's largest threshold) blocks
-/// now come from the heap, and freed memory stays for the next stage: half the faults, 10–30 MB more peak memory.
-/// The heap grows by at least 64 MiB at a time, whole huge pages (reexec_with_huge_page_heap): with 2 MiB pages the
-/// faults went from 16,000 to 2,000.
+/// so each stage's fresh arrays (meshes, grids, per-node fields of megabytes) page-faulted in again. Below 32 MiB
+/// (glibc's largest threshold) blocks come from the heap, and freed memory stays for the next stage: fewer faults for
+/// a little more peak memory. The heap grows by at least 64 MiB at a time, whole huge pages
+/// (reexec_with_huge_page_heap).
 void keep_freed_memory() {
 #ifdef __GLIBC__
   mallopt(M_MMAP_THRESHOLD, 32 << 20);

@@ -130,9 +130,9 @@ struct TowardsCoast {
     for (int c = 0; c < m; ++c)
       if (q[c] > q0[0]) order[k++] = c;
     std::sort(order, order + k, [q](int a, int b) { return q[a] > q[b] || (q[a] == q[b] && a < b); });
-    // Nearly all rejections are for the distance (the best shapes lie away from the coast: Mediterranean 8000 × 32,
-    // 4.5 of 4.7 million queries, ten per call). The distance to the coast is 1-Lipschitz, so a candidate closer than
-    // D − d0 to a queried one at distance D > d0 is farther than d0 too: rejected without a query, the same decision
+    // Nearly all rejections are for the distance (the best shapes lie away from the coast). The distance to the coast
+    // is 1-Lipschitz, so a candidate closer than D − d0 to a queried one at distance D > d0 is farther than d0 too:
+    // rejected without a query, the same decision
     // (`slack` keeps it clear of rounding).
     struct Far {
       Vec2 x;

@@ -239,10 +239,10 @@ std::vector<Vec2> points_of(std::span<const Vec2> positions, const std::vector<i
 
 } // namespace
 
-BoundaryFitStats boundary_distance_stats(std::span<const Vec2> positions, const OneRings& rings,
+BoundaryFitResult boundary_distance_stats(std::span<const Vec2> positions, const OneRings& rings,
                                          const BoundaryChains& chains, const Coastline& coast,
                                          const BoundaryFitOptions& options) {
-  BoundaryFitStats st;
+  BoundaryFitResult st;
   st.boundary_vertices = static_cast<int>(chains.vertices.size());
   const std::vector<NearestHit> hits = coast.nearest(std::span<const Vec2>(points_of(positions, chains.vertices)));
   for (std::size_t i = 0; i < chains.vertices.size(); ++i) {
@@ -259,10 +259,10 @@ BoundaryFitStats boundary_distance_stats(std::span<const Vec2> positions, const 
 namespace {
 
 /// `st` with the distance fields of boundary_distance_stats after the pass.
-BoundaryFitStats with_distances(BoundaryFitStats st, std::span<const Vec2> positions, const OneRings& rings,
+BoundaryFitResult with_distances(BoundaryFitResult st, std::span<const Vec2> positions, const OneRings& rings,
                                 const BoundaryChains& chains, const Coastline& coast,
                                 const BoundaryFitOptions& options) {
-  const BoundaryFitStats d = boundary_distance_stats(positions, rings, chains, coast, options);
+  const BoundaryFitResult d = boundary_distance_stats(positions, rings, chains, coast, options);
   st.boundary_vertices = d.boundary_vertices;
   st.on_contour = d.on_contour;
   st.max_distance = d.max_distance;
@@ -311,11 +311,11 @@ std::vector<int> coast_vertices(const OneRings& rings, const BoundaryChains& cha
 
 } // namespace
 
-BoundaryFitStats map_boundary_to_contour(std::vector<Vec2>& positions, const OneRings& rings, const FanTriangles& slots,
+BoundaryFitResult map_boundary_to_contour(std::vector<Vec2>& positions, const OneRings& rings, const FanTriangles& slots,
                                          std::span<const std::uint8_t> active, const BoundaryChains& chains,
                                          const Coastline& coast, const BoundaryFitOptions& options,
                                          const CoastAllowance* allowance, std::span<const int> only) {
-  BoundaryFitStats st;
+  BoundaryFitResult st;
   OccupiedPoints occupied(positions, coast_vertices(rings, chains));
   const std::vector<int> listed = only.empty() ? chains.vertices : std::vector<int>(only.begin(), only.end());
   ChainHits hits(coast, positions, listed);
@@ -348,11 +348,11 @@ BoundaryFitStats map_boundary_to_contour(std::vector<Vec2>& positions, const One
   return with_distances(st, positions, rings, chains, coast, options);
 }
 
-BoundaryFitStats smooth_boundary_on_contour(std::vector<Vec2>& positions, const OneRings& rings,
+BoundaryFitResult smooth_boundary_on_contour(std::vector<Vec2>& positions, const OneRings& rings,
                                             const FanTriangles& slots, std::span<const std::uint8_t> active,
                                             const BoundaryChains& chains, const Coastline& coast,
                                             const BoundaryFitOptions& options, const CoastAllowance* allowance) {
-  BoundaryFitStats st;
+  BoundaryFitResult st;
   if (coast.empty()) return st;
   const ArcLength arc(coast);
   OccupiedPoints occupied(positions, coast_vertices(rings, chains));

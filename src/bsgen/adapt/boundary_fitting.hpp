@@ -73,7 +73,7 @@ struct BoundaryFitOptions {
 };
 
 /// Per-round result.
-struct BoundaryFitStats {
+struct BoundaryFitResult {
   int boundary_vertices = 0;
   int mapped = 0;          ///< moved fully onto the contour in this call
   int partial = 0;         ///< moved part of the way
@@ -88,14 +88,14 @@ struct BoundaryFitStats {
 /// Preconditions: rings/slots built from the grid's triangles, positions untangled (then they stay so).
 /// With `allowance`, a vertex goes to its nearest ALLOWED contour point (adapt/coast_sides.hpp); with `only`
 /// (ascending chain vertices), only those are mapped.
-BoundaryFitStats map_boundary_to_contour(std::vector<Vec2>& positions, const OneRings& rings, const FanTriangles& slots,
+BoundaryFitResult map_boundary_to_contour(std::vector<Vec2>& positions, const OneRings& rings, const FanTriangles& slots,
                                          std::span<const std::uint8_t> active, const BoundaryChains& chains,
                                          const Coastline& coast, const BoundaryFitOptions& options = {},
                                          const CoastAllowance* allowance = nullptr, std::span<const int> only = {});
 
 /// Step 2, one pass over the vertices of `chains` that are on the contour. Same preconditions.
 /// With `allowance`, a target on a contour segment the vertex may not use is skipped.
-BoundaryFitStats smooth_boundary_on_contour(std::vector<Vec2>& positions, const OneRings& rings,
+BoundaryFitResult smooth_boundary_on_contour(std::vector<Vec2>& positions, const OneRings& rings,
                                             const FanTriangles& slots, std::span<const std::uint8_t> active,
                                             const BoundaryChains& chains, const Coastline& coast,
                                             const BoundaryFitOptions& options = {},
@@ -115,7 +115,7 @@ int separate_coincident_vertices(std::vector<Vec2>& positions, std::span<const V
                                  const BoundaryChains& chains);
 
 /// Distances of the chain vertices to the contour (fills on_contour, max_distance, max_relative only).
-BoundaryFitStats boundary_distance_stats(std::span<const Vec2> positions, const OneRings& rings,
+BoundaryFitResult boundary_distance_stats(std::span<const Vec2> positions, const OneRings& rings,
                                          const BoundaryChains& chains, const Coastline& coast,
                                          const BoundaryFitOptions& options = {});
 

@@ -32,9 +32,9 @@ bool crosses_coast(const Coastline& coast, Vec2 a, Vec2 b) {
   return false;
 }
 
-BoundaryPullStats pull_boundary_to_coast(std::vector<Vec2>& xy, const OneRings& rings, std::span<const int> boundary,
+BoundaryPullResult pull_boundary_to_coast(std::vector<Vec2>& xy, const OneRings& rings, std::span<const int> boundary,
                                          const Coastline& coast, const BoundaryPullOptions& options) {
-  BoundaryPullStats st;
+  BoundaryPullResult st;
   if (coast.empty()) return st;
   // Minimum mean ratio of v's fan with v at x (an inverted triangle gives a negative value).
   const auto fan_quality = [&](int v, Vec2 x) {

@@ -2,8 +2,8 @@
 // Pulling the grid boundary onto the coast before masking (adapt_grid step 1).
 //
 // The coarse block structure covers the domain from outside, so its boundary runs over land, a margin of up to
-// several elements off the coast. Every triangle of that margin is masked later, and at 8000 × 32 on the
-// Mediterranean they were about three quarters of all masked triangles. The density DMO does not close the margin
+// several elements off the coast. Every triangle of that margin is masked later, and on fractal coasts they
+// are most of the masked triangles. The density DMO does not close the margin
 // (it moves a boundary vertex only to improve the mean ratio), so this step moves each boundary vertex on land
 // straight towards its nearest coast point, as far as the fan's quality allows.
 //
@@ -25,7 +25,7 @@ struct BoundaryPullOptions {
   double min_quality = 0.4;
 };
 
-struct BoundaryPullStats {
+struct BoundaryPullResult {
   int candidates = 0;  ///< boundary vertices on land (sdf > 0) that were tried
   int pulled = 0;      ///< moved some way towards the coast
   int reached = 0;     ///< moved onto the coast
@@ -43,8 +43,8 @@ struct BoundaryPullStats {
 /// Inputs: positions (updated in place), the grid's one-rings (build_one_rings on its CCW triangles), the vertices
 /// to try (others are ignored), the coastline. Vertices with a Closed, Isolated or NonManifold fan, in the water or on
 /// the coast are skipped. Deterministic (sequential). Throws nothing beyond std::bad_alloc.
-BoundaryPullStats pull_boundary_to_coast(std::vector<Vec2>& xy, const OneRings& rings, std::span<const int> boundary,
-                                         const Coastline& coast, const BoundaryPullOptions& options = {});
+BoundaryPullResult pull_boundary_to_coast(std::vector<Vec2>& xy, const OneRings& rings, std::span<const int> boundary,
+                                          const Coastline& coast, const BoundaryPullOptions& options = {});
 
 /// True when segment a → b properly crosses (interior points on both sides) a segment of `coast`; touching at an end
 /// point or running along the coast does not count. Exact (orient2d_sign).

@@ -68,7 +68,7 @@ double cfl_target(const CflRaiseOptions& options, double input_min, std::size_t 
                   std::size_t grid_triangles);
 
 /// The input's water, to keep the closure (see above); the thresholds as masking's (MaskOptions::closure_distance,
-/// AdaptOptions::closure_land_fraction).
+/// AdaptClosureOptions::land_fraction).
 struct CflWaterGuard {
   const InputWater* water = nullptr;
   const Coastline* coast = nullptr;
@@ -76,7 +76,7 @@ struct CflWaterGuard {
   double land_fraction = 0.15;
 };
 
-struct CflRaiseReport {
+struct CflRaiseResult {
   double target = 0.0;     ///< c* (0: none)
   double min_before = 0.0; ///< smallest active quotient before (NaN without wet active triangles)
   double min_after = 0.0;
@@ -95,7 +95,7 @@ struct CflRaiseReport {
 /// must stay counter-clockwise like the others. Precondition: the grid is untangled (check_block_grid); it stays so.
 /// `guard`, when given with a water and a coast, keeps the water closure (above).
 /// Throws OptionError for invalid options; std::invalid_argument for inconsistent sizes.
-CflRaiseReport raise_cfl(std::vector<Vec2>& xy, std::span<const std::array<int, 3>> triangles,
+CflRaiseResult raise_cfl(std::vector<Vec2>& xy, std::span<const std::array<int, 3>> triangles,
                          const std::vector<std::uint8_t>& active, std::vector<double>& depth,
                          const std::function<double(Vec2)>& depth_at, double target,
                          const CflRaiseOptions& options = {}, const CflWaterGuard* guard = nullptr);

@@ -31,7 +31,7 @@ struct ClosureRepairOptions {
   double strait_fraction = 0.11;
 };
 
-struct ClosureRepairStats {
+struct ClosureRepairResult {
   int bridges = 0;   ///< active bridges masked
   int conflicts = 0; ///< triangles masked for conflict edges
   int land = 0;      ///< land triangles masked
@@ -45,7 +45,7 @@ struct ClosureRepairStats {
 /// them. `neighbours[t][k]` is the triangle across edge k (−1 on the grid boundary); `hint` (one per triangle, or
 /// empty) marks what is known without clipping (water_hints). `pieces`, when given, receives the pieces at the
 /// current positions of the triangles looked at (the others have none). Deterministic.
-ClosureRepairStats repair_closure(std::span<const Vec2> xy, std::span<const std::array<int, 3>> tris,
+ClosureRepairResult repair_closure(std::span<const Vec2> xy, std::span<const std::array<int, 3>> tris,
                                   std::span<const std::array<int, 3>> neighbours, std::vector<std::uint8_t>& active,
                                   const InputWater& water, std::span<const WaterHint> hint,
                                   std::span<const std::uint8_t> check, const ClosureRepairOptions& options = {},

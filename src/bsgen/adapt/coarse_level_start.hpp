@@ -3,12 +3,9 @@
 //
 // The first density pass (§4.1) moves every interior vertex from the uniform block refinement towards the size
 // field's distribution. DMO is a Gauss–Seidel-like smoother: a sweep moves a vertex within its one-ring, so the
-// large-scale redistribution takes many sweeps (at Mediterranean 4000 × 128 all 244k vertices still moved more than
-// 2 % of their spokes in the tenth). On a coarser level (every second node per fragment edge) the same sweeps cost a
-// quarter and move vertices twice as far; its result, interpolated back, leaves the fine sweeps only the small scale.
-// Mediterranean 8000 × 32 / 4000 × 128 / 2000 × 128, one level of 10 sweeps and then 5 on the grid, against 10 on
-// the grid alone: density step 0.43 → 0.32 / 0.85 → 0.64 / 0.42 → 0.32 s; islands visible 208 → 212 / 250 → 260 /
-// 141 → 153, μ 4.85 → 4.91 / 6.97 → 6.70 / 8.73 → 8.14 %, q_min unchanged or higher.
+// large-scale redistribution takes many sweeps (after ten, nearly every vertex still moves). On a coarser level
+// (every second node per fragment edge) the same sweeps cost a quarter and move vertices twice as far; its result,
+// interpolated back, leaves the fine sweeps only the small scale.
 
 #include <deque>
 #include <span>
@@ -20,7 +17,7 @@
 
 namespace bsgen {
 
-struct CoarseStartStats {
+struct CoarseStartResult {
   int levels = 0;      ///< coarser levels built (≤ the requested number; fewer when n − 1 runs out of factors 2)
   int prolongated = 0; ///< levels whose result reached the next finer level (levels when nothing was undone)
   std::int64_t updates = 0; ///< DMO vertex updates on the coarse levels
@@ -35,9 +32,9 @@ struct CoarseStartStats {
 /// Throws what DmoSolver::optimize throws (OptionError for invalid params); levels ≤ 0 or a grid without a coarser
 /// level (has_coarse_level) does nothing.
 template <class Metric>
-CoarseStartStats start_from_coarse_levels(BlockGrid& grid, const OneRings& rings, int levels, const DmoParams& params,
+CoarseStartResult start_from_coarse_levels(BlockGrid& grid, const OneRings& rings, int levels, const DmoParams& params,
                                           const Metric& metric) {
-  CoarseStartStats stats;
+  CoarseStartResult stats;
   std::deque<CoarseBlockGrid> chain; // a deque keeps the references to earlier levels valid
   for (const BlockGrid* g = &grid; static_cast<int>(chain.size()) < levels && has_coarse_level(*g);
        g = &chain.back().grid)

@@ -84,6 +84,9 @@ struct MaskOptions {
   /// path under half the input's path and more than 3 elements shorter; the points it compares lie up to an element
   /// away from where the pieces meet, so 2 keeps a margin below 3.
   double closure_distance = 2.0;
+
+  /// Throws OptionError for the first option out of range (mask_grid checks them too).
+  void validate() const;
 };
 
 /// Net triangles masked by each rule (after the rule-6 restorations of that step); rule 4 reports masked and

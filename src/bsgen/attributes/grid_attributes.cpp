@@ -273,96 +273,95 @@ std::vector<double> interpolate_depth(const std::vector<Vec2>& points, const Oce
   return out;
 }
 
-NodeForcing interpolate_open_forcing(const std::vector<Vec2>& nodes, const ActiveBoundary& boundary,
-                                     const OceanMesh& metric_input, const Coastline& coast, const io::Fort15* f15,
-                                     const io::Fort17* f17) {
-  if (nodes.size() != boundary.node_kind.size())
-    throw std::invalid_argument("interpolate_open_forcing: " + std::to_string(nodes.size()) + " nodes but " +
-                                std::to_string(boundary.node_kind.size()) + " node kinds");
-  NodeForcing out;
-  for (std::size_t v = 0; v < nodes.size(); ++v)
-    if (boundary.node_kind[v] == BoundaryKind::OpenSea) out.open_nodes.push_back(static_cast<int>(v));
+namespace {
 
+/// Whether the fort.15 `f15` (may be null) carries EMO/EFA tables; std::invalid_argument when only some of its
+/// constituents have one.
+bool has_fort15_tables(const io::Fort15* f15) {
+  if (!f15) return false;
+  std::size_t with = 0;
+  for (const auto& c : f15->boundary_forcing)
+    if (!c.amplitude.empty() || !c.phase_deg.empty()) ++with;
+  if (with != 0 && with != f15->boundary_forcing.size())
+    throw std::invalid_argument("interpolate_open_forcing: only " + std::to_string(with) + " of " +
+                                std::to_string(f15->boundary_forcing.size()) +
+                                " fort.15 constituents have EMO/EFA tables");
+  return with != 0;
+}
+
+/// The forcing per input node from the fort.15 tables, whose rows follow the OpenList nodes of `metric_input` in
+/// fort.14 NETA order; the constituents' names and frequencies go to `out`.
+NodeValues values_from_fort15(const io::Fort15& f15, const OceanMesh& metric_input, NodeForcing& out) {
   const std::size_t N = metric_input.num_nodes();
+  std::vector<int> neta; // fort.14 NETA order
+  for (const auto& s : metric_input.segments)
+    if (s.source == SegmentSource::OpenList) neta.insert(neta.end(), s.nodes.begin(), s.nodes.end());
+  for (int v : neta)
+    if (v < 0 || static_cast<std::size_t>(v) >= N)
+      throw std::invalid_argument("interpolate_open_forcing: open-boundary node " + std::to_string(v) +
+                                  " outside the input mesh");
+  const auto& bf = f15.boundary_forcing;
   NodeValues values;
-  bool f15_tables = false;
-  if (f15) {
-    std::size_t with = 0;
-    for (const auto& c : f15->boundary_forcing)
-      if (!c.amplitude.empty() || !c.phase_deg.empty()) ++with;
-    if (with != 0 && with != f15->boundary_forcing.size())
-      throw std::invalid_argument("interpolate_open_forcing: only " + std::to_string(with) + " of " +
-                                  std::to_string(f15->boundary_forcing.size()) +
-                                  " fort.15 constituents have EMO/EFA tables");
-    f15_tables = with != 0;
+  values.init(bf.size(), N);
+  for (std::size_t c = 0; c < bf.size(); ++c) {
+    if (bf[c].amplitude.size() != neta.size() || bf[c].phase_deg.size() != neta.size())
+      throw std::invalid_argument("interpolate_open_forcing: fort.15 table of " + bf[c].name + " has " +
+                                  std::to_string(bf[c].amplitude.size()) + " EMO and " +
+                                  std::to_string(bf[c].phase_deg.size()) + " EFA values for " +
+                                  std::to_string(neta.size()) + " open-boundary nodes");
+    for (std::size_t r = 0; r < neta.size(); ++r)
+      values.z[c][neta[r]] += phasor(bf[c].amplitude[r], bf[c].phase_deg[r]);
   }
+  for (int v : neta)
+    ++values.count[v];
+  for (const auto& c : bf) {
+    out.names.push_back(c.name);
+    out.frequency.push_back(c.frequency);
+  }
+  return values;
+}
 
-  if (f15_tables) {
-    std::vector<int> neta; // fort.14 NETA order
-    for (const auto& s : metric_input.segments)
-      if (s.source == SegmentSource::OpenList) neta.insert(neta.end(), s.nodes.begin(), s.nodes.end());
-    for (int v : neta)
+/// The forcing per input node (of `N`) from the fort.17's sea edges, each edge's value going to both of its nodes;
+/// names and frequencies from `f15` (may be null) when it has as many constituents, else "c0", "c1", … and 0, go to
+/// `out`.
+NodeValues values_from_fort17(const io::Fort17& f17, const io::Fort15* f15, std::size_t N, NodeForcing& out) {
+  const auto& cs = f17.constituents;
+  NodeValues values;
+  values.init(cs.size(), N);
+  for (int e : f17.sea) {
+    if (e < 0 || static_cast<std::size_t>(e) >= f17.edges.size())
+      throw std::invalid_argument("interpolate_open_forcing: fort.17 sea edge " + std::to_string(e) +
+                                  " outside its edge list");
+    for (int v : f17.edges[e].nodes)
       if (v < 0 || static_cast<std::size_t>(v) >= N)
-        throw std::invalid_argument("interpolate_open_forcing: open-boundary node " + std::to_string(v) +
-                                    " outside the input mesh");
-    const auto& bf = f15->boundary_forcing;
-    values.init(bf.size(), N);
-    for (std::size_t c = 0; c < bf.size(); ++c) {
-      if (bf[c].amplitude.size() != neta.size() || bf[c].phase_deg.size() != neta.size())
-        throw std::invalid_argument("interpolate_open_forcing: fort.15 table of " + bf[c].name + " has " +
-                                    std::to_string(bf[c].amplitude.size()) + " EMO and " +
-                                    std::to_string(bf[c].phase_deg.size()) + " EFA values for " +
-                                    std::to_string(neta.size()) + " open-boundary nodes");
-      for (std::size_t r = 0; r < neta.size(); ++r)
-        values.z[c][neta[r]] += phasor(bf[c].amplitude[r], bf[c].phase_deg[r]);
-    }
-    for (int v : neta)
-      ++values.count[v];
-    for (const auto& c : bf) {
-      out.names.push_back(c.name);
-      out.frequency.push_back(c.frequency);
-    }
-  } else if (f17 && !f17->constituents.empty()) {
-    const auto& cs = f17->constituents;
-    values.init(cs.size(), N);
-    for (int e : f17->sea) {
-      if (e < 0 || static_cast<std::size_t>(e) >= f17->edges.size())
-        throw std::invalid_argument("interpolate_open_forcing: fort.17 sea edge " + std::to_string(e) +
-                                    " outside its edge list");
-      for (int v : f17->edges[e].nodes)
-        if (v < 0 || static_cast<std::size_t>(v) >= N)
-          throw std::invalid_argument("interpolate_open_forcing: fort.17 sea edge " + std::to_string(e) +
-                                      " names node " + std::to_string(v) + " outside the input mesh");
-    }
-    for (std::size_t c = 0; c < cs.size(); ++c) {
-      if (cs[c].emo.size() != f17->sea.size() || cs[c].efa.size() != f17->sea.size())
-        throw std::invalid_argument("interpolate_open_forcing: fort.17 constituent " + std::to_string(c) + " has " +
-                                    std::to_string(cs[c].emo.size()) + " EMO and " + std::to_string(cs[c].efa.size()) +
-                                    " EFA values for " + std::to_string(f17->sea.size()) + " sea edges");
-      for (std::size_t r = 0; r < f17->sea.size(); ++r) {
-        const Complex z = phasor(cs[c].emo[r], cs[c].efa[r]);
-        for (int v : f17->edges[f17->sea[r]].nodes)
-          values.z[c][v] += z;
-      }
-    }
-    for (int e : f17->sea)
-      for (int v : f17->edges[e].nodes)
-        ++values.count[v];
-    const bool named = f15 && f15->boundary_forcing.size() == cs.size();
-    for (std::size_t c = 0; c < cs.size(); ++c) {
-      // fmt::format avoids GCC 12's false -Wrestrict on "c" + std::to_string(c).
-      out.names.push_back(named ? f15->boundary_forcing[c].name : fmt::format("c{}", c));
-      out.frequency.push_back(named ? f15->boundary_forcing[c].frequency : 0.0);
-    }
-  } else {
-    return out; // no forcing source
+        throw std::invalid_argument("interpolate_open_forcing: fort.17 sea edge " + std::to_string(e) + " names node " +
+                                    std::to_string(v) + " outside the input mesh");
   }
-  values.finish();
+  for (std::size_t c = 0; c < cs.size(); ++c) {
+    if (cs[c].emo.size() != f17.sea.size() || cs[c].efa.size() != f17.sea.size())
+      throw std::invalid_argument("interpolate_open_forcing: fort.17 constituent " + std::to_string(c) + " has " +
+                                  std::to_string(cs[c].emo.size()) + " EMO and " + std::to_string(cs[c].efa.size()) +
+                                  " EFA values for " + std::to_string(f17.sea.size()) + " sea edges");
+    for (std::size_t r = 0; r < f17.sea.size(); ++r) {
+      const Complex z = phasor(cs[c].emo[r], cs[c].efa[r]);
+      for (int v : f17.edges[f17.sea[r]].nodes)
+        values.z[c][v] += z;
+    }
+  }
+  for (int e : f17.sea)
+    for (int v : f17.edges[e].nodes)
+      ++values.count[v];
+  const bool named = f15 && f15->boundary_forcing.size() == cs.size();
+  for (std::size_t c = 0; c < cs.size(); ++c) {
+    // fmt::format avoids GCC 12's false -Wrestrict on "c" + std::to_string(c).
+    out.names.push_back(named ? f15->boundary_forcing[c].name : fmt::format("c{}", c));
+    out.frequency.push_back(named ? f15->boundary_forcing[c].frequency : 0.0);
+  }
+  return values;
+}
 
-  const std::size_t C = values.z.size();
-  out.amplitude.assign(C, std::vector<double>(nodes.size(), 0.0));
-  out.phase_deg.assign(C, std::vector<double>(nodes.size(), 0.0));
-
+/// The OpenSea segments of `coast`; std::invalid_argument for one naming a node outside the `N` input nodes.
+std::vector<int> open_contour_segments(const Coastline& coast, std::size_t N) {
   std::vector<int> open_segments;
   const auto& segs = coast.segments();
   for (std::size_t s = 0; s < segs.size(); ++s) {
@@ -373,8 +372,14 @@ NodeForcing interpolate_open_forcing(const std::vector<Vec2>& nodes, const Activ
                                     std::to_string(v) + " outside the input mesh");
     open_segments.push_back(static_cast<int>(s));
   }
-  if (open_segments.empty()) return out;
+  return open_segments;
+}
 
+/// Each open node of `out` with finite coordinates takes the values at the nearest point of the `open_segments` of
+/// `segs`, interpolated between the segment's end nodes that have one (OpenMP-parallel over the open nodes).
+void interpolate_along_contour(const std::vector<Vec2>& nodes, const std::vector<CoastSegment>& segs,
+                               const std::vector<int>& open_segments, const NodeValues& values, NodeForcing& out) {
+  const std::size_t C = values.z.size();
   const auto has_value = [&](int v) { return v >= 0 && values.count[v] > 0; };
   const long long no = static_cast<long long>(out.open_nodes.size());
 #pragma omp parallel for schedule(dynamic, 16)
@@ -410,6 +415,36 @@ NodeForcing interpolate_open_forcing(const std::vector<Vec2>& nodes, const Activ
       out.phase_deg[c][node] = phase_of(z);
     }
   }
+}
+
+} // namespace
+
+NodeForcing interpolate_open_forcing(const std::vector<Vec2>& nodes, const ActiveBoundary& boundary,
+                                     const OceanMesh& metric_input, const Coastline& coast, const io::Fort15* f15,
+                                     const io::Fort17* f17) {
+  if (nodes.size() != boundary.node_kind.size())
+    throw std::invalid_argument("interpolate_open_forcing: " + std::to_string(nodes.size()) + " nodes but " +
+                                std::to_string(boundary.node_kind.size()) + " node kinds");
+  NodeForcing out;
+  for (std::size_t v = 0; v < nodes.size(); ++v)
+    if (boundary.node_kind[v] == BoundaryKind::OpenSea) out.open_nodes.push_back(static_cast<int>(v));
+
+  const std::size_t N = metric_input.num_nodes();
+  NodeValues values;
+  if (has_fort15_tables(f15))
+    values = values_from_fort15(*f15, metric_input, out);
+  else if (f17 && !f17->constituents.empty())
+    values = values_from_fort17(*f17, f15, N, out);
+  else
+    return out; // no forcing source
+  values.finish();
+
+  const std::size_t C = values.z.size();
+  out.amplitude.assign(C, std::vector<double>(nodes.size(), 0.0));
+  out.phase_deg.assign(C, std::vector<double>(nodes.size(), 0.0));
+  const std::vector<int> open_segments = open_contour_segments(coast, N);
+  if (open_segments.empty()) return out;
+  interpolate_along_contour(nodes, coast.segments(), open_segments, values, out);
   return out;
 }
 

@@ -13,9 +13,9 @@ std::optional<std::string> huge_page_tunables(const char* current);
 
 /// Re-executes the running program (/proc/self/exe, same arguments, the environment with huge_page_tunables set), so
 /// that glibc (≥ 2.35) advises its heap as transparent huge pages (the common THP mode "madvise" gives them only on
-/// request). glibc reads tunables only at start-up, hence the re-execution, which costs about 15 ms. Why: on the
-/// project's VMs every first touch of a 4 KiB page is a page fault of several µs; a 4000 × 128 Mediterranean run
-/// touched about 40,000 of them (0.2–0.3 s of 5.5 s), with huge pages about 3,000. Returns without re-executing when
+/// request). glibc reads tunables only at start-up, hence the re-execution, a small fixed cost. Why: on virtual
+/// machines every first touch of a 4 KiB page is a page fault of several µs, and a large run touches tens of
+/// thousands of pages; with 2 MiB pages an order of magnitude fewer faults remain. Returns without re-executing when
 /// huge_page_tunables gives nothing, when BSGEN_NO_REEXEC is set, in a build with AddressSanitizer (its own
 /// allocator), off glibc, or when the exec fails (the environment is then restored). Results never depend on it.
 void reexec_with_huge_page_heap(char** argv);

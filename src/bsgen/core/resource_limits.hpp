@@ -16,9 +16,9 @@ struct ResourceEstimate {
   std::uint64_t available_bytes = 0; ///< memory the run may use (0: unknown, not checked)
 };
 
-/// Peak memory of `bsgen generate` per grid triangle, measured (peak RSS, /usr/bin/time) on real runs: the slope
-/// between Bahamas N_B 20 (2 560 triangles, 45 MB) and N_B 3000 (384 000 triangles, 427 MB) at U = 128, P = 4 (the
-/// block grid, its one-rings and fan tables, DMO buffers, attributes, the VTU/NetCDF/picture buffers).
+/// Peak memory of `bsgen generate` per grid triangle (the block grid, its one-rings and fan tables, DMO buffers,
+/// attributes, the VTU/NetCDF/picture buffers): the slope of peak RSS over grid size on real runs, rounded up
+/// (docs/results.md, "Figures behind constants and comments").
 inline constexpr std::uint64_t generate_bytes_per_triangle = 1000;
 /// Peak memory per byte of input file (parsed mesh, size/depth fields, half-edge copies, locators): about three times
 /// what `bsgen info` holds for a parsed mesh (45 MB for the 7 MB mediterranean.14); an estimate, not a measurement.

@@ -64,7 +64,7 @@ struct DmoParams {
                                 ///< a sweep without a larger move ends the optimisation (converged)
   bool float_candidates = true; ///< evaluate candidates in float (positions stay double; an accepted move is re-checked
                                 ///< in double, so a vertex's quality never decreases in double precision)
-  bool compute_stats = true;    ///< fill the min/mean quality fields of DmoStats (two extra metric passes)
+  bool compute_stats = true;    ///< fill the min/mean quality fields of DmoResult (two extra metric passes)
   /// Told (update) after each sweep the fraction sweeps done / max_iterations, outside the parallel region; null:
   /// no reporting. The result does not depend on it.
   Progress* progress = nullptr;
@@ -72,7 +72,7 @@ struct DmoParams {
 // The shrink factor per level is 2/(NQ−1): the next box spans two candidate spacings of the current one.
 
 /// What an optimisation did.
-struct DmoStats {
+struct DmoResult {
   int iterations = 0;                ///< sweeps performed
   bool converged = false;            ///< stopped because no vertex moved more than the tolerance
   std::int64_t updates = 0;          ///< vertex updates evaluated (all sweeps)
@@ -458,7 +458,7 @@ public:
   /// place). Bit-identical results for any OpenMP thread count. Metric and projection must be thread safe (const
   /// calls). Throws OptionError for invalid params, std::invalid_argument for a wrong positions size.
   template <class Metric, class Projection = IdentityProjection>
-  DmoStats optimize(std::span<Vec2> positions, const Metric& metric, const DmoParams& params = {},
+  DmoResult optimize(std::span<Vec2> positions, const Metric& metric, const DmoParams& params = {},
                     const Projection& projection = {}) const;
 
 private:
@@ -473,7 +473,7 @@ private:
 
 /// Convenience: builds fans and a greedy colouring and optimises once. Same contract as DmoSolver.
 template <class Metric, class Projection = IdentityProjection>
-DmoStats optimize_mesh(std::vector<Vec2>& positions, std::span<const std::array<int, 3>> triangles,
+DmoResult optimize_mesh(std::vector<Vec2>& positions, std::span<const std::array<int, 3>> triangles,
                        std::span<const int> free_vertices, const Metric& metric, const DmoParams& params = {},
                        const Projection& projection = {}) {
   const OneRings rings = build_one_rings(static_cast<int>(positions.size()), triangles);
@@ -504,13 +504,13 @@ void DmoSolver::summarize(std::span<const Vec2> positions, const Metric& metric,
 }
 
 template <class Metric, class Projection>
-DmoStats DmoSolver::optimize(std::span<Vec2> positions, const Metric& metric, const DmoParams& params,
+DmoResult DmoSolver::optimize(std::span<Vec2> positions, const Metric& metric, const DmoParams& params,
                              const Projection& projection) const {
   using namespace dmo::detail;
   check_params(params);
   if (static_cast<int>(positions.size()) != rings_->n_vertices())
     throw std::invalid_argument("DMO: positions size does not match the mesh");
-  DmoStats st;
+  DmoResult st;
   if (params.compute_stats) summarize(positions, metric, st.min_quality_before, st.mean_quality_before);
 
   const int n = rings_->n_vertices();

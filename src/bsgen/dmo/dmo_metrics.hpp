@@ -292,8 +292,7 @@ template <class SizeFn> struct DensityMeanRatio {
 
   // Sweep hooks (DmoSolver::optimize): during a run h is sampled once per vertex and again when it moves, not twice
   // per update for each of its neighbours (the float search and the double re-check each prepare the fan). The values
-  // are h at the same positions, so the run is bit-identical; at Mediterranean 4000 × 128 this saves about 8 % of the
-  // density sweeps.
+  // are h at the same positions, so the run is bit-identical.
   /// Samples h at the current positions of the free vertices and their ring neighbours (CSR one-rings).
   void begin_sweeps(std::span<const Vec2> pos, std::span<const int> free, std::span<const int> offsets,
                     std::span<const int> ring) const {

@@ -36,6 +36,21 @@ void check_status(cairo_status_t status, const std::string& path, const char* wh
     throw std::runtime_error(path + ": " + what + ": " + cairo_status_to_string(status));
 }
 
+Canvas make_canvas(int width, int height, const std::string& path) {
+  Canvas c;
+  c.width = width;
+  c.height = height;
+  c.surface.reset(cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height));
+  check_status(cairo_surface_status(c.surface.get()), path, "cannot create image");
+  c.cr.reset(cairo_create(c.surface.get()));
+  check_status(cairo_status(c.cr.get()), path, "cannot create drawing context");
+  cairo_set_source_rgb(c.cr.get(), 1.0, 1.0, 1.0);
+  cairo_paint(c.cr.get());
+  cairo_set_line_join(c.cr.get(), CAIRO_LINE_JOIN_ROUND);
+  cairo_set_line_cap(c.cr.get(), CAIRO_LINE_CAP_ROUND);
+  return c;
+}
+
 void write_png_atomically(cairo_surface_t* surface, cairo_t* cr, const std::string& path) {
   check_status(cairo_status(cr), path, "drawing failed");
   cairo_surface_flush(surface);

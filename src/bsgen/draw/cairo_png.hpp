@@ -1,6 +1,6 @@
 #pragma once
-// The Cairo plumbing both picture writers share (draw/picture, draw/timeseries_plot): owning handles, status checks and
-// an atomic PNG write. Internal to the io layer (it exposes cairo.h).
+// The Cairo plumbing both picture writers share (draw/picture, draw/timeseries_plot): owning handles, a blank canvas,
+// status checks and an atomic PNG write. Internal to the io layer (it exposes cairo.h).
 
 #include <array>
 #include <memory>
@@ -18,6 +18,18 @@ struct ContextDeleter {
 };
 using SurfacePtr = std::unique_ptr<cairo_surface_t, SurfaceDeleter>;
 using ContextPtr = std::unique_ptr<cairo_t, ContextDeleter>;
+
+/// An RGB image surface and its drawing context.
+struct Canvas {
+  SurfacePtr surface;
+  ContextPtr cr;
+  int width = 0;
+  int height = 0;
+};
+
+/// A white width × height image whose context joins and caps lines round. Throws std::runtime_error "path: cannot
+/// create image: …" or "path: cannot create drawing context: …" when Cairo fails.
+Canvas make_canvas(int width, int height, const std::string& path);
 
 /// Throws std::runtime_error "path: what: <Cairo's message>" unless `status` is success.
 void check_status(cairo_status_t status, const std::string& path, const char* what);

@@ -33,7 +33,6 @@ constexpr Rgb kGrid{0.88, 0.88, 0.88};
 constexpr Rgb kShade{0.93, 0.93, 0.93}; // outside the window that counts
 constexpr int kMaxSeries = 6;
 
-using cairo::check_status;
 using cairo::set_rgb;
 using cairo::text;
 
@@ -129,9 +128,8 @@ void stroke_curve(cairo_t* cr, const TimeSeriesCurve& c, const Axis& xa, const A
   cairo_stroke(cr);
 }
 
-} // namespace
-
-std::size_t render_timeseries_png(const std::string& path, const TimeSeriesFigure& fig) {
+/// Throws std::invalid_argument for no panels, more than 6 series, or width / max_panels out of range.
+void check_figure(const TimeSeriesFigure& fig) {
   if (fig.panels.empty()) throw std::invalid_argument("time-series figure: no panels");
   if (fig.series_labels.size() > static_cast<std::size_t>(kMaxSeries))
     throw std::invalid_argument("time-series figure: more than 6 series");
@@ -139,8 +137,19 @@ std::size_t render_timeseries_png(const std::string& path, const TimeSeriesFigur
     throw std::invalid_argument("time-series figure: width " + std::to_string(fig.width) + " outside 320 … 8000");
   if (fig.max_panels < 1 || fig.max_panels > 64)
     throw std::invalid_argument("time-series figure: max_panels outside 1 … 64");
+}
 
-  // The common time hull and whether anything is finite at all.
+/// The shared time axis: the common hull of the curves' finite samples, in hours, or in days when it spans more than
+/// two days; a single instant widened by half a unit each way.
+struct TimeAxis {
+  bool days = false;
+  double unit = 3600.0;      ///< seconds per axis unit
+  double lo = 0.0, hi = 1.0; ///< the hull in axis units
+};
+
+/// The time axis of the figure's panels. Throws std::invalid_argument for a panel with more than 6 curves, a curve
+/// whose spans differ in length, or no finite sample at all.
+TimeAxis time_axis(const TimeSeriesFigure& fig) {
   double t_lo = INFINITY, t_hi = -INFINITY;
   for (const TimeSeriesPanel& p : fig.panels) {
     if (p.curves.size() > static_cast<std::size_t>(kMaxSeries))
@@ -160,7 +169,27 @@ std::size_t render_timeseries_png(const std::string& path, const TimeSeriesFigur
   const double unit = days ? 86400.0 : 3600.0;
   double u_lo = t_lo / unit, u_hi = t_hi / unit;
   if (!(u_hi > u_lo)) u_lo -= 0.5, u_hi += 0.5;
+  return {days, unit, u_lo, u_hi};
+}
 
+/// Where the parts of the figure go (device pixels): the grid of shown panels, the font, the header above them, each
+/// panel cell with its title, plot and tick labels, and the total height.
+struct FigureLayout {
+  std::size_t shown = 0; ///< panels drawn
+  int cols = 1, rows = 1;
+  double W = 0.0; ///< the width
+  double font = 0.0, margin = 0.0;
+  double y_label_band = 0.0; ///< the rotated value label at the far left
+  double header = 0.0;       ///< height of title, subtitle and legend
+  double cell_w = 0.0, cell_h = 0.0;
+  double left_ticks = 0.0; ///< width of the value tick labels
+  double plot_w = 0.0, plot_h = 0.0;
+  double title_h = 0.0; ///< a panel's title band
+  bool omitted = false; ///< panels beyond max_panels (named in the footnote)
+  int H = 0;            ///< the height
+};
+
+FigureLayout figure_layout(const TimeSeriesFigure& fig) {
   const std::size_t shown = std::min(fig.panels.size(), fig.max_panels);
   const int cols = std::min(4, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(shown)) - 1e-9)));
   const int rows = static_cast<int>((shown + cols - 1) / cols);
@@ -183,19 +212,22 @@ std::size_t render_timeseries_png(const std::string& path, const TimeSeriesFigur
   const bool omitted = shown < fig.panels.size();
   const double footer = 2.0 * font + (omitted ? 1.5 * font : 0.0) + margin;
   const int H = static_cast<int>(std::ceil(header + rows * cell_h + footer));
-  const int Wi = fig.width;
+  FigureLayout l;
+  l.shown = shown, l.cols = cols, l.rows = rows, l.W = W, l.font = font, l.margin = margin;
+  l.y_label_band = y_label_band, l.header = header, l.cell_w = cell_w, l.cell_h = cell_h, l.left_ticks = left_ticks;
+  l.plot_w = plot_w, l.plot_h = plot_h, l.title_h = title_h, l.omitted = omitted, l.H = H;
+  return l;
+}
 
-  cairo::SurfacePtr surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, Wi, H));
-  check_status(cairo_surface_status(surface.get()), path, "cannot create image");
-  cairo::ContextPtr ctx(cairo_create(surface.get()));
-  cairo_t* cr = ctx.get();
-  check_status(cairo_status(cr), path, "cannot create drawing context");
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
-  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
-  cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+/// The line width of series i at `font`: the first series thick, later ones thinner on top of it.
+double series_width(double font, std::size_t i) {
+  const double line_w0 = std::max(1.6, 0.17 * font);
+  return std::max(1.0, line_w0 * (i == 0 ? 1.0 : 0.62));
+}
 
-  // Header: title, subtitle, legend.
+/// Title, subtitle and legend above the panels.
+void draw_figure_header(cairo_t* cr, const TimeSeriesFigure& fig, const FigureLayout& l) {
+  const double font = l.font, margin = l.margin;
   double y = margin;
   cairo_set_source_rgb(cr, 0, 0, 0);
   if (!fig.title.empty()) {
@@ -209,14 +241,12 @@ std::size_t render_timeseries_png(const std::string& path, const TimeSeriesFigur
     text(cr, fig.subtitle, margin, y, 0.95 * font, false, 0.0);
     y += 0.1 * font;
   }
-  const double line_w0 = std::max(1.6, 0.17 * font); // the first series thick, later ones thinner on top of it
-  auto series_width = [&](std::size_t i) { return std::max(1.0, line_w0 * (i == 0 ? 1.0 : 0.62)); };
   if (!fig.series_labels.empty()) {
     y += 1.6 * font;
     double x = margin;
     for (std::size_t i = 0; i < fig.series_labels.size(); ++i) {
       set_rgb(cr, kSeries[i]);
-      cairo_set_line_width(cr, series_width(i) + 1.0);
+      cairo_set_line_width(cr, series_width(font, i) + 1.0);
       cairo_move_to(cr, x, y - 0.35 * font);
       cairo_line_to(cr, x + 2.2 * font, y - 0.35 * font);
       cairo_stroke(cr);
@@ -225,107 +255,137 @@ std::size_t render_timeseries_png(const std::string& path, const TimeSeriesFigur
       x += text(cr, fig.series_labels[i], x, y, font, false, 0.0) + 2.0 * font;
     }
   }
+}
 
-  const double t_target = (u_hi - u_lo) / std::max(2.0, plot_w / (4.0 * font));
-  const double t_step = days ? nice_step(t_target) : hour_step(t_target);
-  for (std::size_t i = 0; i < shown; ++i) {
-    const TimeSeriesPanel& p = fig.panels[i];
-    const int r = static_cast<int>(i) / cols, c = static_cast<int>(i) % cols;
-    const double cx = margin + y_label_band + c * cell_w, cy = header + r * cell_h;
-    const double px = cx + left_ticks, py = cy + title_h;
+/// One panel's place and value axis.
+struct PanelBox {
+  double cy = 0.0;                             ///< top of the panel's cell (its title band)
+  double px = 0.0, py = 0.0;                   ///< top left of the plot
+  double v_lo = 0.0, v_hi = 1.0, v_step = 1.0; ///< value range and tick step
+  Axis xa, ya;                                 ///< time (axis units) and value to device
+};
 
-    // Value range of this panel's curves, padded and rounded to ticks.
-    double v_lo = INFINITY, v_hi = -INFINITY;
-    for (const TimeSeriesCurve& cu : p.curves)
-      for (std::size_t k = 0; k < cu.value.size(); ++k)
-        if (std::isfinite(cu.value[k]) && std::isfinite(cu.time_s[k])) {
-          v_lo = std::min(v_lo, cu.value[k]);
-          v_hi = std::max(v_hi, cu.value[k]);
-        }
-    if (!(v_lo <= v_hi)) v_lo = -1.0, v_hi = 1.0; // an empty panel still gets axes
-    if (!(v_hi - v_lo > 1e-12 * std::max(1.0, std::abs(v_lo)))) {
-      const double pad = std::max(0.05, 0.1 * std::abs(v_lo));
-      v_lo -= pad, v_hi += pad;
-    } else {
-      const double pad = 0.06 * (v_hi - v_lo);
-      v_lo -= pad, v_hi += pad;
-    }
-    if (!p.note.empty()) { // headroom so the note sits above the curves, not on them
-      const double note_px = 1.6 * 0.82 * font;
-      v_hi += (v_hi - v_lo) * note_px / (plot_h - note_px);
-    }
-    double v_step = nice_step((v_hi - v_lo) / std::max(2.0, plot_h / (4.0 * font)));
-    while (ticks(v_lo, v_hi, v_step).size() < 3)
-      v_step = smaller_step(v_step);
-    const Axis xa{u_lo, u_hi, px, px + plot_w};
-    const Axis ya{v_lo, v_hi, py + plot_h, py};
+/// Panel i's box: its cell in the grid, and the value range of its curves' finite samples, padded (with headroom
+/// for its note) and with a tick step that gives at least three ticks.
+PanelBox panel_box(const TimeSeriesPanel& p, std::size_t i, const FigureLayout& l, const TimeAxis& ta) {
+  const int cols = l.cols;
+  const double font = l.font, margin = l.margin, y_label_band = l.y_label_band, header = l.header;
+  const double cell_w = l.cell_w, cell_h = l.cell_h, left_ticks = l.left_ticks, title_h = l.title_h;
+  const double plot_w = l.plot_w, plot_h = l.plot_h;
+  const int r = static_cast<int>(i) / cols, c = static_cast<int>(i) % cols;
+  const double cx = margin + y_label_band + c * cell_w, cy = header + r * cell_h;
+  const double px = cx + left_ticks, py = cy + title_h;
 
-    cairo_set_source_rgb(cr, 0, 0, 0);
-    text(cr, p.title, px, cy + 1.15 * font, 1.0 * font, true, 0.0);
-
-    cairo_save(cr);
-    cairo_rectangle(cr, px, py, plot_w, plot_h);
-    cairo_clip(cr);
-    if (fig.window_s) {
-      const double w0 = std::clamp(xa.map(fig.window_s->first / unit), px, px + plot_w);
-      const double w1 = std::clamp(xa.map(fig.window_s->second / unit), px, px + plot_w);
-      set_rgb(cr, kShade);
-      cairo_rectangle(cr, px, py, w0 - px, plot_h);
-      cairo_rectangle(cr, w1, py, px + plot_w - w1, plot_h);
-      cairo_fill(cr);
-    }
-    set_rgb(cr, kGrid);
-    cairo_set_line_width(cr, 1.0);
-    for (double v : ticks(v_lo, v_hi, v_step)) {
-      const double yy = std::round(ya.map(v)) + 0.5;
-      cairo_move_to(cr, px, yy);
-      cairo_line_to(cr, px + plot_w, yy);
-    }
-    for (double t : ticks(u_lo, u_hi, t_step)) {
-      const double xx = std::round(xa.map(t)) + 0.5;
-      cairo_move_to(cr, xx, py);
-      cairo_line_to(cr, xx, py + plot_h);
-    }
-    cairo_stroke(cr);
-    for (std::size_t s = 0; s < p.curves.size(); ++s) {
-      set_rgb(cr, kSeries[s]);
-      cairo_set_line_width(cr, series_width(s));
-      stroke_curve(cr, p.curves[s], xa, ya, unit);
-    }
-    cairo_restore(cr);
-
-    set_rgb(cr, kFrame);
-    cairo_set_line_width(cr, 1.0);
-    cairo_rectangle(cr, std::round(px) + 0.5, std::round(py) + 0.5, std::round(plot_w), std::round(plot_h));
-    cairo_stroke(cr);
-    cairo_set_source_rgb(cr, 0, 0, 0);
-    const double tick = 0.35 * font, small = 0.82 * font;
-    for (double v : ticks(v_lo, v_hi, v_step)) {
-      const double yy = std::round(ya.map(v)) + 0.5;
-      cairo_move_to(cr, px - tick, yy);
-      cairo_line_to(cr, px, yy);
-      cairo_stroke(cr);
-      text(cr, tick_label(v, v_step), px - tick - 0.25 * font, yy + 0.33 * small, small, false, 1.0);
-    }
-    for (double t : ticks(u_lo, u_hi, t_step)) {
-      const double xx = std::round(xa.map(t)) + 0.5;
-      cairo_move_to(cr, xx, py + plot_h);
-      cairo_line_to(cr, xx, py + plot_h + tick);
-      cairo_stroke(cr);
-      text(cr, tick_label(t, t_step), xx, py + plot_h + tick + 1.0 * small, small, false, 0.5);
-    }
-    if (!p.note.empty()) { // on a light box so curves under it do not hide it
-      const double nw = text(cr, p.note, 0, 0, small, false, 0.0, false);
-      const double nx = px + plot_w - nw - 0.5 * font, ny = py + 0.4 * font;
-      cairo_set_source_rgba(cr, 1, 1, 1, 0.85);
-      cairo_rectangle(cr, nx - 0.3 * font, ny, nw + 0.6 * font, 1.3 * small);
-      cairo_fill(cr);
-      cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
-      text(cr, p.note, nx, ny + 1.0 * small, small, false, 0.0);
-    }
+  // Value range of this panel's curves, padded and rounded to ticks.
+  double v_lo = INFINITY, v_hi = -INFINITY;
+  for (const TimeSeriesCurve& cu : p.curves)
+    for (std::size_t k = 0; k < cu.value.size(); ++k)
+      if (std::isfinite(cu.value[k]) && std::isfinite(cu.time_s[k])) {
+        v_lo = std::min(v_lo, cu.value[k]);
+        v_hi = std::max(v_hi, cu.value[k]);
+      }
+  if (!(v_lo <= v_hi)) v_lo = -1.0, v_hi = 1.0; // an empty panel still gets axes
+  if (!(v_hi - v_lo > 1e-12 * std::max(1.0, std::abs(v_lo)))) {
+    const double pad = std::max(0.05, 0.1 * std::abs(v_lo));
+    v_lo -= pad, v_hi += pad;
+  } else {
+    const double pad = 0.06 * (v_hi - v_lo);
+    v_lo -= pad, v_hi += pad;
   }
+  if (!p.note.empty()) { // headroom so the note sits above the curves, not on them
+    const double note_px = 1.6 * 0.82 * font;
+    v_hi += (v_hi - v_lo) * note_px / (plot_h - note_px);
+  }
+  double v_step = nice_step((v_hi - v_lo) / std::max(2.0, plot_h / (4.0 * font)));
+  while (ticks(v_lo, v_hi, v_step).size() < 3)
+    v_step = smaller_step(v_step);
+  const Axis xa{ta.lo, ta.hi, px, px + plot_w};
+  const Axis ya{v_lo, v_hi, py + plot_h, py};
+  return {cy, px, py, v_lo, v_hi, v_step, xa, ya};
+}
 
-  // Axis captions once for the whole figure, and the panels left out.
+/// Inside the plot (clipped to it): the shading outside the window that counts, the grid lines and the curves.
+void draw_panel_plot(cairo_t* cr, const TimeSeriesFigure& fig, const TimeSeriesPanel& p, const FigureLayout& l,
+                     const TimeAxis& ta, const PanelBox& b, double t_step) {
+  const double px = b.px, py = b.py, plot_w = l.plot_w, plot_h = l.plot_h, unit = ta.unit;
+  const double v_lo = b.v_lo, v_hi = b.v_hi, v_step = b.v_step, u_lo = ta.lo, u_hi = ta.hi;
+  const Axis &xa = b.xa, &ya = b.ya;
+  cairo_save(cr);
+  cairo_rectangle(cr, px, py, plot_w, plot_h);
+  cairo_clip(cr);
+  if (fig.window_s) {
+    const double w0 = std::clamp(xa.map(fig.window_s->first / unit), px, px + plot_w);
+    const double w1 = std::clamp(xa.map(fig.window_s->second / unit), px, px + plot_w);
+    set_rgb(cr, kShade);
+    cairo_rectangle(cr, px, py, w0 - px, plot_h);
+    cairo_rectangle(cr, w1, py, px + plot_w - w1, plot_h);
+    cairo_fill(cr);
+  }
+  set_rgb(cr, kGrid);
+  cairo_set_line_width(cr, 1.0);
+  for (double v : ticks(v_lo, v_hi, v_step)) {
+    const double yy = std::round(ya.map(v)) + 0.5;
+    cairo_move_to(cr, px, yy);
+    cairo_line_to(cr, px + plot_w, yy);
+  }
+  for (double t : ticks(u_lo, u_hi, t_step)) {
+    const double xx = std::round(xa.map(t)) + 0.5;
+    cairo_move_to(cr, xx, py);
+    cairo_line_to(cr, xx, py + plot_h);
+  }
+  cairo_stroke(cr);
+  for (std::size_t s = 0; s < p.curves.size(); ++s) {
+    set_rgb(cr, kSeries[s]);
+    cairo_set_line_width(cr, series_width(l.font, s));
+    stroke_curve(cr, p.curves[s], xa, ya, unit);
+  }
+  cairo_restore(cr);
+}
+
+/// Around the plot: its frame, the value and time ticks with their labels, and the panel's note.
+void draw_panel_axes(cairo_t* cr, const TimeSeriesPanel& p, const FigureLayout& l, const TimeAxis& ta,
+                     const PanelBox& b, double t_step) {
+  const double px = b.px, py = b.py, plot_w = l.plot_w, plot_h = l.plot_h, font = l.font;
+  const double v_lo = b.v_lo, v_hi = b.v_hi, v_step = b.v_step, u_lo = ta.lo, u_hi = ta.hi;
+  const Axis &xa = b.xa, &ya = b.ya;
+  set_rgb(cr, kFrame);
+  cairo_set_line_width(cr, 1.0);
+  cairo_rectangle(cr, std::round(px) + 0.5, std::round(py) + 0.5, std::round(plot_w), std::round(plot_h));
+  cairo_stroke(cr);
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  const double tick = 0.35 * font, small = 0.82 * font;
+  for (double v : ticks(v_lo, v_hi, v_step)) {
+    const double yy = std::round(ya.map(v)) + 0.5;
+    cairo_move_to(cr, px - tick, yy);
+    cairo_line_to(cr, px, yy);
+    cairo_stroke(cr);
+    text(cr, tick_label(v, v_step), px - tick - 0.25 * font, yy + 0.33 * small, small, false, 1.0);
+  }
+  for (double t : ticks(u_lo, u_hi, t_step)) {
+    const double xx = std::round(xa.map(t)) + 0.5;
+    cairo_move_to(cr, xx, py + plot_h);
+    cairo_line_to(cr, xx, py + plot_h + tick);
+    cairo_stroke(cr);
+    text(cr, tick_label(t, t_step), xx, py + plot_h + tick + 1.0 * small, small, false, 0.5);
+  }
+  if (!p.note.empty()) { // on a light box so curves under it do not hide it
+    const double nw = text(cr, p.note, 0, 0, small, false, 0.0, false);
+    const double nx = px + plot_w - nw - 0.5 * font, ny = py + 0.4 * font;
+    cairo_set_source_rgba(cr, 1, 1, 1, 0.85);
+    cairo_rectangle(cr, nx - 0.3 * font, ny, nw + 0.6 * font, 1.3 * small);
+    cairo_fill(cr);
+    cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+    text(cr, p.note, nx, ny + 1.0 * small, small, false, 0.0);
+  }
+}
+
+/// The axis captions once for the whole figure, and the footnote naming the panels left out.
+void draw_figure_captions(cairo_t* cr, const TimeSeriesFigure& fig, const FigureLayout& l, const TimeAxis& ta) {
+  const double W = l.W, font = l.font, margin = l.margin, y_label_band = l.y_label_band, header = l.header;
+  const double cell_h = l.cell_h;
+  const int rows = l.rows;
+  const std::size_t shown = l.shown;
+  const bool days = ta.days, omitted = l.omitted;
   cairo_set_source_rgb(cr, 0, 0, 0);
   const double grid_bottom = header + rows * cell_h;
   text(cr, days ? "time (days)" : "time (hours)", margin + y_label_band + 0.5 * (W - 2 * margin - y_label_band),
@@ -350,9 +410,30 @@ std::size_t render_timeseries_png(const std::string& path, const TimeSeriesFigur
     text(cr, std::to_string(rest) + " more station" + (rest == 1 ? "" : "s") + " not shown: " + names, margin,
          grid_bottom + 2.6 * font, 0.9 * font, false, 0.0);
   }
+}
 
-  cairo::write_png_atomically(surface.get(), cr, path);
-  return shown;
+} // namespace
+
+std::size_t render_timeseries_png(const std::string& path, const TimeSeriesFigure& fig) {
+  check_figure(fig);
+  const TimeAxis ta = time_axis(fig);
+  const FigureLayout l = figure_layout(fig);
+  cairo::Canvas canvas = cairo::make_canvas(fig.width, l.H, path);
+  cairo_t* cr = canvas.cr.get();
+  draw_figure_header(cr, fig, l);
+  const double t_target = (ta.hi - ta.lo) / std::max(2.0, l.plot_w / (4.0 * l.font));
+  const double t_step = ta.days ? nice_step(t_target) : hour_step(t_target);
+  for (std::size_t i = 0; i < l.shown; ++i) {
+    const TimeSeriesPanel& p = fig.panels[i];
+    const PanelBox b = panel_box(p, i, l, ta);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    text(cr, p.title, b.px, b.cy + 1.15 * l.font, 1.0 * l.font, true, 0.0);
+    draw_panel_plot(cr, fig, p, l, ta, b, t_step);
+    draw_panel_axes(cr, p, l, ta, b, t_step);
+  }
+  draw_figure_captions(cr, fig, l, ta);
+  cairo::write_png_atomically(canvas.surface.get(), cr, path);
+  return l.shown;
 }
 
 } // namespace bsgen::draw

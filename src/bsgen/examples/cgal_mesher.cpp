@@ -19,6 +19,7 @@
 
 #include "bsgen/core/error.hpp"
 #include "bsgen/examples/mesh_improve.hpp"
+#include "bsgen/examples/polygon_detail.hpp"
 
 namespace bsgen {
 namespace {
@@ -117,15 +118,6 @@ void reverse_polygon(DomainPolygon& poly) {
     kinds[k] = poly.edge_kinds[(2 * n - 2 - k) % n];
   std::reverse(poly.points.begin(), poly.points.end());
   poly.edge_kinds = std::move(kinds);
-}
-
-bool point_in_polygon(Vec2 p, const std::vector<Vec2>& poly) {
-  bool in = false;
-  for (std::size_t i = 0, n = poly.size(), j = n - 1; i < n; j = i++) {
-    const Vec2 a = poly[i], b = poly[j];
-    if ((a.y > p.y) != (b.y > p.y) && p.x < (b.x - a.x) * (p.y - a.y) / (b.y - a.y) + a.x) in = !in;
-  }
-  return in;
 }
 
 /// Closed-segment intersection test (touching counts).
@@ -247,44 +239,43 @@ void loop_segments(const std::vector<int>& nodes, const std::vector<BoundaryKind
   }
 }
 
-} // namespace
-
-OceanMesh mesh_polygon_domain(const PolygonDomain& domain_in, const MesherOptions& opt, MesherStats* stats) {
-  using Clock = std::chrono::steady_clock;
-  if (!domain_in.size) throw OptionError("mesh_polygon_domain: no size function");
-  if (!domain_in.depth) throw OptionError("mesh_polygon_domain: no depth function");
-  if (!(opt.shape_bound >= 0.0 && opt.shape_bound <= 0.125))
-    throw OptionError("mesh_polygon_domain: shape bound must lie in [0, 0.125] (CGAL's termination bound)");
-
-  // Normalise: polygon 0 = outer (CCW), 1.. = islands (CW), so that the water is always on the left.
+/// The polygons of `domain`, normalised: polygon 0 = outer (CCW), 1.. = islands (CW), so that the water is always on
+/// the left. Throws OptionError for a malformed polygon or a size function that is not positive and finite at some
+/// vertex.
+std::vector<DomainPolygon> normalised_polygons(const PolygonDomain& domain) {
   std::vector<DomainPolygon> polys;
-  polys.push_back(domain_in.outer);
-  for (const auto& isl : domain_in.islands)
+  polys.push_back(domain.outer);
+  for (const auto& isl : domain.islands)
     polys.push_back(isl);
   for (std::size_t p = 0; p < polys.size(); ++p) {
     check_polygon(polys[p], p == 0 ? std::string("outer polygon") : "island " + std::to_string(p - 1));
     const bool ccw = signed_area(polys[p].points) > 0.0;
     if (ccw != (p == 0)) reverse_polygon(polys[p]);
     for (Vec2 x : polys[p].points) {
-      const double h = domain_in.size(x);
+      const double h = domain.size(x);
       if (!(h > 0.0) || !std::isfinite(h))
         throw OptionError("mesh_polygon_domain: size function is " + std::to_string(h) + " at (" + std::to_string(x.x) +
                           ", " + std::to_string(x.y) + ")");
     }
   }
-  check_no_intersections(polys);
+  return polys;
+}
+
+/// Throws OptionError unless every island (polygons 1..) lies inside the outer polygon and outside every other island.
+void check_island_nesting(const std::vector<DomainPolygon>& polys) {
   for (std::size_t p = 1; p < polys.size(); ++p) {
-    if (!point_in_polygon(polys[p].points[0], polys[0].points))
+    if (!detail::point_in_polygon(polys[p].points[0], polys[0].points))
       throw OptionError("mesh_polygon_domain: island " + std::to_string(p - 1) + " lies outside the outer polygon");
     for (std::size_t q = 1; q < polys.size(); ++q)
-      if (q != p && point_in_polygon(polys[p].points[0], polys[q].points))
+      if (q != p && detail::point_in_polygon(polys[p].points[0], polys[q].points))
         throw OptionError("mesh_polygon_domain: island " + std::to_string(p - 1) + " lies inside island " +
                           std::to_string(q - 1));
   }
+}
 
-  // Constrained Delaunay triangulation of the polygons.
-  const auto t0 = Clock::now();
-  CDT cdt;
+/// Inserts the vertices of every polygon into `cdt`, tagged with their polygon and index, and its edges as
+/// constraints. Returns the vertex handles per polygon. Throws OptionError for a vertex that two polygons share.
+std::vector<std::vector<CDT::Vertex_handle>> insert_polygons(CDT& cdt, const std::vector<DomainPolygon>& polys) {
   std::vector<std::vector<CDT::Vertex_handle>> handles(polys.size());
   for (std::size_t p = 0; p < polys.size(); ++p) {
     for (std::size_t i = 0; i < polys[p].points.size(); ++i) {
@@ -300,10 +291,13 @@ OceanMesh mesh_polygon_domain(const PolygonDomain& domain_in, const MesherOption
     for (std::size_t i = 0, n = handles[p].size(); i < n; ++i)
       cdt.insert_constraint(handles[p][i], handles[p][(i + 1) % n]);
   }
+  return handles;
+}
 
-  // One seed per island: the centroid of the face on the island side (the right) of its first edge.
+/// One seed per island: the centroid of the face on the island side (the right) of its first edge.
+std::vector<Point> island_seeds(const CDT& cdt, const std::vector<std::vector<CDT::Vertex_handle>>& handles) {
   std::vector<Point> seeds;
-  for (std::size_t p = 1; p < polys.size(); ++p) {
+  for (std::size_t p = 1; p < handles.size(); ++p) {
     CDT::Face_handle f;
     int i = 0;
     if (!cdt.is_edge(handles[p][0], handles[p][1], f, i))
@@ -311,8 +305,14 @@ OceanMesh mesh_polygon_domain(const PolygonDomain& domain_in, const MesherOption
     if (f->vertex(CDT::ccw(i)) == handles[p][0]) f = f->neighbor(i); // f had the edge a→b CCW, i.e. on the water side
     seeds.push_back(CGAL::centroid(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point()));
   }
+  return seeds;
+}
 
-  SizeFieldCriteria criteria(opt.shape_bound, &domain_in.size);
+/// Delaunay refinement of `cdt` outside the islands marked by `seeds` to the size function `size` and the shape
+/// bound. Throws OptionError when the mesh would exceed opt.max_triangles.
+void refine_to_size(CDT& cdt, const std::vector<Point>& seeds, const std::function<double(Vec2)>& size,
+                    const MesherOptions& opt) {
+  SizeFieldCriteria criteria(opt.shape_bound, &size);
   CGAL::Delaunay_mesher_2<CDT, SizeFieldCriteria> mesher(cdt, criteria);
   mesher.set_seeds(seeds.begin(), seeds.end(), false);
   mesher.init();
@@ -324,20 +324,20 @@ OceanMesh mesh_polygon_domain(const PolygonDomain& domain_in, const MesherOption
       throw OptionError("mesh_polygon_domain: the mesh would exceed " + std::to_string(opt.max_triangles) +
                         " triangles (size function too small)");
   }
-  const auto t1 = Clock::now();
+}
 
-  // Extract the in-domain faces; nodes numbered in the triangulation's (deterministic) vertex order.
-  OceanMesh mesh;
-  mesh.title = domain_in.title;
-  mesh.crs.kind = CoordinateKind::Cartesian;
+/// The in-domain faces of `cdt` into mesh.xy and mesh.triangles, nodes numbered in the triangulation's
+/// (deterministic) vertex order. `fixed`: per node, whether it is an input vertex; `input_node[p][i]`: the node of
+/// vertex i of polygon p.
+void extract_mesh(CDT& cdt, const std::vector<DomainPolygon>& polys, OceanMesh& mesh, std::vector<char>& fixed,
+                  std::vector<std::vector<int>>& input_node) {
   for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f)
     if (f->is_in_domain())
       for (int k = 0; k < 3; ++k)
         f->vertex(k)->info().id = 0; // mark used
-  std::vector<std::vector<int>> input_node(polys.size());
+  input_node.assign(polys.size(), {});
   for (std::size_t p = 0; p < polys.size(); ++p)
     input_node[p].assign(polys[p].points.size(), -1);
-  std::vector<char> fixed;
   for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v) {
     if (v->info().id < 0) continue;
     v->info().id = static_cast<int>(mesh.xy.size());
@@ -348,12 +348,28 @@ OceanMesh mesh_polygon_domain(const PolygonDomain& domain_in, const MesherOption
   for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f)
     if (f->is_in_domain())
       mesh.triangles.push_back({f->vertex(0)->info().id, f->vertex(1)->info().id, f->vertex(2)->info().id});
+}
 
-  double q_cgal = mesh.triangles.empty() ? 0.0 : 1.0;
+/// The smallest mean ratio of the triangles of `mesh` (0 without triangles).
+double min_mean_ratio(const OceanMesh& mesh) {
+  double q = mesh.triangles.empty() ? 0.0 : 1.0;
   for (const auto& t : mesh.triangles)
-    q_cgal = std::min(q_cgal, mean_ratio(mesh.xy[t[0]], mesh.xy[t[1]], mesh.xy[t[2]]));
+    q = std::min(q, mean_ratio(mesh.xy[t[0]], mesh.xy[t[1]], mesh.xy[t[2]]));
+  return q;
+}
 
-  // Boundary edges with the water on the left: each boundary node has exactly one outgoing one (disjoint polygons).
+/// The boundary loop of each polygon: its mesh nodes from the polygon's first input vertex on, and per loop edge the
+/// input edge (normalised order) it lies on.
+struct BoundaryLoops {
+  std::vector<std::vector<int>> nodes;
+  std::vector<std::vector<int>> edge;
+};
+
+/// Walks each polygon's loop along the boundary edges with the water on the left (each boundary node has exactly one
+/// outgoing one: the polygons are disjoint). The input vertices must come in order, and every node in between lies
+/// on the input edge after the last input vertex seen; std::logic_error otherwise.
+BoundaryLoops walk_boundary_loops(const OceanMesh& mesh, const std::vector<DomainPolygon>& polys,
+                                  const std::vector<std::vector<int>>& input_node) {
   std::vector<std::pair<int, int>> half;
   half.reserve(mesh.triangles.size() * 3);
   for (const auto& t : mesh.triangles)
@@ -364,54 +380,106 @@ OceanMesh mesh_polygon_domain(const PolygonDomain& domain_in, const MesherOption
   for (const auto& [a, b] : half)
     if (!std::binary_search(half.begin(), half.end(), std::make_pair(b, a))) next[a] = b;
 
-  // Walk each polygon's loop from its first input vertex; the input vertices must come in order, and every node in
-  // between lies on the input edge after the last input vertex seen.
-  std::vector<std::vector<int>> loop_nodes(polys.size());
-  std::vector<std::vector<int>> loop_edge(polys.size()); // input edge index (normalised order) per loop edge
+  BoundaryLoops loops;
+  loops.nodes.resize(polys.size());
+  loops.edge.resize(polys.size());
   for (std::size_t p = 0; p < polys.size(); ++p) {
     const std::size_t n = polys[p].points.size();
     const int start = input_node[p][0];
     std::size_t expect = 0;
     int v = start;
     do {
-      if (v < 0 || loop_nodes[p].size() > mesh.xy.size())
+      if (v < 0 || loops.nodes[p].size() > mesh.xy.size())
         throw std::logic_error("mesh_polygon_domain: boundary loop of polygon " + std::to_string(p) + " is broken");
       if (expect < n && v == input_node[p][expect]) ++expect;
-      loop_nodes[p].push_back(v);
-      loop_edge[p].push_back(static_cast<int>(expect) - 1);
+      loops.nodes[p].push_back(v);
+      loops.edge[p].push_back(static_cast<int>(expect) - 1);
       v = next[v];
     } while (v != start);
     if (expect != n)
       throw std::logic_error("mesh_polygon_domain: boundary loop of polygon " + std::to_string(p) +
                              " does not follow its input vertices");
   }
+  return loops;
+}
 
-  // Curved boundaries: move the refinement points onto the curve (the sagitta is tiny against the element size), but
-  // never so far that a triangle inverts.
-  {
-    std::vector<std::vector<int>> star(mesh.xy.size());
-    for (int t = 0; t < static_cast<int>(mesh.triangles.size()); ++t)
-      for (int k : mesh.triangles[t])
-        star[k].push_back(t);
-    for (std::size_t p = 0; p < polys.size(); ++p) {
-      if (!polys[p].curve) continue;
-      const std::size_t n = polys[p].points.size();
-      const bool reversed = (p == 0) != (signed_area(poly_in(domain_in, p).points) > 0.0);
-      for (std::size_t k = 0; k < loop_nodes[p].size(); ++k) {
-        const int v = loop_nodes[p][k];
-        if (fixed[v]) continue; // an input vertex
-        const std::size_t e = static_cast<std::size_t>(loop_edge[p][k]);
-        const std::size_t e_in = reversed ? (2 * n - 2 - e) % n : e;
-        const Vec2 old = mesh.xy[v];
-        mesh.xy[v] = polys[p].curve(old, e_in);
-        bool ok = is_finite(mesh.xy[v]);
-        for (int t : star[v])
-          ok = ok && orient2d(mesh.xy[mesh.triangles[t][0]], mesh.xy[mesh.triangles[t][1]],
-                              mesh.xy[mesh.triangles[t][2]]) > 0.0;
-        if (!ok) mesh.xy[v] = old;
-      }
+/// Curved boundaries: moves the refinement points of each polygon with a `curve` onto it (the sagitta is tiny against
+/// the element size), but never so far that a triangle inverts. `domain` gives the polygons as given, whose edge
+/// indices `curve` takes.
+void snap_to_curves(OceanMesh& mesh, const std::vector<char>& fixed, const std::vector<DomainPolygon>& polys,
+                    const BoundaryLoops& loops, const PolygonDomain& domain) {
+  std::vector<std::vector<int>> star(mesh.xy.size());
+  for (int t = 0; t < static_cast<int>(mesh.triangles.size()); ++t)
+    for (int k : mesh.triangles[t])
+      star[k].push_back(t);
+  for (std::size_t p = 0; p < polys.size(); ++p) {
+    if (!polys[p].curve) continue;
+    const std::size_t n = polys[p].points.size();
+    const bool reversed = (p == 0) != (signed_area(poly_in(domain, p).points) > 0.0);
+    for (std::size_t k = 0; k < loops.nodes[p].size(); ++k) {
+      const int v = loops.nodes[p][k];
+      if (fixed[v]) continue; // an input vertex
+      const std::size_t e = static_cast<std::size_t>(loops.edge[p][k]);
+      const std::size_t e_in = reversed ? (2 * n - 2 - e) % n : e;
+      const Vec2 old = mesh.xy[v];
+      mesh.xy[v] = polys[p].curve(old, e_in);
+      bool ok = is_finite(mesh.xy[v]);
+      for (int t : star[v])
+        ok = ok && orient2d(mesh.xy[mesh.triangles[t][0]], mesh.xy[mesh.triangles[t][1]],
+                            mesh.xy[mesh.triangles[t][2]]) > 0.0;
+      if (!ok) mesh.xy[v] = old;
     }
   }
+}
+
+/// The boundary segments of all loops (loop_segments), in ADCIRC order: open sea, then mainland (and other land
+/// kinds), then islands; stable within each.
+std::vector<BoundarySegment> boundary_segments(const std::vector<DomainPolygon>& polys, const BoundaryLoops& loops) {
+  std::vector<BoundarySegment> segs;
+  for (std::size_t p = 0; p < polys.size(); ++p) {
+    std::vector<BoundaryKind> kinds;
+    for (int e : loops.edge[p])
+      kinds.push_back(polys[p].edge_kinds[e]);
+    loop_segments(loops.nodes[p], kinds, segs);
+  }
+  auto rank = [](const BoundarySegment& s) {
+    return s.kind == BoundaryKind::OpenSea ? 0 : s.kind == BoundaryKind::Island ? 2 : 1;
+  };
+  std::stable_sort(segs.begin(), segs.end(),
+                   [&](const BoundarySegment& a, const BoundarySegment& b) { return rank(a) < rank(b); });
+  return segs;
+}
+
+} // namespace
+
+OceanMesh mesh_polygon_domain(const PolygonDomain& domain_in, const MesherOptions& opt, MesherResult* stats) {
+  using Clock = std::chrono::steady_clock;
+  if (!domain_in.size) throw OptionError("mesh_polygon_domain: no size function");
+  if (!domain_in.depth) throw OptionError("mesh_polygon_domain: no depth function");
+  if (!(opt.shape_bound >= 0.0 && opt.shape_bound <= 0.125))
+    throw OptionError("mesh_polygon_domain: shape bound must lie in [0, 0.125] (CGAL's termination bound)");
+
+  const std::vector<DomainPolygon> polys = normalised_polygons(domain_in);
+  check_no_intersections(polys);
+  check_island_nesting(polys);
+
+  // Constrained Delaunay triangulation of the polygons, refined to the size function.
+  const auto t0 = Clock::now();
+  CDT cdt;
+  const std::vector<std::vector<CDT::Vertex_handle>> handles = insert_polygons(cdt, polys);
+  refine_to_size(cdt, island_seeds(cdt, handles), domain_in.size, opt);
+  const auto t1 = Clock::now();
+
+  OceanMesh mesh;
+  mesh.title = domain_in.title;
+  mesh.crs.kind = CoordinateKind::Cartesian;
+  std::vector<char> fixed;
+  std::vector<std::vector<int>> input_node;
+  extract_mesh(cdt, polys, mesh, fixed, input_node);
+  const double q_cgal = min_mean_ratio(mesh);
+
+  const BoundaryLoops loops = walk_boundary_loops(mesh, polys, input_node);
+  snap_to_curves(mesh, fixed, polys, loops, domain_in);
 
   ImproveOptions iopt;
   iopt.target_quality = opt.min_quality;
@@ -422,21 +490,7 @@ OceanMesh mesh_polygon_domain(const PolygonDomain& domain_in, const MesherOption
   mesh.depth.resize(mesh.xy.size());
   for (std::size_t i = 0; i < mesh.xy.size(); ++i)
     mesh.depth[i] = domain_in.depth(mesh.xy[i]);
-
-  std::vector<BoundarySegment> segs;
-  for (std::size_t p = 0; p < polys.size(); ++p) {
-    std::vector<BoundaryKind> kinds;
-    for (int e : loop_edge[p])
-      kinds.push_back(polys[p].edge_kinds[e]);
-    loop_segments(loop_nodes[p], kinds, segs);
-  }
-  // ADCIRC order: open sea, then mainland (and other land kinds), then islands.
-  auto rank = [](const BoundarySegment& s) {
-    return s.kind == BoundaryKind::OpenSea ? 0 : s.kind == BoundaryKind::Island ? 2 : 1;
-  };
-  std::stable_sort(segs.begin(), segs.end(),
-                   [&](const BoundarySegment& a, const BoundarySegment& b) { return rank(a) < rank(b); });
-  mesh.segments = std::move(segs);
+  mesh.segments = boundary_segments(polys, loops);
 
   if (stats) {
     stats->cgal_triangles = mesh.triangles.size();

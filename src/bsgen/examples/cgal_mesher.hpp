@@ -46,7 +46,7 @@ struct MesherOptions {
 };
 
 /// What the mesher achieved (optional output).
-struct MesherStats {
+struct MesherResult {
   std::size_t cgal_triangles = 0; ///< triangles after CGAL refinement
   double min_quality_cgal = 0.0;  ///< minimum mean ratio straight out of CGAL
   double min_quality = 0.0;       ///< minimum mean ratio of the returned mesh
@@ -65,6 +65,6 @@ struct MesherStats {
 /// inputs. Throws OptionError when the domain is malformed (polygon with < 3 points, kinds size mismatch, non-finite or
 /// repeated points, self-intersecting or mutually intersecting polygons, an island outside the outer polygon, missing
 /// size/depth function, a non-positive or non-finite size) or when the mesh would exceed opt.max_triangles.
-OceanMesh mesh_polygon_domain(const PolygonDomain& domain, const MesherOptions& opt = {}, MesherStats* stats = nullptr);
+OceanMesh mesh_polygon_domain(const PolygonDomain& domain, const MesherOptions& opt = {}, MesherResult* stats = nullptr);
 
 } // namespace bsgen

@@ -13,6 +13,7 @@
 #include "bsgen/core/error.hpp"
 #include "bsgen/examples/barrier_domain.hpp"
 #include "bsgen/examples/cgal_mesher.hpp"
+#include "bsgen/examples/polygon_detail.hpp"
 
 namespace bsgen {
 namespace {
@@ -309,15 +310,6 @@ bool clear_of(const std::vector<Vec2>& A, const std::vector<Vec2>& B, const Fiel
   return one_way(A, B) && one_way(B, A);
 }
 
-bool inside(Vec2 p, const std::vector<Vec2>& poly) {
-  bool in = false;
-  for (std::size_t i = 0, n = poly.size(), j = n - 1; i < n; j = i++) {
-    const Vec2 a = poly[i], b = poly[j];
-    if ((a.y > p.y) != (b.y > p.y) && p.x < (b.x - a.x) * (p.y - a.y) / (b.y - a.y) + a.x) in = !in;
-  }
-  return in;
-}
-
 struct Archipelago {
   ArchipelagoLayout layout;
   std::shared_ptr<Fields> fields;
@@ -426,7 +418,7 @@ bool draw_archipelago(unsigned seed, unsigned draw, double f, Archipelago& out) 
   // Clearances: islands inside the water, ≥ 2 local sizes from the mainland, the open sea and each other. The strait
   // passes this too (its width is 3 local sizes).
   for (std::size_t i = 0; i < L.islands.size(); ++i) {
-    if (!inside(L.islands[i].polygon.front(), L.outer)) return false;
+    if (!detail::point_in_polygon(L.islands[i].polygon.front(), L.outer)) return false;
     if (!clear_of(L.islands[i].polygon, L.outer, *F)) return false;
     for (std::size_t j = 0; j < i; ++j)
       if (!clear_of(L.islands[i].polygon, L.islands[j].polygon, *F)) return false;

@@ -83,6 +83,16 @@ double polygon_area(const std::vector<Vec2>& pts) {
   return 0.5 * a2;
 }
 
+/// The record of a loop whose segments start at index `first`, one segment per point of `pts` (in order): their
+/// count and the polygon's signed area.
+CoastLoop loop_record(int first, const std::vector<Vec2>& pts) {
+  CoastLoop loop;
+  loop.first = first;
+  loop.count = static_cast<int>(pts.size());
+  loop.signed_area = polygon_area(pts);
+  return loop;
+}
+
 // Crossing-number point-in-polygon for the nesting depth of from_loops (p is not on the polygon there).
 bool in_polygon(Vec2 p, const std::vector<Vec2>& pts) {
   bool in = false;
@@ -135,10 +145,7 @@ Coastline Coastline::from_loops(const std::vector<PolylineLoop>& input) {
         std::rotate(k.begin(), k.begin() + 1, k.end());
       }
     }
-    CoastLoop loop;
-    loop.first = static_cast<int>(c.segments_.size());
-    loop.count = static_cast<int>(p.size());
-    loop.signed_area = polygon_area(p);
+    const CoastLoop loop = loop_record(static_cast<int>(c.segments_.size()), p);
     const int li = static_cast<int>(c.loops_.size());
     for (int i = 0; i < loop.count; ++i) {
       CoastSegment s;
@@ -184,10 +191,7 @@ Coastline build_coastline(const OceanMesh& mesh) {
     std::vector<Vec2> pts;
     for (const auto& e : loop_edges)
       pts.push_back(mesh.xy[e.a]);
-    CoastLoop loop;
-    loop.first = static_cast<int>(c.segments_.size());
-    loop.count = static_cast<int>(loop_edges.size());
-    loop.signed_area = polygon_area(pts);
+    const CoastLoop loop = loop_record(static_cast<int>(c.segments_.size()), pts); // one point per edge
     const int li = static_cast<int>(c.loops_.size());
     // boundary_edges follows each loop in order; next/prev are still taken from the node ids so that they are right
     // by construction.

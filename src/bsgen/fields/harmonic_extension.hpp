@@ -22,7 +22,7 @@ struct HarmonicOptions {
   int coarsest_nodes = 9;
 };
 
-struct HarmonicReport {
+struct HarmonicResult {
   int levels = 0;            ///< grids in the hierarchy, the finest included
   int iterations = 0;        ///< preconditioned CG iterations on the finest grid
   double final_update = 0.0; ///< largest change of the last finest iteration
@@ -43,14 +43,14 @@ struct HarmonicReport {
 /// The free values are finally clamped to [min, max] of the fixed values (the maximum principle of the exact
 /// solution), which only trims round-off and unconverged overshoot.
 /// Throws OptionError if fixed.size() differs from the node count, no node is fixed, or an option is not positive.
-HarmonicReport harmonic_extension(ScalarGrid& grid, const std::vector<std::uint8_t>& fixed,
+HarmonicResult harmonic_extension(ScalarGrid& grid, const std::vector<std::uint8_t>& fixed,
                                   const HarmonicOptions& options = {});
 
 /// harmonic_extension of two fields that share one mask (size and depth of a mesh) in one solve: every sweep updates
 /// both with 2-wide SIMD, each field keeps its own CG coefficients and tolerance, and each stops (is frozen) once it
 /// has converged, so every field comes out bit-identical to harmonic_extension on it alone. Returns the two reports.
 /// Throws OptionError as harmonic_extension, or if the grids differ in node counts.
-std::array<HarmonicReport, 2> harmonic_extension_pair(ScalarGrid& first, ScalarGrid& second,
+std::array<HarmonicResult, 2> harmonic_extension_pair(ScalarGrid& first, ScalarGrid& second,
                                                       const std::vector<std::uint8_t>& fixed,
                                                       const HarmonicOptions& options = {});
 

@@ -185,11 +185,11 @@ std::size_t rasterise(const OceanMesh& mesh, const std::vector<double>& values, 
 }
 
 ScalarGrid build_field(const OceanMesh& mesh, const std::vector<double>& values, const ScalarGrid& geometry,
-                       const HarmonicOptions& options, HarmonicReport* report) {
+                       const HarmonicOptions& options, HarmonicResult* report) {
   ScalarGrid grid(geometry.box(), geometry.nx(), geometry.ny());
   std::vector<std::uint8_t> fixed;
   if (rasterise(mesh, values, grid, fixed) == 0) fix_nearest_nodes<1>(mesh, {&values}, {&grid}, fixed);
-  const HarmonicReport r = harmonic_extension(grid, fixed, options);
+  const HarmonicResult r = harmonic_extension(grid, fixed, options);
   if (report) *report = r;
   return grid;
 }

@@ -51,7 +51,7 @@ std::size_t rasterise(const OceanMesh& mesh, const std::vector<double>& vertex_v
 /// A field on `grid`'s geometry: rasterise `vertex_values`, then extend harmonically. If no grid node lies in a
 /// triangle (a grid coarser than the mesh), the nearest node of each vertex is fixed to that vertex's value instead.
 ScalarGrid build_field(const OceanMesh& mesh, const std::vector<double>& vertex_values, const ScalarGrid& geometry,
-                       const HarmonicOptions& options = {}, HarmonicReport* report = nullptr);
+                       const HarmonicOptions& options = {}, HarmonicResult* report = nullptr);
 
 struct MeshFields {
   ScalarGrid size;  ///< h: mean incident edge length, metres

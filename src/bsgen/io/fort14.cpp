@@ -234,6 +234,27 @@ private:
     lines_.segment.push_back(std::move(seg_lines));
   }
 
+  /// Reads `nseg` segments of plain node lists, each a header "count [code]" and `count` node lines (the open and the
+  /// generic boundaries), named "<label> k" in messages; a code that is not an int keeps 0. `kind_of(code)` gives
+  /// the segment's kind. Returns the sum of their counts.
+  template <class KindOf>
+  long long read_node_lists(long long nseg, const std::string& label, SegmentSource source, KindOf kind_of) {
+    long long sum = 0;
+    for (long long k = 0; k < nseg; ++k) {
+      const std::string what = label + " " + std::to_string(k + 1);
+      auto h = fields(what + " header");
+      BoundarySegment seg;
+      seg.source = source;
+      const long long n = count(h[0], "number of nodes of " + what);
+      if (h.size() > 1)
+        if (auto code = try_int(h[1]); code && *code >= INT_MIN && *code <= INT_MAX) seg.code = static_cast<int>(*code);
+      seg.kind = kind_of(seg.code);
+      sum += n;
+      read_segment_nodes(seg, n, 0, false, what + " node lines");
+    }
+    return sum;
+  }
+
   /// ADCIRC reads each segment by its own count and only warns when a header total disagrees: so does bsgen.
   void check_total(long long total, long long sum, std::size_t total_line, const char* name) {
     if (total == sum) return;
@@ -263,20 +284,9 @@ private:
       const long long nope = count(f[0], "NOPE (number of open boundary segments)");
       const long long neta = count_line("NETA (number of open boundary nodes)");
       const std::size_t neta_line = in_.line_number();
-      long long sum = 0;
-      for (long long k = 0; k < nope; ++k) {
-        const std::string what = "open boundary segment " + std::to_string(k + 1);
-        auto h = fields(what + " header");
-        BoundarySegment seg;
-        seg.source = SegmentSource::OpenList;
-        const long long n = count(h[0], "number of nodes of " + what);
-        if (h.size() > 1)
-          if (auto flag = try_int(h[1]); flag && *flag >= INT_MIN && *flag <= INT_MAX)
-            seg.code = static_cast<int>(*flag);
-        seg.kind = seg.code == 100 ? BoundaryKind::River : BoundaryKind::OpenSea;
-        sum += n;
-        read_segment_nodes(seg, n, 0, false, what + " node lines");
-      }
+      const long long sum = read_node_lists(nope, "open boundary segment", SegmentSource::OpenList, [](int code) {
+        return code == 100 ? BoundaryKind::River : BoundaryKind::OpenSea;
+      });
       check_total(neta, sum, neta_line, "NETA");
     }
 
@@ -329,19 +339,8 @@ private:
       const long long ngen = count(TextReader::split(*line)[0], "NGEN (number of generic boundary segments)");
       const long long nngen = count_line("NNGEN (number of generic boundary nodes)");
       const std::size_t nngen_line = in_.line_number();
-      long long sum = 0;
-      for (long long k = 0; k < ngen; ++k) {
-        const std::string what = "generic boundary segment " + std::to_string(k + 1);
-        auto h = fields(what + " header");
-        BoundarySegment seg;
-        seg.source = SegmentSource::GenericList;
-        seg.kind = BoundaryKind::Other;
-        const long long n = count(h[0], "number of nodes of " + what);
-        if (h.size() > 1)
-          if (auto ib = try_int(h[1]); ib && *ib >= INT_MIN && *ib <= INT_MAX) seg.code = static_cast<int>(*ib);
-        sum += n;
-        read_segment_nodes(seg, n, 0, false, what + " node lines");
-      }
+      const long long sum = read_node_lists(ngen, "generic boundary segment", SegmentSource::GenericList,
+                                            [](int) { return BoundaryKind::Other; });
       check_total(nngen, sum, nngen_line, "NNGEN");
     }
 

@@ -1,6 +1,7 @@
 #include "bsgen/io/fort15.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -8,6 +9,7 @@
 #include <optional>
 #include <sstream>
 #include <string_view>
+#include <utility>
 
 #include "bsgen/io/text_reader.hpp"
 
@@ -167,6 +169,19 @@ private:
     return std::string(f[0]);
   }
 
+  /// One constituent of a forcing list: its name line (`name_what`), then a line of at least N numbers whose names
+  /// `values` lists, separated by single spaces (also the description of the line in messages).
+  template <std::size_t N>
+  std::pair<std::string, std::array<double, N>> constituent(std::string_view name_what, std::string_view values) {
+    std::string name = name_line(name_what);
+    auto f = fields(values, N);
+    const std::vector<std::string_view> names = TextReader::split(values);
+    std::array<double, N> v{};
+    for (std::size_t i = 0; i < N; ++i)
+      v[i] = reader_.parse_double(f[i], names[i]);
+    return {std::move(name), v};
+  }
+
   // ---- dialect-specific headers ------------------------------------------------------------------------------
   void ihot_line() {
     auto f = fields("IHOT");
@@ -305,28 +320,16 @@ private:
     const int ntif = count("NTIF");
     f_.tidal_potential_lines.begin = index();
     for (int k = 0; k < ntif; ++k) {
-      TidalPotentialConstituent c;
-      c.name = name_line("TIPOTAG (tidal potential constituent name)");
-      auto f = fields("TPK AMIGT ETRF FFT FACET", 5);
-      c.tpk = reader_.parse_double(f[0], "TPK");
-      c.amigt = reader_.parse_double(f[1], "AMIGT");
-      c.etrf = reader_.parse_double(f[2], "ETRF");
-      c.fft = reader_.parse_double(f[3], "FFT");
-      c.facet = reader_.parse_double(f[4], "FACET");
-      f_.tidal_potential.push_back(std::move(c));
+      auto [name, v] = constituent<5>("TIPOTAG (tidal potential constituent name)", "TPK AMIGT ETRF FFT FACET");
+      f_.tidal_potential.push_back({std::move(name), v[0], v[1], v[2], v[3], v[4]});
     }
     f_.tidal_potential_lines.end = index() + 1;
 
     const int nbfr = count("NBFR");
     f_.boundary_forcing_lines.begin = index();
     for (int k = 0; k < nbfr; ++k) {
-      BoundaryForcingConstituent c;
-      c.name = name_line("BOUNTAG (boundary forcing constituent name)");
-      auto f = fields("AMIG FF FACE", 3);
-      c.frequency = reader_.parse_double(f[0], "AMIG");
-      c.nodal_factor = reader_.parse_double(f[1], "FF");
-      c.equilibrium_arg_deg = reader_.parse_double(f[2], "FACE");
-      f_.boundary_forcing.push_back(std::move(c));
+      auto [name, v] = constituent<3>("BOUNTAG (boundary forcing constituent name)", "AMIG FF FACE");
+      f_.boundary_forcing.push_back({std::move(name), v[0], v[1], v[2], {}, {}}); // the EMO/EFA table follows
     }
     f_.forcing_table_lines.begin = f_.forcing_table_lines.end = index() + 1;
     bool tables = nbfr > 0;

@@ -27,6 +27,21 @@ std::string quote(std::string_view s) {
     if (static_cast<unsigned char>(c) < 32 || static_cast<unsigned char>(c) > 126) c = '?';
   return "'" + q + (s.size() > 40 ? "...'" : "'");
 }
+
+/// `text` (the characters of `field`, perhaps rewritten) read whole as a T after one optional leading '+'; throws
+/// through `r` "<what>: <noun> out of range 'field'" or "<what>: expected <a_noun>, found 'field'".
+template <class T>
+T parse_whole(const TextReader& r, std::string_view text, std::string_view field, std::string_view what,
+              const char* noun, const char* a_noun) {
+  T v = 0;
+  const char* b = text.data();
+  const char* e = b + text.size();
+  if (b != e && *b == '+') ++b;
+  auto [p, ec] = std::from_chars(b, e, v);
+  if (ec == std::errc::result_out_of_range) r.fail(std::string(what) + ": " + noun + " out of range " + quote(field));
+  if (ec != std::errc() || p != e) r.fail(std::string(what) + ": expected " + a_noun + ", found " + quote(field));
+  return v;
+}
 } // namespace
 
 TextReader::TextReader(const std::string& path, char comment) : file_(path), comment_(comment) {
@@ -101,14 +116,7 @@ std::vector<std::string_view> TextReader::split(std::string_view line) {
 }
 
 long long TextReader::parse_int(std::string_view field, std::string_view what) const {
-  long long v = 0;
-  const char* b = field.data();
-  const char* e = b + field.size();
-  if (b != e && *b == '+') ++b;
-  auto [p, ec] = std::from_chars(b, e, v);
-  if (ec == std::errc::result_out_of_range) fail(std::string(what) + ": integer out of range " + quote(field));
-  if (ec != std::errc() || p != e) fail(std::string(what) + ": expected an integer, found " + quote(field));
-  return v;
+  return parse_whole<long long>(*this, field, field, what, "integer", "an integer");
 }
 
 double TextReader::parse_double(std::string_view field, std::string_view what) const {
@@ -116,13 +124,7 @@ double TextReader::parse_double(std::string_view field, std::string_view what) c
   std::string s(field);
   for (char& c : s)
     if (c == 'd' || c == 'D') c = 'e';
-  double v = 0.0;
-  const char* b = s.data();
-  const char* e = b + s.size();
-  if (b != e && *b == '+') ++b;
-  auto [p, ec] = std::from_chars(b, e, v);
-  if (ec == std::errc::result_out_of_range) fail(std::string(what) + ": number out of range " + quote(field));
-  if (ec != std::errc() || p != e) fail(std::string(what) + ": expected a number, found " + quote(field));
+  const double v = parse_whole<double>(*this, s, field, what, "number", "a number");
   if (!std::isfinite(v)) fail(std::string(what) + ": not a finite number " + quote(field));
   return v;
 }

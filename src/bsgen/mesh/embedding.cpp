@@ -8,6 +8,7 @@
 
 #include "bsgen/geometry/box_grid.hpp"
 #include "bsgen/geometry/predicates.hpp"
+#include "bsgen/mesh/topology.hpp"
 
 namespace bsgen {
 namespace {
@@ -106,10 +107,12 @@ std::vector<std::array<int, 2>> overlapping_pairs_brute_force(std::span<const Ve
   return out;
 }
 
-EmbeddingCheck check_embedding(std::span<const Vec2> xy, std::span<const Tri> tris) {
-  EmbeddingCheck res;
+namespace {
+
+/// The exact orientation of every triangle: the clockwise ones into res.inverted, the zero-area ones into
+/// res.degenerate; returns per triangle whether it is counter-clockwise.
+std::vector<std::uint8_t> orientations(std::span<const Vec2> xy, std::span<const Tri> tris, EmbeddingCheck& res) {
   const int nt = static_cast<int>(tris.size());
-  const int nv = static_cast<int>(xy.size());
   std::vector<std::uint8_t> ok(tris.size(), 0);
 #pragma omp parallel for schedule(static)
   for (int t = 0; t < nt; ++t)
@@ -121,21 +124,14 @@ EmbeddingCheck check_embedding(std::span<const Vec2> xy, std::span<const Tri> tr
       res.degenerate.push_back(t);
   for (int t = 0; t < nt; ++t)
     ok[t] = ok[t] == 2;
+  return ok;
+}
 
-  // Vertex → triangles, then the boundary half-edges: a → b with no triangle holding b → a.
-  std::vector<int> off(static_cast<std::size_t>(nv) + 1, 0);
-  for (const Tri& t : tris)
-    for (const int v : t)
-      ++off[static_cast<std::size_t>(v) + 1];
-  for (int v = 0; v < nv; ++v)
-    off[v + 1] += off[v];
-  std::vector<int> list(static_cast<std::size_t>(off[nv]));
-  {
-    std::vector<int> fill(off.begin(), off.end() - 1);
-    for (int t = 0; t < nt; ++t)
-      for (const int v : tris[t])
-        list[static_cast<std::size_t>(fill[v]++)] = t;
-  }
+/// Per half-edge 3·t + k: whether it is a boundary half-edge, a → b with not exactly one triangle holding b → a.
+std::vector<std::uint8_t> boundary_half_edges(std::span<const Tri> tris, const VertexTriangles& vt) {
+  const int nt = static_cast<int>(tris.size());
+  const std::vector<int>& off = vt.offsets;
+  const std::vector<int>& list = vt.triangles;
   std::vector<std::uint8_t> boundary_half(3 * tris.size(), 0);
 #pragma omp parallel for schedule(static)
   for (int t = 0; t < nt; ++t)
@@ -149,12 +145,17 @@ EmbeddingCheck check_embedding(std::span<const Vec2> xy, std::span<const Tri> tr
       }
       boundary_half[3 * t + k] = twins != 1;
     }
-  std::vector<std::uint8_t> on_boundary(static_cast<std::size_t>(nv), 0);
-  for (int t = 0; t < nt; ++t)
-    for (int k = 0; k < 3; ++k)
-      if (boundary_half[3 * t + k]) on_boundary[tris[t][k]] = on_boundary[tris[t][(k + 1) % 3]] = 1;
+  return boundary_half;
+}
 
-  // Local injectivity: the corner angles at each vertex (only where all its triangles are counter-clockwise).
+/// Local injectivity: the corner angles at each vertex (only where all its triangles are counter-clockwise, `ok`);
+/// the interior vertices whose sum is not 2π into res.bad_vertices, bad_angle_sums and bad_on_boundary.
+void check_angle_sums(std::span<const Vec2> xy, std::span<const Tri> tris, const VertexTriangles& vt,
+                      const std::vector<std::uint8_t>& ok, const std::vector<std::uint8_t>& on_boundary,
+                      EmbeddingCheck& res) {
+  const int nv = static_cast<int>(xy.size());
+  const std::vector<int>& off = vt.offsets;
+  const std::vector<int>& list = vt.triangles;
   std::vector<std::uint8_t> bad_vertex(static_cast<std::size_t>(nv), 0);
   std::vector<double> angle_sum(static_cast<std::size_t>(nv), 0.0);
 #pragma omp parallel for schedule(dynamic, 2048)
@@ -175,8 +176,8 @@ EmbeddingCheck check_embedding(std::span<const Vec2> xy, std::span<const Tri> tr
     if (!all_ok) continue;
     constexpr double two_pi = 2.0 * std::numbers::pi;
     // A boundary vertex whose fan turns past 2π puts one of its boundary edges into the interior of its last or first
-    // triangle, which the boundary-edge test below finds exactly; its angle sum near 2π (a spike of zero width) is
-    // beyond what a sum of rounded angles can decide, so only interior vertices are judged here.
+    // triangle, which the boundary-edge test finds exactly; its angle sum near 2π (a spike of zero width) is beyond
+    // what a sum of rounded angles can decide, so only interior vertices are judged here.
     bad_vertex[v] = !on_boundary[v] && std::fabs(sum - two_pi) > 1e-6;
     angle_sum[v] = sum;
   }
@@ -186,46 +187,57 @@ EmbeddingCheck check_embedding(std::span<const Vec2> xy, std::span<const Tri> tr
       res.bad_angle_sums.push_back(angle_sum[v]);
       res.bad_on_boundary.push_back(on_boundary[v]);
     }
+}
 
-  // Boundary edges against the interiors of the triangles they do not belong to.
+/// Boundary edges against the interiors of the counter-clockwise triangles they do not belong to: per triangle,
+/// whether it is crossed by one or owns one that crosses another, or lies at a bad vertex (`bad_vertices`).
+std::vector<std::uint8_t> flag_crossings(std::span<const Vec2> xy, std::span<const Tri> tris,
+                                         const std::vector<std::uint8_t>& boundary_half,
+                                         const std::vector<std::uint8_t>& ok, const VertexTriangles& vt,
+                                         const std::vector<int>& bad_vertices) {
+  const int nt = static_cast<int>(tris.size());
   std::vector<std::array<int, 3>> bedges; // a, b, owner triangle
   for (int t = 0; t < nt; ++t)
     for (int k = 0; k < 3; ++k)
       if (boundary_half[3 * t + k]) bedges.push_back({tris[t][k], tris[t][(k + 1) % 3], t});
   std::vector<std::uint8_t> flagged(tris.size(), 0);
-  for (const int v : res.bad_vertices)
-    for (int i = off[v]; i < off[v + 1]; ++i)
-      flagged[list[i]] = 1;
-  if (!bedges.empty()) {
-    std::vector<Box2> eboxes(bedges.size());
-    for (std::size_t e = 0; e < bedges.size(); ++e) {
-      const Vec2 a = xy[bedges[e][0]], b = xy[bedges[e][1]];
-      eboxes[e] = segment_box(a, b);
-    }
-    const BoxGrid grid(eboxes, 2.0 * mean_box_extent(eboxes), 4 * bedges.size() + 16);
-    std::vector<std::uint8_t> owner_flag(bedges.size(), 0);
-#pragma omp parallel for schedule(dynamic, 1024)
-    for (int t = 0; t < nt; ++t) {
-      if (!ok[t]) continue;
-      const Tri& tr = tris[t];
-      const auto box = tri_box(xy, tr);
-      grid.visit(box, [&](int e) {
-        const int a = bedges[e][0], b = bedges[e][1];
-        const bool has_a = a == tr[0] || a == tr[1] || a == tr[2];
-        const bool has_b = b == tr[0] || b == tr[1] || b == tr[2];
-        if ((has_a && has_b) || !boxes_meet(box, eboxes[e])) return;
-        if (segment_meets_triangle_interior(xy[a], xy[b], xy[tr[0]], xy[tr[1]], xy[tr[2]])) {
-          flagged[t] = 1;
-          owner_flag[e] = 1; // a benign race: every writer stores 1
-        }
-      });
-    }
-    for (std::size_t e = 0; e < bedges.size(); ++e)
-      if (owner_flag[e]) flagged[bedges[e][2]] = 1;
+  for (const int v : bad_vertices)
+    for (int i = vt.offsets[v]; i < vt.offsets[v + 1]; ++i)
+      flagged[vt.triangles[i]] = 1;
+  if (bedges.empty()) return flagged;
+  std::vector<Box2> eboxes(bedges.size());
+  for (std::size_t e = 0; e < bedges.size(); ++e) {
+    const Vec2 a = xy[bedges[e][0]], b = xy[bedges[e][1]];
+    eboxes[e] = segment_box(a, b);
   }
-  if (std::find(flagged.begin(), flagged.end(), 1) == flagged.end()) return res;
+  const BoxGrid grid(eboxes, 2.0 * mean_box_extent(eboxes), 4 * bedges.size() + 16);
+  std::vector<std::uint8_t> owner_flag(bedges.size(), 0);
+#pragma omp parallel for schedule(dynamic, 1024)
+  for (int t = 0; t < nt; ++t) {
+    if (!ok[t]) continue;
+    const Tri& tr = tris[t];
+    const auto box = tri_box(xy, tr);
+    grid.visit(box, [&](int e) {
+      const int a = bedges[e][0], b = bedges[e][1];
+      const bool has_a = a == tr[0] || a == tr[1] || a == tr[2];
+      const bool has_b = b == tr[0] || b == tr[1] || b == tr[2];
+      if ((has_a && has_b) || !boxes_meet(box, eboxes[e])) return;
+      if (segment_meets_triangle_interior(xy[a], xy[b], xy[tr[0]], xy[tr[1]], xy[tr[2]])) {
+        flagged[t] = 1;
+        owner_flag[e] = 1; // a benign race: every writer stores 1
+      }
+    });
+  }
+  for (std::size_t e = 0; e < bedges.size(); ++e)
+    if (owner_flag[e]) flagged[bedges[e][2]] = 1;
+  return flagged;
+}
 
-  // The overlapping pairs: from the flagged triangles out through the overlap relation.
+/// The overlapping pairs into res.overlapping (sorted, unique): from the flagged counter-clockwise triangles out
+/// through the overlap relation.
+void collect_overlaps(std::span<const Vec2> xy, std::span<const Tri> tris, const std::vector<std::uint8_t>& ok,
+                      const std::vector<std::uint8_t>& flagged, EmbeddingCheck& res) {
+  const int nt = static_cast<int>(tris.size());
   std::vector<Box2> boxes(tris.size());
   for (int t = 0; t < nt; ++t)
     boxes[t] = tri_box(xy, tris[t]);
@@ -251,6 +263,23 @@ EmbeddingCheck check_embedding(std::span<const Vec2> xy, std::span<const Tri> tr
   }
   std::sort(res.overlapping.begin(), res.overlapping.end());
   res.overlapping.erase(std::unique(res.overlapping.begin(), res.overlapping.end()), res.overlapping.end());
+}
+
+} // namespace
+
+EmbeddingCheck check_embedding(std::span<const Vec2> xy, std::span<const Tri> tris) {
+  EmbeddingCheck res;
+  const std::vector<std::uint8_t> ok = orientations(xy, tris, res);
+  const VertexTriangles vt = vertex_triangles(static_cast<int>(xy.size()), tris);
+  const std::vector<std::uint8_t> boundary_half = boundary_half_edges(tris, vt);
+  std::vector<std::uint8_t> on_boundary(xy.size(), 0);
+  for (std::size_t t = 0; t < tris.size(); ++t)
+    for (int k = 0; k < 3; ++k)
+      if (boundary_half[3 * t + k]) on_boundary[tris[t][k]] = on_boundary[tris[t][(k + 1) % 3]] = 1;
+  check_angle_sums(xy, tris, vt, ok, on_boundary, res);
+  const std::vector<std::uint8_t> flagged = flag_crossings(xy, tris, boundary_half, ok, vt, res.bad_vertices);
+  if (std::find(flagged.begin(), flagged.end(), 1) == flagged.end()) return res;
+  collect_overlaps(xy, tris, ok, flagged, res);
   return res;
 }
 

@@ -17,8 +17,8 @@ struct Sample {
   double rel = 0.0;
 };
 
-DistanceSummary summarise(std::vector<Sample>& s) {
-  DistanceSummary out;
+DistanceStats summarise(std::vector<Sample>& s) {
+  DistanceStats out;
   out.samples = s.size();
   if (s.empty()) return out;
   double sum = 0, sum_rel = 0;
@@ -44,7 +44,7 @@ DistanceSummary summarise(std::vector<Sample>& s) {
 }
 
 /// Distances from the ends and midpoints of `from`'s segments to `to`, absolute and over h at the sample.
-DistanceSummary sample_distances(const Coastline& from, const Coastline& to, const ScalarGrid& size) {
+DistanceStats sample_distances(const Coastline& from, const Coastline& to, const ScalarGrid& size) {
   const auto& segs = from.segments();
   std::vector<Sample> s(segs.size() * 2);
 #pragma omp parallel for schedule(dynamic, 256)
@@ -100,7 +100,7 @@ Fidelity measure_fidelity(std::span<const Vec2> nodes, std::span<const std::arra
   if (act.triangles.empty() || coast.empty()) return f;
   // The active boundary and its distances, and a spatial index of the whole grid (10⁵–10⁶ triangles): two
   // independent jobs, one per core. A lattice point is covered when an active grid triangle holds it (locate_if: no
-  // second index over the active triangles, 70 ms less at 4000 × 128).
+  // second index over the active triangles).
   OceanMesh full;
   full.xy.assign(nodes.begin(), nodes.end());
   full.triangles.assign(triangles.begin(), triangles.end());

@@ -27,7 +27,7 @@
 
 namespace bsgen {
 
-struct DistanceSummary {
+struct DistanceStats {
   double max = 0.0, mean = 0.0, p95 = 0.0;                            ///< metres
   double max_relative = 0.0, mean_relative = 0.0, p95_relative = 0.0; ///< over the input's h at the sample
   std::size_t samples = 0;
@@ -44,8 +44,8 @@ struct IslandFidelity {
 };
 
 struct Fidelity {
-  DistanceSummary grid_to_coast;
-  DistanceSummary coast_to_grid;
+  DistanceStats grid_to_coast;
+  DistanceStats coast_to_grid;
   double hausdorff = 0.0;          ///< max of both maxima, metres
   double hausdorff_relative = 0.0; ///< max of both relative maxima
   IslandFidelity islands;

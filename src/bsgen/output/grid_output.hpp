@@ -12,6 +12,7 @@
 
 #include "bsgen/io/fort15.hpp"
 #include "bsgen/output/exastencils.hpp"
+#include "bsgen/output/grid_writer.hpp"
 #include "bsgen/output/vtu.hpp"
 #include "bsgen/pipeline/generate.hpp"
 #include "bsgen/report/grid_report.hpp"
@@ -24,30 +25,11 @@ namespace bsgen::output {
 /// `tide_phase_<name>` per constituent (open-sea nodes; 0 elsewhere), `on_skeleton` (1 on block sides and corners).
 VtuData grid_vtu(const GeneratedGrid& g, const GridReport& r);
 
-/// What the writers need besides the grid.
-struct OutputContext {
-  std::string name = "grid";          ///< ExaStencils name (<name>.bsg) and picture title prefix
-  CoordinateSystem input_crs;         ///< the input's coordinates: grid.14 and grid.nc lon/lat go back to them
-  const io::Fort15* fort15 = nullptr; ///< rewritten as grid.15 when given
-  const io::Fort17* fort17 = nullptr; ///< the input's fort.17: grid.17 is written when given
-  /// The input mesh (metres, the one g.coast was built from): the stage figure, and grid.14 keeps its segments'
-  /// IBTYPEs (output/adcirc_output.hpp).
-  const OceanMesh* input = nullptr;
-  std::string title;                  ///< grid.14 title and grid.nc `title` (empty: a generic one)
-  bool drop_outside_stations = false; ///< grid.15: drop fort.15 stations outside the grid instead of moving them
-  /// Receives one line per output skipped or changed in a way the user should hear of (ExaStencils files skipped,
-  /// stations moved or dropped, boundary types that could not be kept); the CLI prints them.
-  std::vector<std::string>* notes = nullptr;
-  bool stages = false;      ///< also write stages.png (Fig. 1) and cfl.png
-  std::optional<BBox> zoom; ///< detail box (metres, grid.vtu coordinates) for every picture
-  std::string config_toml;  ///< the effective configuration, written as config.toml when not empty
-};
-
 /// The ExaStencils writer's input for a generated grid: its blocks, rank partition, mask codes, fragment side kinds
 /// and open-sea forcing, under `name` (<name>.bsg). Points into `g`, which must outlive the result.
 ExaStencilsData exastencils_data(const GeneratedGrid& g, const std::string& name);
 
-/// Writes into `dir` (created if needed), each file whole or not at all:
+/// Writes into `dir` (created if needed) with every writer of grid_writers(), each file whole or not at all:
 ///  - grid.vtu (above), overview.png (blocks coloured by rank, masked triangles red, the coastline), quality.png
 ///    (histogram of the active triangles' mean ratio); with `stages`: stages.png (input, simplified, remeshed, quad
 ///    blocks, refined and adapted grid, masked grid: the paper's Fig. 1) and cfl.png (CFL quotient, log scale);

@@ -149,35 +149,41 @@ void VtuData::add_cell(const std::vector<int>& nodes, VtkCell type) {
   types.push_back(static_cast<std::uint8_t>(type));
 }
 
-void VtuData::add_point_scalars(std::string name, std::vector<double> values) {
-  auto a = make_array(std::move(name), VtuArray::Type::Float64, 1);
+namespace {
+
+/// A Float64 array of `comps` components per tuple.
+VtuArray f64_array(std::string name, int comps, std::vector<double> values) {
+  auto a = make_array(std::move(name), VtuArray::Type::Float64, comps);
   a.f64 = std::move(values);
-  point_data.push_back(std::move(a));
+  return a;
+}
+
+/// An Int32 array of one component.
+VtuArray i32_array(std::string name, std::vector<std::int32_t> values) {
+  auto a = make_array(std::move(name), VtuArray::Type::Int32, 1);
+  a.i32 = std::move(values);
+  return a;
+}
+
+} // namespace
+
+void VtuData::add_point_scalars(std::string name, std::vector<double> values) {
+  point_data.push_back(f64_array(std::move(name), 1, std::move(values)));
 }
 void VtuData::add_point_ints(std::string name, std::vector<std::int32_t> values) {
-  auto a = make_array(std::move(name), VtuArray::Type::Int32, 1);
-  a.i32 = std::move(values);
-  point_data.push_back(std::move(a));
+  point_data.push_back(i32_array(std::move(name), std::move(values)));
 }
 void VtuData::add_point_vectors(std::string name, const std::vector<std::array<double, 3>>& values) {
-  auto a = make_array(std::move(name), VtuArray::Type::Float64, 3);
-  a.f64 = flatten(values);
-  point_data.push_back(std::move(a));
+  point_data.push_back(f64_array(std::move(name), 3, flatten(values)));
 }
 void VtuData::add_cell_scalars(std::string name, std::vector<double> values) {
-  auto a = make_array(std::move(name), VtuArray::Type::Float64, 1);
-  a.f64 = std::move(values);
-  cell_data.push_back(std::move(a));
+  cell_data.push_back(f64_array(std::move(name), 1, std::move(values)));
 }
 void VtuData::add_cell_ints(std::string name, std::vector<std::int32_t> values) {
-  auto a = make_array(std::move(name), VtuArray::Type::Int32, 1);
-  a.i32 = std::move(values);
-  cell_data.push_back(std::move(a));
+  cell_data.push_back(i32_array(std::move(name), std::move(values)));
 }
 void VtuData::add_cell_vectors(std::string name, const std::vector<std::array<double, 3>>& values) {
-  auto a = make_array(std::move(name), VtuArray::Type::Float64, 3);
-  a.f64 = flatten(values);
-  cell_data.push_back(std::move(a));
+  cell_data.push_back(f64_array(std::move(name), 3, flatten(values)));
 }
 
 void write_vtu(const std::string& path, const VtuData& d) {

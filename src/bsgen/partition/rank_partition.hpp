@@ -1,7 +1,7 @@
 #pragma once
-// Assignment of the N_B fragments of a block grid to P MPI ranks.
+// Assignment of the N_B fragments (blocks) of a block grid to P MPI ranks.
 //
-// A parallel solver gives every rank one "block" (a set of fragments); halo data is exchanged across every fragment
+// A parallel solver gives every rank one rank set of fragments (the ExaStencils files call it a "block"); halo data is exchanged across every fragment
 // side whose two fragments live on different ranks, so the number of such shared sides is the communication volume
 // to minimise, and the per-rank work is what to balance. ExaStencils requires exactly N_B/P fragments per rank
 // (BalanceMode::Fragments); a solver that skips masked cells is balanced by active triangles instead

@@ -32,8 +32,8 @@ struct BlockStructure {
   /// structure was built again from the unchanged input (simplify.channel_triangles is then 0).
   bool channels_reopened = false;
   RemeshResult remesh;
-  BlossomQuadReport blossom;          ///< blossom.quality: before smoothing
-  QuadSmoothingReport quad_smoothing; ///< .after: the final quads (= .before when disabled)
+  BlossomQuadResult blossom;          ///< blossom.quality: before smoothing
+  QuadSmoothingResult quad_smoothing; ///< .after: the final quads (= .before when disabled)
   int parity_splits = 0;
   std::vector<StageTiming> timings; ///< per stage, in order
   ComponentMode component_mode = ComponentMode::All;
@@ -44,7 +44,7 @@ struct BlockStructure {
 /// (stage "fields") unless `fields` is given; the coastline that channel closing measures widths against is built from
 /// it unless `coast` (the same mesh's) is given. `beside_fields`, when set, is an independent job of the caller's (it
 /// may read `metric_mesh` and must not touch the result): it runs on the second core while the size field is
-/// extended, which is sequential (about 0.15 s at the Mediterranean), or first when `fields` is given. `coast` is
+/// extended, which is sequential, or first when `fields` is given. `coast` is
 /// read only after `beside_fields` has returned, so that job may build it.
 /// A mesh of several separate water bodies gets the N_B blocks shared among them by area (build_body_blocks), or,
 /// with options.components == Largest, only its largest body is used (then `coast`, if given, must be that body's).

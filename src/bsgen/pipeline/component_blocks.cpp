@@ -82,8 +82,9 @@ void add_quality(QuadQualityStats& into, const QuadQualityStats& q) {
   into.invalid += q.invalid;
 }
 
-/// `b`'s nodes, triangles and segments appended to `a` (b's node indices shifted by a's node count).
-void append_mesh(OceanMesh& a, const OceanMesh& b) {
+/// `b`'s nodes and depths appended to `a` (which takes b's title and coordinates when empty); returns a's node count
+/// before, the shift of b's node indices.
+template <class Mesh> int append_nodes(Mesh& a, const Mesh& b) {
   const int off = static_cast<int>(a.xy.size());
   if (a.xy.empty()) {
     a.title = b.title;
@@ -91,6 +92,12 @@ void append_mesh(OceanMesh& a, const OceanMesh& b) {
   }
   a.xy.insert(a.xy.end(), b.xy.begin(), b.xy.end());
   a.depth.insert(a.depth.end(), b.depth.begin(), b.depth.end());
+  return off;
+}
+
+/// `b`'s nodes, triangles and segments appended to `a` (b's node indices shifted by a's node count).
+void append_mesh(OceanMesh& a, const OceanMesh& b) {
+  const int off = append_nodes(a, b);
   for (auto t : b.triangles)
     a.triangles.push_back({t[0] + off, t[1] + off, t[2] + off});
   for (BoundarySegment s : b.segments) {
@@ -103,14 +110,8 @@ void append_mesh(OceanMesh& a, const OceanMesh& b) {
 }
 
 void append_quads(QuadMesh& a, const QuadMesh& b) {
-  const int off = static_cast<int>(a.xy.size());
   const int qoff = static_cast<int>(a.quads.size());
-  if (a.xy.empty()) {
-    a.title = b.title;
-    a.crs = b.crs;
-  }
-  a.xy.insert(a.xy.end(), b.xy.begin(), b.xy.end());
-  a.depth.insert(a.depth.end(), b.depth.begin(), b.depth.end());
+  const int off = append_nodes(a, b);
   for (auto q : b.quads)
     a.quads.push_back({q[0] + off, q[1] + off, q[2] + off, q[3] + off});
   for (QuadBoundaryEdge e : b.boundary) {
@@ -178,8 +179,8 @@ void join(BlockStructure& a, const BlockStructure& b, bool first) {
     r.exact_s += u.exact_s;
     r.total_s += u.total_s;
   }
-  BlossomQuadReport& q = a.blossom;
-  const BlossomQuadReport& p = b.blossom;
+  BlossomQuadResult& q = a.blossom;
+  const BlossomQuadResult& p = b.blossom;
   if (first) {
     q = p;
   } else {
@@ -199,8 +200,8 @@ void join(BlockStructure& a, const BlockStructure& b, bool first) {
     q.matching_s += p.matching_s;
     q.merging_s += p.merging_s;
   }
-  QuadSmoothingReport& m = a.quad_smoothing;
-  const QuadSmoothingReport& n = b.quad_smoothing;
+  QuadSmoothingResult& m = a.quad_smoothing;
+  const QuadSmoothingResult& n = b.quad_smoothing;
   if (first) {
     m = n;
   } else {

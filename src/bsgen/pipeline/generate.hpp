@@ -27,9 +27,9 @@ struct GeneratedGrid {
   Coastline coast;       ///< the input's contour (metres)
   InputWater water;      ///< the input's triangles as the water domain (metres): masking's closure, the audit
   BlockGrid grid;        ///< the final grid: positions after adaptation, depth interpolated from the input
-  RefinementReport refinement;
+  RefinementResult refinement;
   AdaptResult adapt;           ///< active flags per triangle of grid.triangles(), mask and fitting reports
-  CflRaiseReport cfl;          ///< the CFL target and what raising the smallest quotients did (adapt/cfl_raise.hpp)
+  CflRaiseResult cfl;          ///< the CFL target and what raising the smallest quotients did (adapt/cfl_raise.hpp)
   ActiveBoundary boundary;     ///< kind of every active-boundary edge and node (robust nearest-contour votes)
   std::vector<int> mask_codes; ///< ExaStencils code per triangle (0 active, −5000 masked, boundary code next to F)
   std::vector<std::array<BoundaryKind, 4>> side_kinds; ///< per fragment side: majority kind on the grid boundary

@@ -180,12 +180,12 @@ DualMatching match_triangles(const OceanMesh& mesh, const BlossomCosts& costs) {
   return out;
 }
 
-QuadMesh blossom_quad(const OceanMesh& mesh, BlossomQuadReport* report, const BlossomCosts& costs) {
+QuadMesh blossom_quad(const OceanMesh& mesh, BlossomQuadResult* report, const BlossomCosts& costs) {
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
-  BlossomQuadReport local;
-  BlossomQuadReport& rep = report ? *report : local;
-  rep = BlossomQuadReport{};
+  BlossomQuadResult local;
+  BlossomQuadResult& rep = report ? *report : local;
+  rep = BlossomQuadResult{};
   rep.matching = match_triangles(mesh, costs);
   const auto t1 = clock::now();
 

@@ -46,9 +46,9 @@ struct DualMatching {
 DualMatching match_triangles(const OceanMesh& mesh, const BlossomCosts& costs = {});
 
 /// What blossom_quad did.
-struct BlossomQuadReport {
+struct BlossomQuadResult {
   DualMatching matching;
-  MergeStats merge;
+  MergeResult merge;
   int repairs = 0; ///< hexagon re-splits of non-convex quads (improve_nonconvex_quads)
   QuadQualityStats quality;
   double matching_s = 0.0; ///< wall time of graph construction + matching
@@ -60,6 +60,6 @@ struct BlossomQuadReport {
 /// before returning); its boundary edges are the boundary edges of `mesh` with the same kinds (boundary_edges), in
 /// the same order. Precondition: the OceanMesh invariants. Throws QuadConversionError as match_triangles and
 /// merge_triangles do, or if the result fails check_quad_mesh (a bug).
-QuadMesh blossom_quad(const OceanMesh& mesh, BlossomQuadReport* report = nullptr, const BlossomCosts& costs = {});
+QuadMesh blossom_quad(const OceanMesh& mesh, BlossomQuadResult* report = nullptr, const BlossomCosts& costs = {});
 
 } // namespace bsgen

@@ -259,7 +259,7 @@ public:
 
   /// Sweeps until nothing moves more than the tolerance or max_sweeps.
   /// `active`: per node, 1 for the free vertices to visit first (consumed).
-  void run(QuadSmoothingReport& rep, std::vector<char>& moved, std::vector<char>& active) {
+  void run(QuadSmoothingResult& rep, std::vector<char>& moved, std::vector<char>& active) {
     rep.converged = false;
     for (int sweep = 0; sweep < o_.max_sweeps; ++sweep) {
       int visited = 0;
@@ -472,12 +472,12 @@ double quad_metric_quality(const std::array<Vec2, 4>& q, QuadCornerMetric metric
   return std::min({v[0], v[1], v[2], v[3]});
 }
 
-QuadSmoothingReport smooth_quad_mesh(QuadMesh& qm, const QuadSmoothingOptions& options) {
+QuadSmoothingResult smooth_quad_mesh(QuadMesh& qm, const QuadSmoothingOptions& options) {
   options.validate();
   if (const std::string problem = check_quad_mesh(qm); !problem.empty())
     throw std::invalid_argument("smooth_quad_mesh: invalid quad mesh: " + problem);
   const auto t0 = std::chrono::steady_clock::now();
-  QuadSmoothingReport rep;
+  QuadSmoothingResult rep;
   rep.before = quad_quality_stats(qm);
   metric_summary(qm, options.metric, rep.metric_min_before, rep.metric_mean_before);
 

@@ -70,7 +70,7 @@ struct QuadSmoothingOptions {
   void validate() const;
 };
 
-struct QuadSmoothingReport {
+struct QuadSmoothingResult {
   QuadQualityStats before;                              ///< quad_quality_stats of the input
   QuadQualityStats after;                               ///< and of the result
   double metric_min_before = 0, metric_mean_before = 0; ///< quad quality under the chosen metric
@@ -93,6 +93,6 @@ double quad_metric_quality(const std::array<Vec2, 4>& q, QuadCornerMetric metric
 /// Precondition: check_quad_mesh(qm) is empty (throws std::invalid_argument with its message otherwise).
 /// Postcondition: check_quad_mesh(qm) is empty; the number of non-convex quads has not grown; the minimum and mean
 /// quad quality under options.metric have not dropped. Throws OptionError for invalid options.
-QuadSmoothingReport smooth_quad_mesh(QuadMesh& qm, const QuadSmoothingOptions& options = {});
+QuadSmoothingResult smooth_quad_mesh(QuadMesh& qm, const QuadSmoothingOptions& options = {});
 
 } // namespace bsgen

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 #include <unordered_map>
 #include <unordered_set>
@@ -69,6 +70,25 @@ int find_side(const HybridFace& f, int a, int b) {
   return -1;
 }
 
+/// Where a triangle meets a face g: the triangle's side u→v is g's side v→u, at index r of g; w is its third node.
+struct TriangleContact {
+  int u, v, w, r;
+};
+
+/// The contact of triangle `tri` with face g across the one side they share; nullopt when they share none or more
+/// than one (a valence-2 node).
+std::optional<TriangleContact> triangle_contact(const std::array<int, 3>& tri, const HybridFace& g) {
+  int found = -1, count = 0;
+  for (int s = 0; s < 3; ++s)
+    if (find_side(g, tri[(s + 1) % 3], tri[s]) >= 0) {
+      found = s;
+      ++count;
+    }
+  if (count != 1) return std::nullopt;
+  const int u = tri[found], v = tri[(found + 1) % 3], w = tri[(found + 2) % 3];
+  return TriangleContact{u, v, w, find_side(g, v, u)};
+}
+
 bool point_in_closed_triangle(Vec2 p, Vec2 a, Vec2 b, Vec2 c) {
   return orient2d(a, b, p) >= 0.0 && orient2d(b, c, p) >= 0.0 && orient2d(c, a, p) >= 0.0;
 }
@@ -93,8 +113,8 @@ public:
       : xy_(xy), faces_(faces), index_(xy.size(), faces), alive_(faces.size(), 1), stamp_(faces.size(), 0),
         parent_(faces.size(), -1) {}
 
-  MergeStats run() {
-    MergeStats stats;
+  MergeResult run() {
+    MergeResult stats;
     for (int t = 0; t < static_cast<int>(faces_.size()); ++t) {
       if (!alive_[t] || face_size(faces_[t]) != 3) continue;
       merge_one(t, stats);
@@ -160,41 +180,27 @@ private:
       plan.min_eta = std::min(plan.min_eta, blossom_quality(c));
       if (!is_convex(c)) ++plan.nonconvex;
     };
-    // The side of `tri` shared with face g: exactly one, else the step is degenerate (a valence-2 node).
-    auto shared_side = [&](const HybridFace& g) {
-      int found = -1, count = 0;
-      for (int s = 0; s < 3; ++s)
-        if (find_side(g, tri[(s + 1) % 3], tri[s]) >= 0) {
-          found = s;
-          ++count;
-        }
-      return count == 1 ? found : -1;
+    // A failed walk: the dual edge path[at]–path[at + 1] is the one to avoid.
+    auto fail = [&plan](std::size_t at) {
+      plan.fail_at = static_cast<int>(at);
+      return plan;
     };
     for (std::size_t i = 1; i < k; ++i) {
+      // The side of `tri` shared with the quad: exactly one, else the step is degenerate (a valence-2 node).
       const HybridFace& quad = faces_[path[i]];
-      const int s = shared_side(quad);
-      if (s < 0) {
-        plan.fail_at = static_cast<int>(i - 1);
-        return plan;
-      }
-      const int u = tri[s], v = tri[(s + 1) % 3], w = tri[(s + 2) % 3];
-      const int r = find_side(quad, v, u);
+      const auto contact = triangle_contact(tri, quad);
+      if (!contact) return fail(i - 1);
+      const auto [u, v, w, r] = *contact;
       const int q2 = quad[(r + 2) % 4], q3 = quad[(r + 3) % 4];
       // The pentagon: tri's boundary v→w→u, then the quad's u→q2→q3→v.
       const std::array<int, 5> P{v, w, u, q2, q3};
-      if (w == q2 || w == q3) {
-        plan.fail_at = static_cast<int>(i - 1);
-        return plan;
-      }
+      if (w == q2 || w == q3) return fail(i - 1);
       // The pentagon side shared with the next face; it must stay a side of the moving triangle.
       const HybridFace& next = faces_[path[i + 1]];
       int j = -1;
       for (int c = 2; c <= 4 && j < 0; ++c)
         if (find_side(next, P[(c + 1) % 5], P[c]) >= 0) j = c;
-      if (j < 0) {
-        plan.fail_at = static_cast<int>(i);
-        return plan;
-      }
+      if (j < 0) return fail(i);
       int best_ear = -1;
       double best_eta = -1.0, best_cond = -std::numeric_limits<double>::infinity();
       for (int e : {j, (j + 1) % 5}) {
@@ -212,29 +218,19 @@ private:
           best_cond = cond;
         }
       }
-      if (best_ear < 0) {
-        plan.fail_at = static_cast<int>(i);
-        return plan;
-      }
+      if (best_ear < 0) return fail(i);
       const int e = best_ear;
       record(path[i - 1], {P[(e + 1) % 5], P[(e + 2) % 5], P[(e + 3) % 5], P[(e + 4) % 5]});
       tri = {P[(e + 4) % 5], P[e], P[(e + 1) % 5]};
     }
     // Final merge with the partner triangle across their shared side.
     const HybridFace& other = faces_[path[k]];
-    const int s = shared_side(other);
-    if (s < 0) {
-      plan.fail_at = static_cast<int>(k - 1);
-      return plan;
-    }
-    const int u = tri[s], v = tri[(s + 1) % 3], w = tri[(s + 2) % 3];
-    const int r = find_side(other, v, u);
+    const auto contact = triangle_contact(tri, other);
+    if (!contact) return fail(k - 1);
+    const auto [u, v, w, r] = *contact;
     const int x = other[(r + 2) % 3];
     const HybridFace q{v, w, u, x};
-    if (x == w || !is_simple_ccw_quad({p(q[0]), p(q[1]), p(q[2]), p(q[3])})) {
-      plan.fail_at = static_cast<int>(k - 1);
-      return plan;
-    }
+    if (x == w || !is_simple_ccw_quad({p(q[0]), p(q[1]), p(q[2]), p(q[3])})) return fail(k - 1);
     record(path[k - 1], q);
     plan.deleted = path[k];
     return plan;
@@ -251,7 +247,7 @@ private:
     alive_[plan.deleted] = 0;
   }
 
-  void merge_one(int t, MergeStats& stats) {
+  void merge_one(int t, MergeResult& stats) {
     std::unordered_set<std::uint64_t> blocked;
     // Each failure blocks one more dual edge, so this terminates; the cap bounds the work on hopeless input.
     constexpr int kMaxAttempts = 1024;
@@ -302,7 +298,7 @@ bool in_cone(Vec2 prev, Vec2 a, Vec2 next, Vec2 b) {
 
 } // namespace
 
-MergeStats merge_triangles(const std::vector<Vec2>& xy, std::vector<HybridFace>& faces) {
+MergeResult merge_triangles(const std::vector<Vec2>& xy, std::vector<HybridFace>& faces) {
   Merger merger(xy, faces);
   return merger.run();
 }

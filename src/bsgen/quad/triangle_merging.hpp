@@ -26,7 +26,7 @@ public:
 /// A face of a hybrid mesh: four CCW node indices, or three with v[3] == −1 for a triangle.
 using HybridFace = std::array<int, 4>;
 
-struct MergeStats {
+struct MergeResult {
   int pairs = 0;    ///< triangle pairs merged
   int steps = 0;    ///< pentagon re-splits performed (one per quad the triangles walked through)
   int retries = 0;  ///< paths abandoned because a step had no valid split (then another path was searched)
@@ -42,7 +42,7 @@ struct MergeStats {
 /// gets a second edge; quads not touched are left as they were.
 /// Throws QuadConversionError when a triangle has no reachable partner or every path to one fails, and
 /// std::invalid_argument for faces with out-of-range indices or a side used twice in the same direction.
-MergeStats merge_triangles(const std::vector<Vec2>& xy, std::vector<HybridFace>& faces);
+MergeResult merge_triangles(const std::vector<Vec2>& xy, std::vector<HybridFace>& faces);
 
 /// Local repair of non-convex quads: for each quad that is not strictly convex, each neighbouring quad is tried; the
 /// hexagon they form is re-split along one of its other two long diagonals when that makes both quads simple CCW and

@@ -121,9 +121,12 @@ void index_nodes(BlockGrid& grid) {
     }
 }
 
-std::string check_block_grid(const BlockGrid& grid, EmbeddingCheck* embedding) {
+namespace {
+
+/// The per-node arrays against the node count, and every node used by some fragment at a finite position; `refs`:
+/// per node, how many fragment entries name it. The first problem, or empty.
+std::string check_node_arrays(const BlockGrid& grid, std::vector<int>& refs) {
   const int n = grid.n;
-  if (n < 2) return "n = " + std::to_string(n) + " < 2";
   const int nf = grid.num_fragments();
   const int nn = grid.num_nodes();
   const std::size_t per = static_cast<std::size_t>(n) * n;
@@ -135,7 +138,7 @@ std::string check_block_grid(const BlockGrid& grid, EmbeddingCheck* embedding) {
     return "per-node arrays (depth, on_skeleton, source_node) do not match the node count";
   if (grid.node_fragment_offsets.size() != static_cast<std::size_t>(nn) + 1)
     return "node_fragment_offsets has the wrong size";
-  std::vector<int> refs(nn, 0);
+  refs.assign(nn, 0);
   for (std::size_t k = 0; k < grid.fragment_nodes.size(); ++k) {
     const int v = grid.fragment_nodes[k];
     if (v < 0 || v >= nn) return "fragment " + std::to_string(k / per) + " names node " + std::to_string(v);
@@ -145,65 +148,79 @@ std::string check_block_grid(const BlockGrid& grid, EmbeddingCheck* embedding) {
     if (refs[v] == 0) return "node " + std::to_string(v) + " is used by no fragment";
     if (!is_finite(grid.xy[v])) return "node " + std::to_string(v) + " has a non-finite position";
   }
+  return {};
+}
 
-  // The messages are built only on failure: 4000 fragments' prefixes were a third of this check. Fragments are
-  // checked in parallel; the first failing one in index order is reported, as a sequential check would.
-  const auto check_fragment = [&](int f, std::vector<int>& own, std::vector<int>& theirs,
-                                  std::vector<int>& mine) -> std::string {
-    const auto fs = [f] { return "fragment " + std::to_string(f); };
-    // Distinct nodes inside one fragment (so the four corners are distinct too).
-    own.assign(grid.fragment_nodes.begin() + f * per, grid.fragment_nodes.begin() + (f + 1) * per);
-    std::sort(own.begin(), own.end());
-    if (std::adjacent_find(own.begin(), own.end()) != own.end()) return fs() + " references a node twice";
-    for (int i = 0; i < n; ++i)
-      for (int j = 0; j < n; ++j) {
-        const int v = grid.node(f, i, j);
-        const bool border = is_border(n, i, j);
-        if (border != (grid.on_skeleton[v] != 0))
-          return fs() + " node (" + std::to_string(i) + "," + std::to_string(j) + ") has a wrong on_skeleton flag";
-        if (!border && refs[v] != 1)
-          return fs() + " interior node (" + std::to_string(i) + "," + std::to_string(j) + ") is shared";
-      }
-    for (int k = 0; k < 4; ++k) {
-      const FragmentSide& s = grid.fragments[f].sides[k];
-      const auto ss = [&] { return fs() + " side " + side_letter(static_cast<Side>(k)); };
-      mine = grid.side_nodes(f, static_cast<Side>(k));
-      if (s.neighbour < 0) {
-        if (s.neighbour != -1) return ss() + " has neighbour " + std::to_string(s.neighbour);
-        if (s.kind == BoundaryKind::Interior) return ss() + " is on the boundary but has kind Interior";
-        for (int t = 1; t + 1 < n; ++t)
-          if (refs[mine[t]] != 1) return ss() + " is a boundary side whose nodes other fragments share";
-        continue;
-      }
-      if (s.neighbour >= nf) return ss() + " names neighbour " + std::to_string(s.neighbour);
-      if (s.kind != BoundaryKind::Interior) return ss() + " is shared but has a boundary kind";
-      const FragmentSide& back = grid.fragments[s.neighbour].sides[static_cast<int>(s.neighbour_side)];
-      if (back.neighbour != f || static_cast<int>(back.neighbour_side) != k)
-        return ss() + ": neighbour relation is not mutual";
-      if (back.reversed != s.reversed) return ss() + ": the two sides disagree about the direction";
-      theirs = grid.side_nodes(s.neighbour, s.neighbour_side);
-      if (s.reversed) std::reverse(theirs.begin(), theirs.end());
-      if (theirs != mine)
-        return ss() + ": shared side nodes differ from the neighbour's (or the direction flag is wrong)";
+/// Fragment f on its own and against its neighbours: distinct nodes, skeleton flags, unshared interior, boundary and
+/// shared sides consistent. The messages are built only on failure (`own`, `theirs`, `mine`: scratch).
+std::string fragment_problem(const BlockGrid& grid, const std::vector<int>& refs, int f, std::vector<int>& own,
+                             std::vector<int>& theirs, std::vector<int>& mine) {
+  const int n = grid.n;
+  const int nf = grid.num_fragments();
+  const std::size_t per = static_cast<std::size_t>(n) * n;
+  const auto fs = [f] { return "fragment " + std::to_string(f); };
+  // Distinct nodes inside one fragment (so the four corners are distinct too).
+  own.assign(grid.fragment_nodes.begin() + f * per, grid.fragment_nodes.begin() + (f + 1) * per);
+  std::sort(own.begin(), own.end());
+  if (std::adjacent_find(own.begin(), own.end()) != own.end()) return fs() + " references a node twice";
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const int v = grid.node(f, i, j);
+      const bool border = is_border(n, i, j);
+      if (border != (grid.on_skeleton[v] != 0))
+        return fs() + " node (" + std::to_string(i) + "," + std::to_string(j) + ") has a wrong on_skeleton flag";
+      if (!border && refs[v] != 1)
+        return fs() + " interior node (" + std::to_string(i) + "," + std::to_string(j) + ") is shared";
+    }
+  for (int k = 0; k < 4; ++k) {
+    const FragmentSide& s = grid.fragments[f].sides[k];
+    const auto ss = [&] { return fs() + " side " + side_letter(static_cast<Side>(k)); };
+    mine = grid.side_nodes(f, static_cast<Side>(k));
+    if (s.neighbour < 0) {
+      if (s.neighbour != -1) return ss() + " has neighbour " + std::to_string(s.neighbour);
+      if (s.kind == BoundaryKind::Interior) return ss() + " is on the boundary but has kind Interior";
       for (int t = 1; t + 1 < n; ++t)
-        if (refs[mine[t]] != 2) return ss() + ": a side node is referenced by a third fragment";
+        if (refs[mine[t]] != 1) return ss() + " is a boundary side whose nodes other fragments share";
+      continue;
     }
-    return {};
-  };
-  {
-    std::vector<std::string> problem(static_cast<std::size_t>(nf));
-#pragma omp parallel
-    {
-      std::vector<int> own, theirs, mine;
-#pragma omp for schedule(dynamic, 64)
-      for (int f = 0; f < nf; ++f)
-        problem[f] = check_fragment(f, own, theirs, mine);
-    }
-    for (const std::string& p : problem)
-      if (!p.empty()) return p;
+    if (s.neighbour >= nf) return ss() + " names neighbour " + std::to_string(s.neighbour);
+    if (s.kind != BoundaryKind::Interior) return ss() + " is shared but has a boundary kind";
+    const FragmentSide& back = grid.fragments[s.neighbour].sides[static_cast<int>(s.neighbour_side)];
+    if (back.neighbour != f || static_cast<int>(back.neighbour_side) != k)
+      return ss() + ": neighbour relation is not mutual";
+    if (back.reversed != s.reversed) return ss() + ": the two sides disagree about the direction";
+    theirs = grid.side_nodes(s.neighbour, s.neighbour_side);
+    if (s.reversed) std::reverse(theirs.begin(), theirs.end());
+    if (theirs != mine)
+      return ss() + ": shared side nodes differ from the neighbour's (or the direction flag is wrong)";
+    for (int t = 1; t + 1 < n; ++t)
+      if (refs[mine[t]] != 2) return ss() + ": a side node is referenced by a third fragment";
   }
+  return {};
+}
 
-  // The node → fragment index.
+/// fragment_problem of every fragment, in parallel: the first failing one in index order, as a sequential check would
+/// report it, or empty.
+std::string check_fragments(const BlockGrid& grid, const std::vector<int>& refs) {
+  const int nf = grid.num_fragments();
+  std::vector<std::string> problem(static_cast<std::size_t>(nf));
+#pragma omp parallel
+  {
+    std::vector<int> own, theirs, mine;
+#pragma omp for schedule(dynamic, 64)
+    for (int f = 0; f < nf; ++f)
+      problem[f] = fragment_problem(grid, refs, f, own, theirs, mine);
+  }
+  for (const std::string& p : problem)
+    if (!p.empty()) return p;
+  return {};
+}
+
+/// The node → fragment index against the fragments: the first problem, or empty.
+std::string check_node_fragment_index(const BlockGrid& grid) {
+  const int nf = grid.num_fragments();
+  const int nn = grid.num_nodes();
+  const std::size_t per = static_cast<std::size_t>(grid.n) * grid.n;
   for (int v = 0; v < nn; ++v) {
     const int lo = grid.node_fragment_offsets[v], hi = grid.node_fragment_offsets[v + 1];
     if (lo < 0 || hi < lo || static_cast<std::size_t>(hi) > grid.node_fragment_list.size())
@@ -211,19 +228,21 @@ std::string check_block_grid(const BlockGrid& grid, EmbeddingCheck* embedding) {
   }
   if (static_cast<std::size_t>(grid.node_fragment_offsets[nn]) != grid.node_fragment_list.size())
     return "node_fragment_list has the wrong size";
-  {
-    std::vector<int> cursor(grid.node_fragment_offsets.begin(), grid.node_fragment_offsets.end() - 1);
-    for (int f = 0; f < nf; ++f)
-      for (std::size_t k = 0; k < per; ++k) {
-        const int v = grid.fragment_nodes[f * per + k];
-        if (cursor[v] >= grid.node_fragment_offsets[v + 1] || grid.node_fragment_list[cursor[v]] != f)
-          return "node " + std::to_string(v) + ": node → fragment index does not match the fragments";
-        ++cursor[v];
-      }
-  }
+  std::vector<int> cursor(grid.node_fragment_offsets.begin(), grid.node_fragment_offsets.end() - 1);
+  for (int f = 0; f < nf; ++f)
+    for (std::size_t k = 0; k < per; ++k) {
+      const int v = grid.fragment_nodes[f * per + k];
+      if (cursor[v] >= grid.node_fragment_offsets[v + 1] || grid.node_fragment_list[cursor[v]] != f)
+        return "node " + std::to_string(v) + ": node → fragment index does not match the fragments";
+      ++cursor[v];
+    }
+  return {};
+}
 
+/// The first triangle that is not counter-clockwise (found in parallel), or empty.
+std::string check_orientation(const BlockGrid& grid) {
   const long long nt = static_cast<long long>(grid.num_triangles());
-  long long first_cw = nt; // the first triangle that is not counter-clockwise, found in parallel
+  long long first_cw = nt;
 #pragma omp parallel for schedule(static) reduction(min : first_cw)
   for (long long t = 0; t < nt; ++t) {
     const auto tri = grid.triangle(static_cast<std::size_t>(t));
@@ -233,48 +252,65 @@ std::string check_block_grid(const BlockGrid& grid, EmbeddingCheck* embedding) {
     return "triangle " + std::to_string(first_cw) + " (fragment " +
            std::to_string(first_cw / static_cast<long long>(grid.triangles_per_fragment())) +
            ") is not counter-clockwise";
-  {
-    // Folds: every triangle counter-clockwise, and still two of them may cover the same area where the grid boundary
-    // crosses another part of the grid (mesh/embedding.hpp).
-    const std::vector<std::array<int, 3>> tris = grid.triangles();
-    EmbeddingCheck own;
-    EmbeddingCheck& ec = embedding ? *embedding : own;
-    ec = check_embedding(grid.xy, tris);
-    if (!ec.unfolded()) {
-      if (!ec.overlapping.empty()) {
-        const auto [i, j] = ec.overlapping.front();
-        const Vec2 c = (grid.xy[tris[i][0]] + grid.xy[tris[i][1]] + grid.xy[tris[i][2]]) / 3.0;
-        return fmt::format("the grid folds over itself: {} pairs of triangles overlap, the first triangles {} and {} "
-                           "near ({:.1f}, {:.1f})",
-                           ec.overlapping.size(), i, j, c.x, c.y);
-      }
-      const Vec2 c = grid.xy[ec.bad_vertices.front()];
-      return fmt::format("the grid folds over itself around {}node {} at ({:.1f}, {:.1f}): its triangles turn through "
-                         "{:.6f} degrees there",
-                         ec.bad_on_boundary.front() ? "boundary " : "", ec.bad_vertices.front(), c.x, c.y,
-                         ec.bad_angle_sums.front() * 180.0 / 3.14159265358979323846);
-    }
+  return {};
+}
+
+/// Folds: every triangle counter-clockwise, and still two of them may cover the same area where the grid boundary
+/// crosses another part of the grid (mesh/embedding.hpp). check_embedding's result goes into `ec`.
+std::string check_folds(const BlockGrid& grid, EmbeddingCheck& ec) {
+  const std::vector<std::array<int, 3>> tris = grid.triangles();
+  ec = check_embedding(grid.xy, tris);
+  if (ec.unfolded()) return {};
+  if (!ec.overlapping.empty()) {
+    const auto [i, j] = ec.overlapping.front();
+    const Vec2 c = (grid.xy[tris[i][0]] + grid.xy[tris[i][1]] + grid.xy[tris[i][2]]) / 3.0;
+    return fmt::format("the grid folds over itself: {} pairs of triangles overlap, the first triangles {} and {} "
+                       "near ({:.1f}, {:.1f})",
+                       ec.overlapping.size(), i, j, c.x, c.y);
   }
-  {
-    // Distinct positions: two nodes on one point tangle nothing, yet solvers and mesh readers refuse the grid.
-    std::vector<int> order(static_cast<std::size_t>(nn));
-    for (int v = 0; v < nn; ++v)
-      order[v] = v;
-    const auto before = [&](int a, int b) {
-      const Vec2 pa = grid.xy[a], pb = grid.xy[b];
-      return pa.x != pb.x ? pa.x < pb.x : (pa.y != pb.y ? pa.y < pb.y : a < b);
-    };
-    // A strict total order (ties by index), so two sorted halves merged give the one sorted order.
-    const auto mid = order.begin() + nn / 2;
-    run_side_by_side([&] { std::sort(order.begin(), mid, before); }, [&] { std::sort(mid, order.end(), before); });
-    std::inplace_merge(order.begin(), mid, order.end(), before);
-    for (std::size_t k = 0; k + 1 < order.size(); ++k) {
-      const Vec2 pa = grid.xy[order[k]], pb = grid.xy[order[k + 1]];
-      if (pa.x == pb.x && pa.y == pb.y)
-        return "nodes " + std::to_string(order[k]) + " and " + std::to_string(order[k + 1]) + " share one position";
-    }
+  const Vec2 c = grid.xy[ec.bad_vertices.front()];
+  return fmt::format("the grid folds over itself around {}node {} at ({:.1f}, {:.1f}): its triangles turn through "
+                     "{:.6f} degrees there",
+                     ec.bad_on_boundary.front() ? "boundary " : "", ec.bad_vertices.front(), c.x, c.y,
+                     ec.bad_angle_sums.front() * 180.0 / 3.14159265358979323846);
+}
+
+/// Distinct positions: two nodes on one point tangle nothing, yet solvers and mesh readers refuse the grid.
+std::string check_distinct_positions(const BlockGrid& grid) {
+  const int nn = grid.num_nodes();
+  std::vector<int> order(static_cast<std::size_t>(nn));
+  for (int v = 0; v < nn; ++v)
+    order[v] = v;
+  const auto before = [&](int a, int b) {
+    const Vec2 pa = grid.xy[a], pb = grid.xy[b];
+    return pa.x != pb.x ? pa.x < pb.x : (pa.y != pb.y ? pa.y < pb.y : a < b);
+  };
+  // A strict total order (ties by index), so two sorted halves merged give the one sorted order.
+  const auto mid = order.begin() + nn / 2;
+  run_side_by_side([&] { std::sort(order.begin(), mid, before); }, [&] { std::sort(mid, order.end(), before); });
+  std::inplace_merge(order.begin(), mid, order.end(), before);
+  for (std::size_t k = 0; k + 1 < order.size(); ++k) {
+    const Vec2 pa = grid.xy[order[k]], pb = grid.xy[order[k + 1]];
+    if (pa.x == pb.x && pa.y == pb.y)
+      return "nodes " + std::to_string(order[k]) + " and " + std::to_string(order[k + 1]) + " share one position";
   }
   return {};
+}
+
+} // namespace
+
+std::string check_block_grid(const BlockGrid& grid, EmbeddingCheck* embedding) {
+  if (grid.n < 2) return "n = " + std::to_string(grid.n) + " < 2";
+  std::vector<int> refs;
+  std::string problem = check_node_arrays(grid, refs);
+  if (problem.empty()) problem = check_fragments(grid, refs);
+  if (problem.empty()) problem = check_node_fragment_index(grid);
+  if (problem.empty()) problem = check_orientation(grid);
+  if (!problem.empty()) return problem;
+  EmbeddingCheck own;
+  problem = check_folds(grid, embedding ? *embedding : own);
+  if (problem.empty()) problem = check_distinct_positions(grid);
+  return problem;
 }
 
 OceanMesh to_ocean_mesh(const BlockGrid& grid) {

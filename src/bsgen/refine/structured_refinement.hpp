@@ -54,7 +54,7 @@ struct BlockChoice {
   bool rule_overridden = false; ///< MaxAngle/First picked an orientation with an inverted triangle; the other was used
 };
 
-struct RefinementReport {
+struct RefinementResult {
   std::vector<BlockChoice> blocks;
   int nonconvex_blocks = 0;
   int repaired_blocks = 0;
@@ -77,6 +77,6 @@ struct RefinementReport {
 /// block cannot be triangulated without an inverted triangle (only for quads so thin that rounding defeats the
 /// piecewise-affine map).
 BlockGrid refine_blocks(const QuadMesh& mesh, const RefinementOptions& options = {},
-                        RefinementReport* report = nullptr);
+                        RefinementResult* report = nullptr);
 
 } // namespace bsgen

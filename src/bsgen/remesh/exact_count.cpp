@@ -183,12 +183,12 @@ std::size_t split_longest_edges(HalfedgeMesh& hm, const ScalarGrid& size, std::s
   return split_impl(hm, size, added_faces, std::numeric_limits<std::size_t>::max(), samples);
 }
 
-ExactCountStats force_face_count(HalfedgeMesh& hm, const ScalarGrid& size, std::size_t target_faces,
+ExactCountResult force_face_count(HalfedgeMesh& hm, const ScalarGrid& size, std::size_t target_faces,
                                  const CollapseRules& rules, int samples) {
   if (target_faces < 1) throw OptionError("remeshing: the target face count must be >= 1");
   check_samples(samples);
   hm.mesh.garbage_collection();
-  ExactCountStats st;
+  ExactCountResult st;
   const double inf = std::numeric_limits<double>::infinity();
   // Each round either reaches the target or leaves the count one off after a fallback; two fallbacks in a row
   // mean the last triangle can be neither added nor removed on the boundary.

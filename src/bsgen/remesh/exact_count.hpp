@@ -32,7 +32,7 @@ std::size_t collapse_short_edges(HalfedgeMesh& hm, const ScalarGrid& size, doubl
 /// Returns the number of splits; stops early (fewer faces added) only when no edge qualifies.
 std::size_t split_longest_edges(HalfedgeMesh& hm, const ScalarGrid& size, std::size_t added_faces, int samples = 10);
 
-struct ExactCountStats {
+struct ExactCountResult {
   std::size_t splits = 0;
   std::size_t collapses = 0;
   int parity_fallbacks = 0; ///< an interior operation overshot by one because no boundary edge could take the last
@@ -44,7 +44,7 @@ struct ExactCountStats {
 /// operation overshoots by one and the other direction fixes it. Garbage-collected on return.
 /// Throws OptionError when target_faces < 1 or the count cannot be reached (no legal collapse left), naming the
 /// nearest count that was reached.
-ExactCountStats force_face_count(HalfedgeMesh& hm, const ScalarGrid& size, std::size_t target_faces,
+ExactCountResult force_face_count(HalfedgeMesh& hm, const ScalarGrid& size, std::size_t target_faces,
                                  const CollapseRules& rules, int samples = 10);
 
 } // namespace bsgen

@@ -78,10 +78,10 @@ LengthBands length_bands(const HalfedgeMesh& hm, const ScalarGrid& size, double 
   return b;
 }
 
-DmoStats smooth_interior(HalfedgeMesh& hm, int iterations, double iso_threshold) {
+DmoResult smooth_interior(HalfedgeMesh& hm, int iterations, double iso_threshold) {
   auto& m = hm.mesh;
   m.garbage_collection();
-  DmoStats st;
+  DmoResult st;
   if (iterations <= 0) return st;
   const int n = static_cast<int>(m.n_vertices());
   std::vector<Vec2> pos(n);
@@ -183,7 +183,7 @@ RemeshResult remesh_to_faces(HalfedgeMesh& hm, const ScalarGrid& size, int targe
 
   if (options.exact_count) {
     const auto t0 = Clock::now();
-    const ExactCountStats ex = force_face_count(hm, size, static_cast<std::size_t>(target_faces), rules, samples);
+    const ExactCountResult ex = force_face_count(hm, size, static_cast<std::size_t>(target_faces), rules, samples);
     res.exact_splits = ex.splits;
     res.exact_collapses = ex.collapses;
     res.parity_fallbacks = ex.parity_fallbacks;

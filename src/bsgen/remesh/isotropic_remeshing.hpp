@@ -23,10 +23,9 @@ struct RemeshOptions {
   int stable_iterations = 2;
   int max_iterations = 100; ///< paper: 100
   /// Also stop after this many consecutive iterations inside the steering dead band whose split + collapse count,
-  /// above 5 % of the faces, did not fall below 90 % of the lowest so far (0: never). On fractal coasts (the
-  /// Mediterranean, N_B = 2000) the loop otherwise churns ~450 splits and ~450 collapses per iteration on 4000 faces
-  /// for all 100 iterations without the count settling; stopping after 12 gave mean quality 0.730 instead of 0.715 and
-  /// 36 instead of 50 non-convex quads, at half the time.
+  /// above 5 % of the faces, did not fall below 90 % of the lowest so far (0: never). On fractal coasts the loop
+  /// otherwise churns splits and collapses in equal numbers for every iteration without the count settling, and the
+  /// churn lowers the quality it was meant to raise.
   int stagnation_iterations = 3;
   /// Minimum mean ratio of the triangles a collapse creates (paper 0.1; CollapseRules). Also bounds the exact-count
   /// collapses.
@@ -41,7 +40,7 @@ struct RemeshOptions {
   /// towards it instead of leaving it all to the forced splits. False: the paper's plain mean.
   bool scale_mean_to_target = true;
   /// Before each further iteration r̄ *= sqrt(F/target) (F the current count). Splits and collapses with a fixed r̄
-  /// drift the count by 10–20 % (measured), which the paper's final pass then has to force with splits of the longest
+  /// drift the count far from the target, which the paper's final pass then has to force with splits of the longest
   /// edges; steering r̄ keeps the loop's count near the target so the forced pass does only a few operations.
   bool steer_to_target = true;
   /// No steering while |F − target| ≤ this fraction of the target: inside that dead band r̄ stays fixed, so the
@@ -102,7 +101,7 @@ LengthBands length_bands(const HalfedgeMesh& hm, const ScalarGrid& size, double 
 /// DMO with the q_iso metric (dmo_metrics.hpp Iso, threshold `iso_threshold`) on the interior vertices; boundary
 /// vertices stay fixed. Garbage-collects first. Quality under the metric never decreases per vertex, so the minimum
 /// mean ratio of the mesh does not drop below min(its old value, iso_threshold). Returns the DMO statistics.
-DmoStats smooth_interior(HalfedgeMesh& hm, int iterations, double iso_threshold = 0.5);
+DmoResult smooth_interior(HalfedgeMesh& hm, int iterations, double iso_threshold = 0.5);
 
 /// Remeshes `hm` in place to exactly `target_faces` triangles (see the file comment; with exact_count = false the
 /// count is whatever the loop reached). `size` is the size field in the mesh's units. Result: garbage-collected,

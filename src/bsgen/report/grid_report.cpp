@@ -2,14 +2,19 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <limits>
+#include <utility>
 
 #include "bsgen/fields/signed_distance.hpp"
 #include "bsgen/geometry/projection.hpp"
+#include "bsgen/report/json_values.hpp"
 #include "bsgen/report/utf8.hpp"
 
 namespace bsgen {
 namespace {
+
+using detail::finite_or_null;
 
 QualityStats subset_stats(const std::vector<double>& v, const std::vector<std::uint8_t>& keep) {
   std::vector<double> s;
@@ -19,16 +24,23 @@ QualityStats subset_stats(const std::vector<double>& v, const std::vector<std::u
   return quality_stats(s);
 }
 
-nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
-
-nlohmann::json distance_json(const DistanceSummary& d) {
-  return {{"max_m", num(d.max)},
-          {"mean_m", num(d.mean)},
-          {"p95_m", num(d.p95)},
-          {"max_rel", num(d.max_relative)},
-          {"mean_rel", num(d.mean_relative)},
-          {"p95_rel", num(d.p95_relative)},
+nlohmann::json distance_json(const DistanceStats& d) {
+  return {{"max_m", finite_or_null(d.max)},
+          {"mean_m", finite_or_null(d.mean)},
+          {"p95_m", finite_or_null(d.p95)},
+          {"max_rel", finite_or_null(d.max_relative)},
+          {"mean_rel", finite_or_null(d.mean_relative)},
+          {"p95_rel", finite_or_null(d.p95_relative)},
           {"samples", d.samples}};
+}
+
+/// A place of report.json (place_json) with `fields` added.
+nlohmann::json place_with(Vec2 at, const GeneratedGrid& g,
+                          std::initializer_list<std::pair<const char*, nlohmann::json>> fields) {
+  nlohmann::json j = place_json(at, g);
+  for (const auto& [key, value] : fields)
+    j[key] = value;
+  return j;
 }
 
 } // namespace
@@ -51,11 +63,10 @@ nlohmann::json place_json(Vec2 p, const CoordinateSystem& crs) {
 nlohmann::json place_json(Vec2 p, const GeneratedGrid& g) { return place_json(p, g.grid.crs); }
 
 nlohmann::json topology_json(const TopologyAudit& a, const GeneratedGrid& g) {
-  const auto where = [&](Vec2 p) { return place_json(p, g); };
   const auto places = [&](const std::vector<AuditPlace>& v, const char* strength) {
     nlohmann::json arr = nlohmann::json::array();
     for (const AuditPlace& p : v) {
-      nlohmann::json j = where(p.at);
+      nlohmann::json j = place_json(p.at, g);
       if (strength) j[strength] = p.strength;
       if (p.pairs > 1) j["pairs"] = p.pairs;
       arr.push_back(j);
@@ -70,7 +81,7 @@ nlohmann::json topology_json(const TopologyAudit& a, const GeneratedGrid& g) {
                          {"shortcuts", a.shortcuts},
                          {"shortcut_pairs", a.shortcut_pairs},
                          {"shortcut_examples", places(a.shortcut_examples, "excess_h")},
-                         {"path_ratio_min", num(a.path_ratio_min)},
+                         {"path_ratio_min", finite_or_null(a.path_ratio_min)},
                          {"sources", a.sources},
                          {"spurious_holes", a.spurious_holes},
                          {"spurious_hole_examples", places(a.spurious_hole_examples, "area_m2")},
@@ -80,19 +91,14 @@ nlohmann::json topology_json(const TopologyAudit& a, const GeneratedGrid& g) {
                          {"covered_resolvable_islands", a.covered_islands},
                          {"clean", a.clean()}}; // its seconds are in timings_s (the one part that may differ)
   nlohmann::json covered = nlohmann::json::array();
-  for (const AuditIsland& is : a.covered_examples) {
-    nlohmann::json j = where(is.at);
-    j["area_m2"] = is.area;
-    j["covered"] = is.covered;
-    covered.push_back(j);
-  }
+  for (const AuditIsland& is : a.covered_examples)
+    covered.push_back(place_with(is.at, g, {{"area_m2", is.area}, {"covered", is.covered}}));
   topo["covered_island_examples"] = covered;
   return topo;
 }
 
 nlohmann::json unrepresentable_json(const TopologyAudit& a, const GeneratedGrid& g) {
   const double nbu = static_cast<double>(g.grid.num_triangles());
-  const auto where = [&](Vec2 p) { return place_json(p, g); };
   const auto needed = [&](double factor) { return static_cast<long long>(std::ceil(std::max(1.0, factor) * nbu)); };
   const std::vector<std::array<int, 3>> tris = g.grid.triangles();
   const auto mean_edge = [&](int t) {
@@ -123,20 +129,16 @@ nlohmann::json unrepresentable_json(const TopologyAudit& a, const GeneratedGrid&
         if (distance(c, (g.grid.xy[w[0]] + g.grid.xy[w[1]] + g.grid.xy[w[2]]) / 3.0) <= 2.0 * h) used[j] = 1, ++count;
       }
       const double width = std::max(2.0 * std::fabs(signed_distance(g.coast, c)), 1e-3 * h);
-      nlohmann::json j = where(c);
-      j["width_m"] = width;
-      j["element_m"] = h;
-      j["triangles"] = count;
-      j["nb_u_to_resolve"] = needed((h / width) * (h / width));
-      barriers.push_back(j);
+      barriers.push_back(place_with(c, g,
+                                    {{"width_m", width},
+                                     {"element_m", h},
+                                     {"triangles", count},
+                                     {"nb_u_to_resolve", needed((h / width) * (h / width))}}));
     }
   }
   nlohmann::json straits = nlohmann::json::array();
   for (const AuditPlace& p : a.closed_strait_examples) {
-    nlohmann::json j = where(p.at);
-    j["detour_h"] = p.strength;
-    j["pairs"] = p.pairs;
-    j["element_m"] = p.h;
+    nlohmann::json j = place_with(p.at, g, {{"detour_h", p.strength}, {"pairs", p.pairs}, {"element_m", p.h}});
     // The input's own element there bounds the strait's width from above.
     const int t = g.water.locate(p.at);
     if (t >= 0) {
@@ -148,14 +150,12 @@ nlohmann::json unrepresentable_json(const TopologyAudit& a, const GeneratedGrid&
     straits.push_back(j);
   }
   nlohmann::json islands = nlohmann::json::array();
-  for (const AuditIsland& is : a.unresolvable) {
-    nlohmann::json j = where(is.at);
-    j["area_m2"] = is.area;
-    j["width_m"] = is.width;
-    j["elements"] = is.elements;
-    j["nb_u_to_resolve"] = needed(is.needed_factor);
-    islands.push_back(j);
-  }
+  for (const AuditIsland& is : a.unresolvable)
+    islands.push_back(place_with(is.at, g,
+                                 {{"area_m2", is.area},
+                                  {"width_m", is.width},
+                                  {"elements", is.elements},
+                                  {"nb_u_to_resolve", needed(is.needed_factor)}}));
   return {{"barriers", barriers.size()},     {"barrier_places", barriers},        {"closed_straits", a.closed_straits},
           {"closed_strait_places", straits}, {"islands", a.unresolvable_islands}, {"island_list", islands}};
 }
@@ -224,8 +224,8 @@ GridReport measure_grid(const GeneratedGrid& g, const OceanMesh& metric_input, b
 nlohmann::json fidelity_json(const Fidelity& f) {
   return {{"grid_to_coast", distance_json(f.grid_to_coast)},
           {"coast_to_grid", distance_json(f.coast_to_grid)},
-          {"hausdorff_m", num(f.hausdorff)},
-          {"hausdorff_rel", num(f.hausdorff_relative)},
+          {"hausdorff_m", finite_or_null(f.hausdorff)},
+          {"hausdorff_rel", finite_or_null(f.hausdorff_relative)},
           {"islands",
            {{"total", f.islands.islands},
             {"resolvable", f.islands.resolvable},
@@ -236,135 +236,183 @@ nlohmann::json fidelity_json(const Fidelity& f) {
             {"missing_covered", f.islands.missing_covered}}}};
 }
 
-nlohmann::json report_json(const GridReport& r, const GeneratedGrid& g) {
-  nlohmann::json j;
-  j["blocks"] = r.blocks;
-  j["elements_per_block"] = r.elements_per_block;
-  j["nodes_per_block_edge"] = r.nodes_per_block_edge;
-  j["exastencils_compatible"] = r.exastencils_compatible;
-  j["triangles"] = r.triangles;
-  j["active_triangles"] = r.active_triangles;
-  j["masked_fraction"] = r.masked_fraction;
-  j["quality"] = {{"min", num(r.active_quality.min)},
-                  {"mean", num(r.active_quality.mean)},
-                  {"histogram", r.active_quality.histogram},
-                  {"inverted_all", r.all_quality.inverted},
-                  {"min_all", num(r.all_quality.min)}};
-  j["cfl"] = {{"min", num(r.active_cfl.min)},
-              {"max", num(r.active_cfl.max)},
-              {"dry", r.active_cfl.dry},
-              {"p001", num(r.active_cfl_p001)},
-              {"target", num(g.cfl.target)},
-              {"target_met", !(g.cfl.target > 0.0) || !(r.active_cfl.min < g.cfl.target)},
-              {"below_target", r.below_cfl_target},
-              {"raise",
-               {{"min_before", num(g.cfl.min_before)},
-                {"below_before", g.cfl.below_before},
-                {"free_vertices", g.cfl.free_vertices},
-                {"moved_vertices", g.cfl.moved_vertices},
-                {"rounds", g.cfl.rounds}}}};
+namespace {
+
+/// report.json's `quality` object: over the active triangles, with the inverted ones and the minimum over all.
+nlohmann::json grid_quality_json(const GridReport& r) {
+  nlohmann::json q = detail::quality_summary_json(r.active_quality);
+  q["inverted_all"] = r.all_quality.inverted;
+  q["min_all"] = finite_or_null(r.all_quality.min);
+  return q;
+}
+
+/// report.json's `cfl` object: the active triangles' quotients, the target and the raise towards it.
+nlohmann::json grid_cfl_json(const GridReport& r, const GeneratedGrid& g) {
+  nlohmann::json c = {{"min", finite_or_null(r.active_cfl.min)},
+                      {"max", finite_or_null(r.active_cfl.max)},
+                      {"dry", r.active_cfl.dry},
+                      {"p001", finite_or_null(r.active_cfl_p001)},
+                      {"target", finite_or_null(g.cfl.target)},
+                      {"target_met", !(g.cfl.target > 0.0) || !(r.active_cfl.min < g.cfl.target)},
+                      {"below_target", r.below_cfl_target},
+                      {"raise",
+                       {{"min_before", finite_or_null(g.cfl.min_before)},
+                        {"below_before", g.cfl.below_before},
+                        {"free_vertices", g.cfl.free_vertices},
+                        {"moved_vertices", g.cfl.moved_vertices},
+                        {"rounds", g.cfl.rounds}}}};
   if (r.active_cfl_argmin >= 0) {
     nlohmann::json at = place_json(r.active_cfl_min_at, g);
     at["triangle"] = r.active_cfl_argmin;
-    j["cfl"]["min_at"] = at;
+    c["min_at"] = at;
   }
-  j["input"] = {{"nodes", r.input_nodes},
-                {"triangles", r.input_triangles},
-                {"quality", {{"min", num(r.input_quality.min)}, {"mean", num(r.input_quality.mean)}}},
-                {"cfl", {{"min", num(r.input_cfl.min)}, {"max", num(r.input_cfl.max)}, {"dry", r.input_cfl.dry}}}};
-  j["fidelity"] = fidelity_json(r.fidelity);
-  const AdaptReport& a = g.adapt.report;
-  j["boundary"] = {{"vertices", a.boundary_vertices},
-                   {"on_coastline", a.boundary_on_contour},
-                   {"max_distance_m", a.boundary_max_distance},
-                   {"max_distance_rel", a.boundary_max_relative},
-                   {"mapped", a.fit.mapped},
-                   {"partial", a.fit.partial},
-                   {"rejected", a.fit.rejected},
-                   {"smoothed", a.fit.smoothed},
-                   {"slide_returned", a.slide_returned}};
-  auto dmo_json = [](const DmoStats& d) {
-    return nlohmann::json{
-        {"iterations", d.iterations}, {"updates", d.updates}, {"moves", d.moves}, {"converged", d.converged}};
-  };
-  j["dmo"] = {{"density", dmo_json(a.density_before_mask)},
-              {"density_coarse",
-               {{"levels", a.density_coarse.levels},
-                {"prolongated", a.density_coarse.prolongated},
-                {"updates", a.density_coarse.updates}}},
-              {"boundary", dmo_json(a.boundary_before_mask)},
-              {"slide", dmo_json(a.slide)},
-              {"density_final", dmo_json(a.density_final)},
-              {"masked", dmo_json(a.masked)},
-              {"polish", {{"rounds", a.polish_rounds}, {"vertices", a.polish_vertices}}},
-              {"released_vertices", a.released_vertices},
-              {"pull",
-               {{"candidates", a.pull.candidates},
-                {"pulled", a.pull.pulled},
-                {"reached", a.pull.reached},
-                {"margin_before_km", a.pull.before_m / 1e3},
-                {"margin_after_km", a.pull.after_m / 1e3}}}};
+  return c;
+}
+
+/// report.json's `boundary` object: the fitting of the active boundary and its edges by kind.
+nlohmann::json boundary_json(const GeneratedGrid& g) {
+  const AdaptStepsResult& a = g.adapt.report;
+  nlohmann::json b = {{"vertices", a.boundary_vertices},
+                      {"on_coastline", a.boundary_on_contour},
+                      {"max_distance_m", a.boundary_max_distance},
+                      {"max_distance_rel", a.boundary_max_relative},
+                      {"mapped", a.fit.mapped},
+                      {"partial", a.fit.partial},
+                      {"rejected", a.fit.rejected},
+                      {"smoothed", a.fit.smoothed},
+                      {"slide_returned", a.slide_returned}};
   nlohmann::json kinds = nlohmann::json::object();
   for (int k = 1; k < kBoundaryKindCount; ++k)
     if (g.boundary.edge_counts[k])
       kinds[std::string(to_string(static_cast<BoundaryKind>(k)))] = g.boundary.edge_counts[k];
-  j["boundary"]["edges_by_kind"] = kinds;
-  nlohmann::json names = nlohmann::json::array(); // from the fort.15: any bytes, JSON needs UTF-8
-  for (const auto& n : g.forcing.names)
-    names.push_back(valid_utf8(n));
-  j["forcing"] = {{"constituents", names}, {"open_nodes", g.forcing.open_nodes.size()}};
+  b["edges_by_kind"] = kinds;
+  return b;
+}
+
+nlohmann::json dmo_stats_json(const DmoResult& d) {
+  return nlohmann::json{
+      {"iterations", d.iterations}, {"updates", d.updates}, {"moves", d.moves}, {"converged", d.converged}};
+}
+
+/// report.json's `dmo` object: every DMO run of adapt, the polish and the pull.
+nlohmann::json dmo_json(const AdaptStepsResult& a) {
+  return {{"density", dmo_stats_json(a.density_before_mask)},
+          {"density_coarse",
+           {{"levels", a.density_coarse.levels},
+            {"prolongated", a.density_coarse.prolongated},
+            {"updates", a.density_coarse.updates}}},
+          {"boundary", dmo_stats_json(a.boundary_before_mask)},
+          {"slide", dmo_stats_json(a.slide)},
+          {"density_final", dmo_stats_json(a.density_final)},
+          {"masked", dmo_stats_json(a.masked)},
+          {"polish", {{"rounds", a.polish_rounds}, {"vertices", a.polish_vertices}}},
+          {"released_vertices", a.released_vertices},
+          {"pull",
+           {{"candidates", a.pull.candidates},
+            {"pulled", a.pull.pulled},
+            {"reached", a.pull.reached},
+            {"margin_before_km", a.pull.before_m / 1e3},
+            {"margin_after_km", a.pull.after_m / 1e3}}}};
+}
+
+/// The rank keys of report.json: ranks, fragments_per_rank, active_triangles_per_rank, rank_imbalance_active,
+/// rank_shared_sides, rank_split_ranks, rank_method and (for the authors' assignment) index_order.
+nlohmann::json ranks_json(const GeneratedGrid& g) {
   const RankPartition& p = g.partition;
-  j["ranks"] = p.ranks;
-  j["fragments_per_rank"] = p.fragments_per_rank;
-  j["active_triangles_per_rank"] = p.active_per_rank;
-  j["rank_imbalance_active"] = p.active_imbalance;
-  j["rank_shared_sides"] = p.shared_sides;
-  j["rank_split_ranks"] = p.split_ranks;
-  j["rank_method"] = p.method;
+  nlohmann::json j = {{"ranks", p.ranks},
+                      {"fragments_per_rank", p.fragments_per_rank},
+                      {"active_triangles_per_rank", p.active_per_rank},
+                      {"rank_imbalance_active", p.active_imbalance},
+                      {"rank_shared_sides", p.shared_sides},
+                      {"rank_split_ranks", p.split_ranks},
+                      {"rank_method", p.method}};
   if (g.index_partition.ranks > 0)
     j["index_order"] = {{"rank_shared_sides", g.index_partition.shared_sides},
                         {"rank_imbalance_active", g.index_partition.active_imbalance},
                         {"rank_split_ranks", g.index_partition.split_ranks}};
+  return j;
+}
+
+/// report.json's `masking` object: the mask rules' counts and the closure after fitting.
+nlohmann::json masking_json(const GeneratedGrid& g) {
   const MaskCounts& m = g.adapt.mask.counts;
-  j["masking"] = {{"enabled", !g.adapt.mask.active.empty()},
-                  {"outside", m.outside},
-                  {"major_outside", m.major_outside},
-                  {"vertex_rule", m.vertex_rule},
-                  {"manifold_masked", m.manifold_masked},
-                  {"manifold_unmasked", m.manifold_unmasked},
-                  {"zigzag", m.zigzag},
-                  {"strait_restored", m.strait_restored},
-                  {"slivers_clipped", m.slivers_clipped},
-                  {"closure",
-                   {{"bridges_found", m.bridges},
-                    {"conflict_edges_found", m.conflict_edges},
-                    {"masked", m.closure},
-                    {"manifold_forced", m.manifold_forced},
-                    {"after_fitting",
-                     {{"rounds", a.closure_rounds},
-                      {"bridges", a.closure.bridges},
-                      {"conflicts", a.closure.conflicts},
-                      {"land", a.closure.land},
-                      {"kept_land", a.closure.kept_land},
-                      {"manifold", a.closure.manifold}}}}}};
+  const AdaptStepsResult& a = g.adapt.report;
+  return {{"enabled", !g.adapt.mask.active.empty()},
+          {"outside", m.outside},
+          {"major_outside", m.major_outside},
+          {"vertex_rule", m.vertex_rule},
+          {"manifold_masked", m.manifold_masked},
+          {"manifold_unmasked", m.manifold_unmasked},
+          {"zigzag", m.zigzag},
+          {"strait_restored", m.strait_restored},
+          {"slivers_clipped", m.slivers_clipped},
+          {"closure",
+           {{"bridges_found", m.bridges},
+            {"conflict_edges_found", m.conflict_edges},
+            {"masked", m.closure},
+            {"manifold_forced", m.manifold_forced},
+            {"after_fitting",
+             {{"rounds", a.closure_rounds},
+              {"bridges", a.closure.bridges},
+              {"conflicts", a.closure.conflicts},
+              {"land", a.closure.land},
+              {"kept_land", a.closure.kept_land},
+              {"manifold", a.closure.manifold}}}}}};
+}
+
+/// report.json's `simplification` object.
+nlohmann::json simplification_json(const GeneratedGrid& g) {
   const SimplifyStats& sim = g.blocks.simplify;
-  j["simplification"] = {{"collapses", sim.collapses},
-                         {"bridges", sim.virtual_contractions},
-                         {"islands_closed", sim.islands_removed},
-                         {"channel_triangles_removed", sim.channel_triangles},
-                         {"channel_area_removed_km2", sim.channel_area * 1e-6},
-                         {"channels_reopened", g.blocks.channels_reopened},
-                         {"cut_vertices", sim.cut_vertices}};
-  {
-    // Separate water bodies of the input: how the blocks were shared (or which body was kept).
-    nlohmann::json bodies = nlohmann::json::array();
-    for (const BodyBlocks& b : g.blocks.bodies)
-      bodies.push_back({{"area_km2", b.area_m2 * 1e-6}, {"input_triangles", b.triangles}, {"blocks", b.blocks}});
-    const char* mode = g.blocks.bodies.size() <= 1                         ? "single"
-                       : g.blocks.component_mode == ComponentMode::Largest ? "largest"
-                                                                           : "shared_by_area";
-    j["components"] = {{"count", g.blocks.bodies.size()}, {"mode", mode}, {"bodies", bodies}};
-  }
+  return {{"collapses", sim.collapses},
+          {"bridges", sim.virtual_contractions},
+          {"islands_closed", sim.islands_removed},
+          {"channel_triangles_removed", sim.channel_triangles},
+          {"channel_area_removed_km2", sim.channel_area * 1e-6},
+          {"channels_reopened", g.blocks.channels_reopened},
+          {"cut_vertices", sim.cut_vertices}};
+}
+
+/// report.json's `components` object: the separate water bodies of the input, how the blocks were shared (or which
+/// body was kept).
+nlohmann::json components_json(const GeneratedGrid& g) {
+  nlohmann::json bodies = nlohmann::json::array();
+  for (const BodyBlocks& b : g.blocks.bodies)
+    bodies.push_back({{"area_km2", b.area_m2 * 1e-6}, {"input_triangles", b.triangles}, {"blocks", b.blocks}});
+  const char* mode = g.blocks.bodies.size() <= 1                         ? "single"
+                     : g.blocks.component_mode == ComponentMode::Largest ? "largest"
+                                                                         : "shared_by_area";
+  return {{"count", g.blocks.bodies.size()}, {"mode", mode}, {"bodies", bodies}};
+}
+
+} // namespace
+
+nlohmann::json report_json(const GridReport& r, const GeneratedGrid& g) {
+  nlohmann::json j = {{"blocks", r.blocks},
+                      {"elements_per_block", r.elements_per_block},
+                      {"nodes_per_block_edge", r.nodes_per_block_edge},
+                      {"exastencils_compatible", r.exastencils_compatible},
+                      {"triangles", r.triangles},
+                      {"active_triangles", r.active_triangles},
+                      {"masked_fraction", r.masked_fraction}};
+  j["quality"] = grid_quality_json(r);
+  j["cfl"] = grid_cfl_json(r, g);
+  j["input"] = {
+      {"nodes", r.input_nodes},
+      {"triangles", r.input_triangles},
+      {"quality", {{"min", finite_or_null(r.input_quality.min)}, {"mean", finite_or_null(r.input_quality.mean)}}},
+      {"cfl",
+       {{"min", finite_or_null(r.input_cfl.min)}, {"max", finite_or_null(r.input_cfl.max)}, {"dry", r.input_cfl.dry}}}};
+  j["fidelity"] = fidelity_json(r.fidelity);
+  j["boundary"] = boundary_json(g);
+  j["dmo"] = dmo_json(g.adapt.report);
+  nlohmann::json names = nlohmann::json::array(); // from the fort.15: any bytes, JSON needs UTF-8
+  for (const auto& n : g.forcing.names)
+    names.push_back(valid_utf8(n));
+  j["forcing"] = {{"constituents", names}, {"open_nodes", g.forcing.open_nodes.size()}};
+  j.update(ranks_json(g));
+  j["masking"] = masking_json(g);
+  j["simplification"] = simplification_json(g);
+  j["components"] = components_json(g);
   j["refinement"] = {{"rotated", g.refinement.rotated_blocks},
                      {"repaired", g.refinement.repaired_blocks},
                      {"nonconvex", g.refinement.nonconvex_blocks}};

@@ -41,7 +41,7 @@ struct GridReport {
 };
 
 /// Measures `g` against the input mesh it was generated from (metres). Deterministic. With `fidelity` false the
-/// coastline fidelity (the costliest measure: 0.16 s of 0.19 at Mediterranean 4000 × 128) is left default, for a
+/// coastline fidelity (by far the costliest measure) is left default, for a
 /// caller that computes it with measure_grid_fidelity beside other work.
 GridReport measure_grid(const GeneratedGrid& g, const OceanMesh& metric_input, bool fidelity = true);
 

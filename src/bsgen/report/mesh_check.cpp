@@ -31,140 +31,156 @@ std::vector<std::size_t> worst(const std::vector<std::pair<double, std::size_t>>
   return out;
 }
 
-void run_checks(InputCheck& c, const io::LoadedMesh& lm, const InputCheckOptions& opt) {
+/// Element quality (mean ratio 4√3·A / Σ l², the measure OceanMesh2D reports).
+InputCheckResult check_element_quality(const io::LoadedMesh& lm, const InputCheckOptions& opt) {
+  const OceanMesh& m = lm.metric;
+  const std::size_t nt = m.num_triangles();
+  InputCheckResult r;
+  r.code = "quality.low_element";
+  r.rule = fmt::format("elements with mean ratio below {}", opt.quality_bound);
+  r.of = nt;
+  const std::vector<double> q = triangle_quality(m);
+  std::vector<std::pair<double, std::size_t>> low;
+  for (std::size_t t = 0; t < nt; ++t)
+    if (q[t] < opt.quality_bound) low.push_back({q[t], t});
+  r.count = low.size();
+  for (std::size_t t : worst(low, opt.examples))
+    r.examples.push_back(
+        fmt::format("{}: element {} has mean ratio {:.3f}", at(lm.path, lm.lines.element, t), t + 1, q[t]));
+  r.advice = "slivers limit the time step and the accuracy; remesh or smooth them (bsgen reads them as they are)";
+  return r;
+}
+
+/// Area change between neighbouring elements (SMS's check: at most 50 %), over the half-edge `twin`s.
+InputCheckResult check_area_change(const io::LoadedMesh& lm, const InputCheckOptions& opt,
+                                   const std::vector<int>& twin) {
+  const OceanMesh& m = lm.metric;
+  const std::size_t nt = m.num_triangles();
+  InputCheckResult r;
+  r.code = "quality.area_change";
+  r.rule = fmt::format("neighbouring elements whose areas differ by more than {:.0f} % of the larger",
+                       100 * opt.area_change);
+  std::vector<double> area(nt);
+  for (std::size_t t = 0; t < nt; ++t)
+    area[t] = 0.5 * orient2d(m.xy[m.triangles[t][0]], m.xy[m.triangles[t][1]], m.xy[m.triangles[t][2]]);
+  std::vector<std::pair<double, std::size_t>> big; // (−change, pair key t·3+k)
+  for (std::size_t h = 0; h < twin.size(); ++h) {
+    const int o = twin[h];
+    if (o < 0 || static_cast<std::size_t>(o) < h) continue;
+    ++r.of;
+    const std::size_t t = h / 3, u = static_cast<std::size_t>(o) / 3;
+    const double change = 1.0 - std::min(area[t], area[u]) / std::max(area[t], area[u]);
+    if (change > opt.area_change) big.push_back({-change, h});
+  }
+  r.count = big.size();
+  for (std::size_t h : worst(big, opt.examples)) {
+    const std::size_t t = h / 3, u = static_cast<std::size_t>(twin[h]) / 3;
+    const double change = 1.0 - std::min(area[t], area[u]) / std::max(area[t], area[u]);
+    r.examples.push_back(fmt::format("{}: elements {} and {} differ in area by {:.0f} %",
+                                     at(lm.path, lm.lines.element, t), t + 1, u + 1, 100 * change));
+  }
+  r.advice = "abrupt size changes reflect waves and cost accuracy; grade the mesh more gently";
+  return r;
+}
+
+/// Boundary nodes on more than two boundary edges (pinched) and in only one or two elements, into `c` in that order.
+void check_boundary_nodes(InputCheck& c, const io::LoadedMesh& lm, const InputCheckOptions& opt,
+                          const std::vector<int>& twin) {
+  const OceanMesh& m = lm.metric;
+  const std::size_t nn = m.num_nodes();
+  const auto& nline = lm.lines.node;
+  std::vector<int> boundary_edges(nn, 0), elements(nn, 0);
+  for (std::size_t h = 0; h < twin.size(); ++h) {
+    const auto& t = m.triangles[h / 3];
+    if (twin[h] < 0) {
+      ++boundary_edges[static_cast<std::size_t>(t[h % 3])];
+      ++boundary_edges[static_cast<std::size_t>(t[(h % 3 + 1) % 3])];
+    }
+  }
+  for (const auto& t : m.triangles)
+    for (int v : t)
+      ++elements[static_cast<std::size_t>(v)];
+  InputCheckResult pinched, thin;
+  pinched.code = "boundary.pinched_node";
+  pinched.rule = "nodes on more than two boundary edges";
+  pinched.advice = "bsgen refuses such a node (a bow-tie); split it or remove one of the fans";
+  thin.code = "boundary.low_valence_node";
+  thin.rule = "boundary nodes in only one or two elements";
+  thin.advice = "ADCIRC is prone to instabilities at such nodes; OceanMesh2D removes elements with one connected "
+                "boundary node";
+  for (std::size_t v = 0; v < nn; ++v) {
+    if (boundary_edges[v] == 0) continue;
+    ++pinched.of;
+    ++thin.of;
+    if (boundary_edges[v] > 2 && pinched.count++ < opt.examples)
+      pinched.examples.push_back(
+          fmt::format("{}: node {} is on {} boundary edges", at(lm.path, nline, v), v + 1, boundary_edges[v]));
+    if (elements[v] <= 2 && thin.count++ < opt.examples)
+      thin.examples.push_back(fmt::format("{}: boundary node {} is in {} element{}", at(lm.path, nline, v), v + 1,
+                                          elements[v], elements[v] == 1 ? "" : "s"));
+  }
+  c.checks.push_back(std::move(pinched));
+  c.checks.push_back(std::move(thin));
+}
+
+/// CFL quotient Δx/√H: outliers far below the median (they set an explicit solver's time step), and with a fort.15
+/// time step the elements whose Courant number √(gH)·Δt/Δx exceeds 1, into `c` in that order.
+void check_cfl(InputCheck& c, const io::LoadedMesh& lm, const InputCheckOptions& opt) {
   const OceanMesh& m = lm.metric;
   const std::string& file = lm.path;
   const auto& eline = lm.lines.element;
-  const auto& nline = lm.lines.node;
-  const std::size_t nt = m.num_triangles(), nn = m.num_nodes();
+  const std::size_t nt = m.num_triangles();
+  const std::vector<double> q = cfl_quotients(m);
+  std::vector<double> wet;
+  for (double v : q)
+    if (std::isfinite(v)) wet.push_back(v);
+  InputCheckResult r;
+  r.code = "cfl.outlier";
+  r.of = wet.size();
+  double median = NAN;
+  if (!wet.empty()) {
+    std::nth_element(wet.begin(), wet.begin() + static_cast<std::ptrdiff_t>(wet.size() / 2), wet.end());
+    median = wet[wet.size() / 2];
+  }
+  r.rule = fmt::format("wet elements whose CFL quotient dx/sqrt(H) is below {} of the median ({:.3g})", opt.cfl_outlier,
+                       median);
+  std::vector<std::pair<double, std::size_t>> low;
+  for (std::size_t t = 0; t < nt; ++t)
+    if (std::isfinite(q[t]) && q[t] < opt.cfl_outlier * median) low.push_back({q[t], t});
+  r.count = low.size();
+  for (std::size_t t : worst(low, opt.examples))
+    r.examples.push_back(fmt::format("{}: element {} has CFL quotient {:.3g}", at(file, eline, t), t + 1, q[t]));
+  r.advice = "each forces an explicit solver's time step down to a fraction of what the rest of the mesh allows";
+  c.checks.push_back(std::move(r));
+  if (!(lm.fort15 && lm.fort15->dt > 0.0)) return;
+  c.time_step = lm.fort15->dt;
+  const double g = lm.fort15->g > 0.0 ? lm.fort15->g : 9.81;
+  InputCheckResult k;
+  k.code = "cfl.courant";
+  k.rule = fmt::format("wet elements whose Courant number sqrt(g H) dt / dx exceeds 1 at the fort.15 DTDP = {} s",
+                       lm.fort15->dt);
+  k.of = wet.size(); // the wet elements, as for the outliers
+  std::vector<std::pair<double, std::size_t>> over;
+  for (std::size_t t = 0; t < nt; ++t)
+    if (std::isfinite(q[t]) && q[t] > 0.0) {
+      const double cr = std::sqrt(g) * lm.fort15->dt / q[t];
+      if (cr > 1.0) over.push_back({-cr, t});
+    }
+  k.count = over.size();
+  for (std::size_t t : worst(over, opt.examples))
+    k.examples.push_back(fmt::format("{}: element {} has Courant number {:.2f}", at(file, eline, t), t + 1,
+                                     std::sqrt(g) * lm.fort15->dt / q[t]));
+  k.advice = "an explicit run is unstable there: lower DTDP or coarsen these elements";
+  c.checks.push_back(std::move(k));
+}
 
-  // 1. Element quality (mean ratio 4√3·A / Σ l², the measure OceanMesh2D reports).
-  {
-    InputCheckResult r;
-    r.code = "quality.low_element";
-    r.rule = fmt::format("elements with mean ratio below {}", opt.quality_bound);
-    r.of = nt;
-    const std::vector<double> q = triangle_quality(m);
-    std::vector<std::pair<double, std::size_t>> low;
-    for (std::size_t t = 0; t < nt; ++t)
-      if (q[t] < opt.quality_bound) low.push_back({q[t], t});
-    r.count = low.size();
-    for (std::size_t t : worst(low, opt.examples))
-      r.examples.push_back(fmt::format("{}: element {} has mean ratio {:.3f}", at(file, eline, t), t + 1, q[t]));
-    r.advice = "slivers limit the time step and the accuracy; remesh or smooth them (bsgen reads them as they are)";
-    c.checks.push_back(std::move(r));
-  }
-  // 2. Area change between neighbouring elements (SMS's check: at most 50 %).
-  const std::vector<int> twin = halfedge_twins(m);
-  {
-    InputCheckResult r;
-    r.code = "quality.area_change";
-    r.rule = fmt::format("neighbouring elements whose areas differ by more than {:.0f} % of the larger",
-                         100 * opt.area_change);
-    std::vector<double> area(nt);
-    for (std::size_t t = 0; t < nt; ++t)
-      area[t] = 0.5 * orient2d(m.xy[m.triangles[t][0]], m.xy[m.triangles[t][1]], m.xy[m.triangles[t][2]]);
-    std::vector<std::pair<double, std::size_t>> big; // (−change, pair key t·3+k)
-    for (std::size_t h = 0; h < twin.size(); ++h) {
-      const int o = twin[h];
-      if (o < 0 || static_cast<std::size_t>(o) < h) continue;
-      ++r.of;
-      const std::size_t t = h / 3, u = static_cast<std::size_t>(o) / 3;
-      const double change = 1.0 - std::min(area[t], area[u]) / std::max(area[t], area[u]);
-      if (change > opt.area_change) big.push_back({-change, h});
-    }
-    r.count = big.size();
-    for (std::size_t h : worst(big, opt.examples)) {
-      const std::size_t t = h / 3, u = static_cast<std::size_t>(twin[h]) / 3;
-      const double change = 1.0 - std::min(area[t], area[u]) / std::max(area[t], area[u]);
-      r.examples.push_back(fmt::format("{}: elements {} and {} differ in area by {:.0f} %", at(file, eline, t), t + 1,
-                                       u + 1, 100 * change));
-    }
-    r.advice = "abrupt size changes reflect waves and cost accuracy; grade the mesh more gently";
-    c.checks.push_back(std::move(r));
-  }
-  // 3. and 4. Boundary nodes: on more than two boundary edges (pinched), in only one or two elements.
-  {
-    std::vector<int> boundary_edges(nn, 0), elements(nn, 0);
-    for (std::size_t h = 0; h < twin.size(); ++h) {
-      const auto& t = m.triangles[h / 3];
-      if (twin[h] < 0) {
-        ++boundary_edges[static_cast<std::size_t>(t[h % 3])];
-        ++boundary_edges[static_cast<std::size_t>(t[(h % 3 + 1) % 3])];
-      }
-    }
-    for (const auto& t : m.triangles)
-      for (int v : t)
-        ++elements[static_cast<std::size_t>(v)];
-    InputCheckResult pinched, thin;
-    pinched.code = "boundary.pinched_node";
-    pinched.rule = "nodes on more than two boundary edges";
-    pinched.advice = "bsgen refuses such a node (a bow-tie); split it or remove one of the fans";
-    thin.code = "boundary.low_valence_node";
-    thin.rule = "boundary nodes in only one or two elements";
-    thin.advice = "ADCIRC is prone to instabilities at such nodes; OceanMesh2D removes elements with one connected "
-                  "boundary node";
-    for (std::size_t v = 0; v < nn; ++v) {
-      if (boundary_edges[v] == 0) continue;
-      ++pinched.of;
-      ++thin.of;
-      if (boundary_edges[v] > 2 && pinched.count++ < opt.examples)
-        pinched.examples.push_back(
-            fmt::format("{}: node {} is on {} boundary edges", at(file, nline, v), v + 1, boundary_edges[v]));
-      if (elements[v] <= 2 && thin.count++ < opt.examples)
-        thin.examples.push_back(fmt::format("{}: boundary node {} is in {} element{}", at(file, nline, v), v + 1,
-                                            elements[v], elements[v] == 1 ? "" : "s"));
-    }
-    c.checks.push_back(std::move(pinched));
-    c.checks.push_back(std::move(thin));
-  }
-  // 5. CFL quotient Δx/√H: outliers far below the median (they set an explicit solver's time step), and with a
-  // fort.15 time step the elements whose Courant number √(gH)·Δt/Δx exceeds 1.
-  {
-    const std::vector<double> q = cfl_quotients(m);
-    std::vector<double> wet;
-    for (double v : q)
-      if (std::isfinite(v)) wet.push_back(v);
-    InputCheckResult r;
-    r.code = "cfl.outlier";
-    r.of = wet.size();
-    double median = NAN;
-    if (!wet.empty()) {
-      std::nth_element(wet.begin(), wet.begin() + static_cast<std::ptrdiff_t>(wet.size() / 2), wet.end());
-      median = wet[wet.size() / 2];
-    }
-    r.rule = fmt::format("wet elements whose CFL quotient dx/sqrt(H) is below {} of the median ({:.3g})",
-                         opt.cfl_outlier, median);
-    std::vector<std::pair<double, std::size_t>> low;
-    for (std::size_t t = 0; t < nt; ++t)
-      if (std::isfinite(q[t]) && q[t] < opt.cfl_outlier * median) low.push_back({q[t], t});
-    r.count = low.size();
-    for (std::size_t t : worst(low, opt.examples))
-      r.examples.push_back(fmt::format("{}: element {} has CFL quotient {:.3g}", at(file, eline, t), t + 1, q[t]));
-    r.advice = "each forces an explicit solver's time step down to a fraction of what the rest of the mesh allows";
-    c.checks.push_back(std::move(r));
-    if (lm.fort15 && lm.fort15->dt > 0.0) {
-      c.time_step = lm.fort15->dt;
-      const double g = lm.fort15->g > 0.0 ? lm.fort15->g : 9.81;
-      InputCheckResult k;
-      k.code = "cfl.courant";
-      k.rule = fmt::format("wet elements whose Courant number sqrt(g H) dt / dx exceeds 1 at the fort.15 DTDP = {} s",
-                           lm.fort15->dt);
-      k.of = r.of;
-      std::vector<std::pair<double, std::size_t>> over;
-      for (std::size_t t = 0; t < nt; ++t)
-        if (std::isfinite(q[t]) && q[t] > 0.0) {
-          const double cr = std::sqrt(g) * lm.fort15->dt / q[t];
-          if (cr > 1.0) over.push_back({-cr, t});
-        }
-      k.count = over.size();
-      for (std::size_t t : worst(over, opt.examples))
-        k.examples.push_back(fmt::format("{}: element {} has Courant number {:.2f}", at(file, eline, t), t + 1,
-                                         std::sqrt(g) * lm.fort15->dt / q[t]));
-      k.advice = "an explicit run is unstable there: lower DTDP or coarsen these elements";
-      c.checks.push_back(std::move(k));
-    }
-  }
+/// The modeller's checks of the readable mesh into c.checks, in their documented order.
+void run_checks(InputCheck& c, const io::LoadedMesh& lm, const InputCheckOptions& opt) {
+  c.checks.push_back(check_element_quality(lm, opt));
+  const std::vector<int> twin = halfedge_twins(lm.metric);
+  c.checks.push_back(check_area_change(lm, opt, twin));
+  check_boundary_nodes(c, lm, opt, twin);
+  check_cfl(c, lm, opt);
 }
 
 std::string level_name(Finding::Level l) { return l == Finding::Level::Note ? "note" : "warning"; }

@@ -7,6 +7,7 @@
 
 #include "bsgen/fields/size_field.hpp"
 #include "bsgen/mesh/topology.hpp"
+#include "bsgen/report/json_values.hpp"
 #include "bsgen/report/utf8.hpp"
 
 namespace bsgen {
@@ -34,7 +35,7 @@ nlohmann::json bbox_json(const BBox& b) {
 }
 
 // JSON has no NaN: an empty statistic is written as null.
-nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+using detail::finite_or_null;
 
 } // namespace
 
@@ -168,19 +169,18 @@ nlohmann::json to_json(const MeshInfo& i) {
   j["boundary_loops"] = i.boundary_loops;
   j["islands"] = i.islands;
   j["components"] = i.components;
-  j["quality"] = {{"min", number(i.quality.min)},
-                  {"mean", number(i.quality.mean)},
-                  {"inverted", i.quality.inverted},
-                  {"histogram", i.quality.histogram},
-                  {"histogram_bins", "[0,0.1),[0.1,0.2),...,[0.9,1.0]"}};
-  j["cfl_quotient"] = {{"min", number(i.cfl.min)},
-                       {"max", number(i.cfl.max)},
+  nlohmann::json quality = detail::quality_summary_json(i.quality);
+  quality["inverted"] = i.quality.inverted;
+  quality["histogram_bins"] = "[0,0.1),[0.1,0.2),...,[0.9,1.0]";
+  j["quality"] = quality;
+  j["cfl_quotient"] = {{"min", finite_or_null(i.cfl.min)},
+                       {"max", finite_or_null(i.cfl.max)},
                        {"dry_elements", i.cfl.dry},
                        {"rule", "min over the element's edges of |e| / sqrt(mean depth of its end nodes), metres"}};
   j["depth"] = {{"min", i.depth_min}, {"max", i.depth_max}, {"from_file", i.depth_from_file}};
-  j["edge_length_m"] = {{"min", number(i.edge_length_min)}, {"max", number(i.edge_length_max)}};
-  j["size_field_m"] = {{"min", number(i.size_min)},
-                       {"max", number(i.size_max)},
+  j["edge_length_m"] = {{"min", finite_or_null(i.edge_length_min)}, {"max", finite_or_null(i.edge_length_max)}};
+  j["size_field_m"] = {{"min", finite_or_null(i.size_min)},
+                       {"max", finite_or_null(i.size_max)},
                        {"definition", "mean length of the edges incident to a node"}};
   nlohmann::json constituents = nlohmann::json::array();
   for (const auto& c : i.constituents)

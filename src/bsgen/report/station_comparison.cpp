@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "bsgen/core/error.hpp"
+#include "bsgen/report/json_values.hpp"
 
 namespace bsgen {
 
@@ -98,7 +99,7 @@ double interpolate(const std::vector<double>& t, const std::vector<double>& v, d
   return v[hint] + w * (v[hint + 1] - v[hint]);
 }
 
-nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+using detail::finite_or_null;
 
 std::string percent(double rel) { return std::isfinite(rel) ? fmt::format("{:.2f}", 100.0 * rel) : std::string("-"); }
 
@@ -286,15 +287,15 @@ nlohmann::json to_json(const StationComparison& c) {
                   {"max_abs_time_s", d.max_abs_time_s},
                   {"bias_m", d.bias_m},
                   {"range_m", d.range_m},
-                  {"rms_rel", number_or_null(d.rms_rel)},
-                  {"max_rel", number_or_null(d.max_rel)}});
+                  {"rms_rel", finite_or_null(d.rms_rel)},
+                  {"max_rel", finite_or_null(d.max_rel)}});
   j["stations"] = std::move(st);
   j["only_in_a"] = c.only_in_a;
   j["only_in_b"] = c.only_in_b;
   j["summary"] = {
       {"compared", c.stations.size()},
-      {"mean_rms_rel", number_or_null(c.mean_rms_rel)},
-      {"worst_rms_rel", number_or_null(c.worst_rms_rel)},
+      {"mean_rms_rel", finite_or_null(c.mean_rms_rel)},
+      {"worst_rms_rel", finite_or_null(c.worst_rms_rel)},
       {"worst_station", c.worst_station.empty() ? nlohmann::json(nullptr) : nlohmann::json(c.worst_station)}};
   return j;
 }

@@ -39,7 +39,7 @@ struct ChannelClosingOptions {
   std::function<double(Vec2)> merge_distance;
 };
 
-struct ChannelClosingStats {
+struct ChannelClosingResult {
   std::size_t channels = 0;          ///< dead-end components peeled (at least one triangle removed)
   std::size_t triangles_removed = 0; ///< all channels
   std::size_t triangles_kept = 0;    ///< of dead-end components, kept because removing them would break the mesh
@@ -51,7 +51,7 @@ struct ChannelClosingStats {
 /// elements are only marked (OpenMesh status): call garbage_collection() or leave it to a later stage. The new
 /// boundary edges get the kind of the walls removed with them (merged_wall_kind). Precondition: manifold, CCW
 /// triangles (the OceanMesh invariants) in the coastline's coordinates. Throws OptionError without max_width.
-ChannelClosingStats close_dead_end_channels(HalfedgeMesh& hm, const Coastline& coast,
+ChannelClosingResult close_dead_end_channels(HalfedgeMesh& hm, const Coastline& coast,
                                             const ChannelClosingOptions& options);
 
 } // namespace bsgen

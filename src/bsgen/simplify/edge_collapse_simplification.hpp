@@ -25,9 +25,8 @@ struct SimplifyOptions {
   /// Both-convex boundary collapses with turn angles summing to more than this (degrees) are invalid (authors' 170°).
   double max_turn_sum_deg = 170.0;
   /// Samples of the size field along p→x for h̄ in every position-error term. The authors use 10; the error sums
-  /// run over all original points collapsed into a vertex, so this is the inner loop. Measured on the Gulf of Mexico
-  /// → 600 faces (bench/simplify_bench.cpp): 2 / 4 / 10 samples give 7617 / 7621 / 7620 collapses and 95 / 93 / 93
-  /// bridges at 0.26 / 0.28 / 0.34 s CPU; h varies slowly along one coarse edge, so 4 is the cheap safe choice.
+  /// run over all original points collapsed into a vertex, so this is the inner loop; h varies slowly along one coarse
+  /// edge, so a few samples give the same collapses and bridges as 10 for less time (bench/simplify_bench.cpp).
   int size_samples = 4;
   /// Close 3-edge holes with a triangle (islands too small for the block structure disappear), also those present
   /// in the input.
@@ -49,9 +48,7 @@ struct SimplifyOptions {
   /// (simplify/mesh_halves.hpp), each half is simplified on its own core with the cut vertices frozen, and the joined
   /// halves are then simplified to the target as one mesh, which also coarsens the band along the cut. The split
   /// depends only on the mesh, never on the thread count. The heap is sequential and memory-bound, so this is the way
-  /// to give it the second core (Mediterranean, 134k faces → 8000, measured before the tighter bridge query: 1.1–1.5 s
-  /// per half side by side, 0.04 s for the joined mesh, against 2.2–2.5 s in one piece; the grids differ, their quality
-  /// does not). 0 disables.
+  /// to give it the second core (the grids differ from one piece's, their quality does not). 0 disables.
   std::size_t split_min_faces = 20000;
   /// Each half stops at split_slack × its share of target_faces (shares by Σ area / h², the number of faces each half
   /// would get), so that the run on the joined mesh still has a tenth or more of the collapses to even out the cut.

@@ -45,8 +45,8 @@ bool split_in_halves(const HalfedgeMesh& hm, MeshHalves& out) {
     cx.emplace_back(x / 3.0, f.idx());
   }
   if (cx.size() < 4) return false;
-  // Equal face counts: the halves' collapse and bridge counts then differ by under 1 % and 25 % (Mediterranean);
-  // weighting the islands' faces did not balance the times better than the VM's own core-to-core noise.
+  // Equal face counts: the halves' collapse counts then nearly agree; weighting the islands' faces did not balance
+  // the times better than the machine's own core-to-core noise.
   const auto mid = cx.begin() + static_cast<std::ptrdiff_t>(cx.size() / 2);
   std::nth_element(cx.begin(), mid, cx.end());
   const std::pair<double, int> pivot = *mid;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -148,6 +149,128 @@ void BoundaryIndex::note_edge(VertexHandle a, VertexHandle b, double length) {
   if (length > edge_bound_) long_.push_back({a, b});
 }
 
+namespace {
+
+/// The quad of boundary halfedges hv (at v) and hw (at w): hv's tail and head, then hw's.
+std::array<VertexHandle, 4> bridge_corners(const TriHalfedge& m, HalfedgeHandle hv, HalfedgeHandle hw) {
+  return std::array<VertexHandle, 4>{m.from_vertex_handle(hv), m.to_vertex_handle(hv), m.from_vertex_handle(hw),
+                                     m.to_vertex_handle(hw)};
+}
+
+/// A candidate quad's disc: centred at its corners' mean, through the farthest corner (it holds the quad).
+std::pair<Vec2, double> bridge_disc(const HalfedgeMesh& hm, const std::array<VertexHandle, 4>& q) {
+  const Vec2 centre = (hm.point(q[0]) + hm.point(q[1]) + hm.point(q[2]) + hm.point(q[3])) * 0.25;
+  double radius = 0.0;
+  for (const VertexHandle c : q)
+    radius = std::max(radius, distance(centre, hm.point(c)));
+  return std::pair{centre, radius};
+}
+
+/// A live boundary vertex near the candidates, with its two boundary edges.
+struct NearVertex {
+  VertexHandle z;
+  Vec2 p;
+  VertexHandle a[2], b[2]; ///< z's boundary edges a[k] → b[k]
+  Vec2 pa[2], pb[2];
+  BBox box; ///< of z and its edges: a quad whose box misses it can neither hold z nor meet its edges
+};
+
+/// What the clearance test of a bridge's candidates checks against.
+struct BridgeSurroundings {
+  std::vector<NearVertex> near;
+  std::vector<std::array<VertexHandle, 2>> long_edges; ///< the long boundary edges that still exist
+};
+
+/// The boundary vertices near the candidates, with their two boundary edges, from one index query whose disc
+/// covers every candidate's disc. The clearance test of a candidate gives the same answer over this superset as
+/// over its own disc's query: a vertex beyond its disc by more than the index slack (the edge bound plus the
+/// largest displacement) is not in the quad, and neither are its edges: they reach at most the edge bound from it,
+/// or are long and tested on their own.
+BridgeSurroundings bridge_surroundings(const HalfedgeMesh& hm, const BoundaryIndex& index,
+                                       const HalfedgeHandle (&at_v)[2], const HalfedgeHandle (&at_w)[2]) {
+  const auto& m = hm.mesh;
+  BridgeSurroundings out;
+  std::pair<Vec2, double> d[4];
+  Vec2 centre{0.0, 0.0};
+  int k = 0;
+  for (HalfedgeHandle hv : at_v)
+    for (HalfedgeHandle hw : at_w) {
+      d[k] = bridge_disc(hm, bridge_corners(m, hv, hw));
+      centre = centre + d[k].first;
+      ++k;
+    }
+  centre = centre * 0.25;
+  double radius = 0.0;
+  for (const auto& [c, r] : d)
+    radius = std::max(radius, distance(centre, c) + r);
+  // Any order: the test's answer is whether some vertex fails it.
+  for (VertexHandle z : index.within(centre, radius)) {
+    if (m.status(z).deleted() || !m.is_boundary(z)) continue;
+    const HalfedgeHandle oz = boundary_out(m, z), iz = m.prev_halfedge_handle(oz);
+    NearVertex n{z,
+                 hm.point(z),
+                 {m.from_vertex_handle(oz), m.from_vertex_handle(iz)},
+                 {m.to_vertex_handle(oz), m.to_vertex_handle(iz)},
+                 {},
+                 {},
+                 {}};
+    n.box.add(n.p);
+    for (int e = 0; e < 2; ++e) {
+      n.pa[e] = hm.point(n.a[e]);
+      n.pb[e] = hm.point(n.b[e]);
+      n.box.add(n.pa[e]);
+      n.box.add(n.pb[e]);
+    }
+    out.near.push_back(n);
+  }
+  // The long boundary edges that still exist (the slack does not cover them).
+  for (const auto& e : index.long_edges()) {
+    if (m.status(e[0]).deleted() || m.status(e[1]).deleted()) continue;
+    const HalfedgeHandle h = m.find_halfedge(e[0], e[1]);
+    if (h.is_valid() && m.is_boundary(m.edge_handle(h))) out.long_edges.push_back(e);
+  }
+  return out;
+}
+
+/// Whether the candidate quad q (points p, split into triangles t1 and t2 along 0–2 when d02, else 1–3) lies outside
+/// the domain: no foreign boundary vertex in it, no boundary edge meeting a new edge.
+bool bridge_is_clear(const HalfedgeMesh& hm, const BridgeSurroundings& around, const std::array<VertexHandle, 4>& q,
+                     const Vec2 (&p)[4], const int (&t1)[3], const int (&t2)[3], bool d02) {
+  BBox quad_box;
+  for (const Vec2& c : p)
+    quad_box.add(c);
+  const std::array<std::pair<int, int>, 3> fresh = {std::pair{1, 2}, std::pair{3, 0},
+                                                    d02 ? std::pair{0, 2} : std::pair{1, 3}};
+  // A boundary edge za–zb crossing one of the new edges (one that shares a corner with it does not count).
+  const auto crosses = [&](VertexHandle za, VertexHandle zb, Vec2 pa, Vec2 pb) {
+    for (auto [i, j] : fresh)
+      if (za != q[i] && za != q[j] && zb != q[i] && zb != q[j] && segments_meet(pa, pb, p[i], p[j])) return true;
+    return false;
+  };
+  bool clear = true;
+  for (const NearVertex& n : around.near) {
+    if (n.box.hi.x < quad_box.lo.x || n.box.lo.x > quad_box.hi.x || n.box.hi.y < quad_box.lo.y ||
+        n.box.lo.y > quad_box.hi.y)
+      continue;
+    const bool corner = n.z == q[0] || n.z == q[1] || n.z == q[2] || n.z == q[3];
+    if (!corner && (in_closed_triangle(n.p, p[t1[0]], p[t1[1]], p[t1[2]]) ||
+                    in_closed_triangle(n.p, p[t2[0]], p[t2[1]], p[t2[2]]))) {
+      clear = false;
+      break;
+    }
+    if (crosses(n.a[0], n.b[0], n.pa[0], n.pb[0]) || crosses(n.a[1], n.b[1], n.pa[1], n.pb[1])) {
+      clear = false;
+      break;
+    }
+  }
+  const auto& long_edges = around.long_edges;
+  for (std::size_t l = 0; l < long_edges.size() && clear; ++l)
+    clear = !crosses(long_edges[l][0], long_edges[l][1], hm.point(long_edges[l][0]), hm.point(long_edges[l][1]));
+  return clear;
+}
+
+} // namespace
+
 BridgePlan plan_bridge(const HalfedgeMesh& hm, VertexHandle v, VertexHandle w, const BoundaryIndex& index,
                        double min_mean_ratio) {
   const auto& m = hm.mesh;
@@ -157,83 +280,13 @@ BridgePlan plan_bridge(const HalfedgeMesh& hm, VertexHandle v, VertexHandle w, c
   if (!ov.is_valid() || !ow.is_valid()) return best;
   const HalfedgeHandle at_v[2] = {ov, m.prev_halfedge_handle(ov)};
   const HalfedgeHandle at_w[2] = {ow, m.prev_halfedge_handle(ow)};
-  const auto corners = [&m](HalfedgeHandle hv, HalfedgeHandle hw) {
-    return std::array<VertexHandle, 4>{m.from_vertex_handle(hv), m.to_vertex_handle(hv), m.from_vertex_handle(hw),
-                                       m.to_vertex_handle(hw)};
-  };
-  // A candidate quad's disc: centred at its corners' mean, through the farthest corner (it holds the quad).
-  const auto disc = [&hm](const std::array<VertexHandle, 4>& q) {
-    const Vec2 centre = (hm.point(q[0]) + hm.point(q[1]) + hm.point(q[2]) + hm.point(q[3])) * 0.25;
-    double radius = 0.0;
-    for (const VertexHandle c : q)
-      radius = std::max(radius, distance(centre, hm.point(c)));
-    return std::pair{centre, radius};
-  };
-
-  // The boundary vertices near the candidates, with their two boundary edges, from one index query whose disc
-  // covers every candidate's disc. The clearance test of a candidate gives the same answer over this superset as
-  // over its own disc's query: a vertex beyond its disc by more than the index slack (the edge bound plus the
-  // largest displacement) is not in the quad, and neither are its edges: they reach at most the edge bound from it,
-  // or are long and tested on their own. Before, each of up to eight candidates queried and walked its own (nearly
-  // equal) set.
-  struct Near {
-    VertexHandle z;
-    Vec2 p;
-    VertexHandle a[2], b[2]; ///< z's boundary edges a[k] → b[k]
-    Vec2 pa[2], pb[2];
-    BBox box; ///< of z and its edges: a quad whose box misses it can neither hold z nor meet its edges
-  };
-  std::vector<Near> near;
-  std::vector<std::array<VertexHandle, 2>> long_edges;
-  bool queried = false;
-  const auto query = [&] {
-    queried = true;
-    std::pair<Vec2, double> d[4];
-    Vec2 centre{0.0, 0.0};
-    int k = 0;
-    for (HalfedgeHandle hv : at_v)
-      for (HalfedgeHandle hw : at_w) {
-        d[k] = disc(corners(hv, hw));
-        centre = centre + d[k].first;
-        ++k;
-      }
-    centre = centre * 0.25;
-    double radius = 0.0;
-    for (const auto& [c, r] : d)
-      radius = std::max(radius, distance(centre, c) + r);
-    // Any order: the test's answer is whether some vertex fails it.
-    for (VertexHandle z : index.within(centre, radius)) {
-      if (m.status(z).deleted() || !m.is_boundary(z)) continue;
-      const HalfedgeHandle oz = boundary_out(m, z), iz = m.prev_halfedge_handle(oz);
-      Near n{z,
-             hm.point(z),
-             {m.from_vertex_handle(oz), m.from_vertex_handle(iz)},
-             {m.to_vertex_handle(oz), m.to_vertex_handle(iz)},
-             {},
-             {},
-             {}};
-      n.box.add(n.p);
-      for (int e = 0; e < 2; ++e) {
-        n.pa[e] = hm.point(n.a[e]);
-        n.pb[e] = hm.point(n.b[e]);
-        n.box.add(n.pa[e]);
-        n.box.add(n.pb[e]);
-      }
-      near.push_back(n);
-    }
-    // The long boundary edges that still exist (the slack does not cover them).
-    for (const auto& e : index.long_edges()) {
-      if (m.status(e[0]).deleted() || m.status(e[1]).deleted()) continue;
-      const HalfedgeHandle h = m.find_halfedge(e[0], e[1]);
-      if (h.is_valid() && m.is_boundary(m.edge_handle(h))) long_edges.push_back(e);
-    }
-  };
-
+  // Gathered once, for the first candidate that passes the cheaper tests.
+  std::optional<BridgeSurroundings> around;
   for (HalfedgeHandle hv : at_v) {
     for (HalfedgeHandle hw : at_w) {
       if (!is_wall(m.property(hm.kind, m.edge_handle(hv))) || !is_wall(m.property(hm.kind, m.edge_handle(hw))))
         continue;
-      const std::array<VertexHandle, 4> q = corners(hv, hw);
+      const std::array<VertexHandle, 4> q = bridge_corners(m, hv, hw);
       if (q[0] == q[2] || q[0] == q[3] || q[1] == q[2] || q[1] == q[3]) continue;
       if (m.find_halfedge(q[1], q[2]).is_valid() || m.find_halfedge(q[3], q[0]).is_valid()) continue;
       const Vec2 p[4] = {hm.point(q[0]), hm.point(q[1]), hm.point(q[2]), hm.point(q[3])};
@@ -245,37 +298,8 @@ BridgePlan plan_bridge(const HalfedgeMesh& hm, VertexHandle v, VertexHandle w, c
             std::min(mean_ratio(p[t1[0]], p[t1[1]], p[t1[2]]), mean_ratio(p[t2[0]], p[t2[1]], p[t2[2]]));
         if (!(qual >= min_mean_ratio) || (best.valid && qual <= best.quality)) continue;
         // The quad must lie outside the domain: no foreign boundary vertex in it, no boundary edge meeting a new edge.
-        if (!queried) query();
-        BBox quad_box;
-        for (const Vec2& c : p)
-          quad_box.add(c);
-        const std::array<std::pair<int, int>, 3> fresh = {std::pair{1, 2}, std::pair{3, 0},
-                                                          d02 ? std::pair{0, 2} : std::pair{1, 3}};
-        // A boundary edge za–zb crossing one of the new edges (one that shares a corner with it does not count).
-        const auto crosses = [&](VertexHandle za, VertexHandle zb, Vec2 pa, Vec2 pb) {
-          for (auto [i, j] : fresh)
-            if (za != q[i] && za != q[j] && zb != q[i] && zb != q[j] && segments_meet(pa, pb, p[i], p[j])) return true;
-          return false;
-        };
-        bool clear = true;
-        for (const Near& n : near) {
-          if (n.box.hi.x < quad_box.lo.x || n.box.lo.x > quad_box.hi.x || n.box.hi.y < quad_box.lo.y ||
-              n.box.lo.y > quad_box.hi.y)
-            continue;
-          const bool corner = n.z == q[0] || n.z == q[1] || n.z == q[2] || n.z == q[3];
-          if (!corner && (in_closed_triangle(n.p, p[t1[0]], p[t1[1]], p[t1[2]]) ||
-                          in_closed_triangle(n.p, p[t2[0]], p[t2[1]], p[t2[2]]))) {
-            clear = false;
-            break;
-          }
-          if (crosses(n.a[0], n.b[0], n.pa[0], n.pb[0]) || crosses(n.a[1], n.b[1], n.pa[1], n.pb[1])) {
-            clear = false;
-            break;
-          }
-        }
-        for (std::size_t l = 0; l < long_edges.size() && clear; ++l)
-          clear = !crosses(long_edges[l][0], long_edges[l][1], hm.point(long_edges[l][0]), hm.point(long_edges[l][1]));
-        if (!clear) continue;
+        if (!around) around = bridge_surroundings(hm, index, at_v, at_w);
+        if (!bridge_is_clear(hm, *around, q, p, t1, t2, d02)) continue;
         best.quad = q;
         best.diagonal02 = d02;
         best.quality = qual;

@@ -33,7 +33,7 @@
 //    normal mass flux); OpenSea holds η = tide(t) with the interior discharge at order 1 (the Riemann flux then lets
 //    outgoing waves leave), at order 2 a characteristic ghost that keeps only the outgoing invariant of the interior
 //    face (sw::ghost_state); Radiation copies the interior state. The reconstruction sees the walls' ghosts, the tide
-//    through η's ghost 2·tide − η, and no ghost for the discharge at the open sea (shallow_water.cpp).
+//    through η's ghost 2·tide − η, and no ghost for the discharge at the open sea (shallow_water_detail.hpp).
 //  - Time: forward Euler, SSP-RK2 (Heun, the default) or SSP-RK3 (Shu & Osher); Δt = cfl · min_i A_i / (P_i λ_i +
 //    Σ_e ν |e| / δ_e) with λ_i the largest |u·n| + √(g h) of the cell and its neighbours (the positivity bound of
 //    first-order FV on triangles for cfl ≤ 1), or fixed.
@@ -161,14 +161,14 @@ private:
   void lattice_reconstruct(const SwState& in);
   void reconstruct(const SwState& in);
   /// Limited face values (face_) and the η-gradient source (src_) of owned cell c; nb: its neighbour per side (−1:
-  /// boundary, the ghost from the side's edge).
-  void reconstruct_cell(const SwState& s, int c, const int* nb);
+  /// boundary, the ghost from the side's edge). Inline, in shallow_water_detail.hpp: both kernels' hot loops call it.
+  inline void reconstruct_cell(const SwState& s, int c, const int* nb);
   void add_sources(const SwState& in, double t);
   void viscous_fluxes(const SwState& in);
   void edge_fluxes(const SwState& s);
   /// The flux of solver edge e (5 values, as flux_) for state s; tide_eta_ (and face_ at order 2) must hold the
-  /// stage's values.
-  void edge_flux(const SwState& s, int e, double* f) const;
+  /// stage's values. Inline, in shallow_water_detail.hpp: both kernels' hot loops call it.
+  inline void edge_flux(const SwState& s, int e, double* f) const;
 };
 
 } // namespace bsgen

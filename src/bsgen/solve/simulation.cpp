@@ -122,28 +122,12 @@ std::vector<IgnoredSetting> ignored_fort15_settings(const io::Fort15& f, const S
   return out;
 }
 
-SimulationResult run_simulation(const SimulationInput& input, const SimulationOptions& o, int rank, int size,
-                                bool use_mpi, Diagnostics& diag) {
-  if (!(o.days > 0.0) || !std::isfinite(o.days)) throw OptionError("--days must be positive");
-  if (!(o.interval_s > 0.0)) throw OptionError("--interval must be positive");
-  const io::Fort15* f15 = input.mesh.fort15 ? &*input.mesh.fort15 : nullptr;
-  const bool geographic = input.mesh.metric.crs.kind == CoordinateKind::ProjectedCpp;
-  SimulationResult res;
-  res.solver = solver_options(f15, o, geographic);
-  if (f15)
-    for (const IgnoredSetting& ig : ignored_fort15_settings(*f15, res.solver, geographic)) {
-      diag.warn(input.mesh.fort15_path, 0, ig.message);
-      res.fort15_ignored.push_back(ig.name);
-    }
+namespace {
 
-  std::vector<double> lat;
-  if (geographic)
-    for (const Vec2& p : input.mesh.input.xy)
-      lat.push_back(p.y);
-  const SwMesh mesh = build_sw_mesh(input.mesh.metric, lat);
-  res.cells = mesh.num_cells();
-
-  // Stations.
+/// The stations to sample: the CSV of --stations, else the fort.15's elevation stations. On Cartesian input their
+/// coordinates are the mesh's; a header-less CSV on lon/lat input is lon/lat when every row fits. Throws OptionError
+/// when there is none.
+std::vector<StationPoint> station_points(const SimulationOptions& o, const io::Fort15* f15, bool geographic) {
   std::vector<StationPoint> points;
   if (!o.stations_file.empty()) {
     points = read_station_csv(o.stations_file);
@@ -165,80 +149,87 @@ SimulationResult run_simulation(const SimulationInput& input, const SimulationOp
         p.geographic = false;
   }
   if (points.empty()) throw OptionError("no stations: give --stations FILE or a fort.15 with elevation stations");
-  res.stations = locate_stations(points, input.mesh.metric, diag);
-  for (const auto& s : res.stations)
-    res.station_names.push_back(s.name);
+  return points;
+}
 
-  // Distribution.
+/// The owning process of every cell for `size` processes: the grid's ranks when their count is `size` (or a multiple
+/// of it: consecutive ranks merged), else METIS (warned about when the grid has ranks); all 0 for one process.
+/// `partition` gets the name of the choice ("serial", "grid", "grid (merged)", "metis").
+std::vector<int> cell_owners(const SimulationInput& input, const SwMesh& mesh, int size, std::string& partition,
+                             Diagnostics& diag) {
   std::vector<int> owner(mesh.num_cells(), 0);
-  res.partition = "serial";
+  partition = "serial";
   if (size > 1) {
     if (input.grid_ranks == size && input.ranks.size() == mesh.num_cells()) {
       owner = input.ranks;
-      res.partition = "grid";
+      partition = "grid";
     } else if (input.grid_ranks > size && input.grid_ranks % size == 0 && input.ranks.size() == mesh.num_cells()) {
       for (std::size_t c = 0; c < owner.size(); ++c)
         owner[c] = input.ranks[c] / (input.grid_ranks / size);
-      res.partition = "grid (merged)";
+      partition = "grid (merged)";
     } else {
       owner = metis_cell_partition(mesh, size);
-      res.partition = "metis";
+      partition = "metis";
       if (input.grid_ranks > 0)
         diag.warn(fmt::format("the grid has {} ranks, not a multiple of {} processes: METIS partition instead",
                               input.grid_ranks, size));
     }
   }
-  const Distribution dist(mesh, owner, rank, size, use_mpi);
+  return owner;
+}
 
-  // Forcing and ramp.
+/// The forcing's ramp (s): --ramp-days, else the fort.15's DRAMP when NRAMP ≠ 0, else none (0).
+double ramp_seconds(const SimulationOptions& o, const io::Fort15* f15) {
   double ramp_s = 0.0;
   if (o.ramp_days)
     ramp_s = *o.ramp_days * 86400.0;
   else if (f15 && f15->nramp != 0)
     ramp_s = f15->dramp * 86400.0;
-  const double t_start = f15 ? f15->statim * 86400.0 : 0.0, t_ref = f15 ? f15->reftim * 86400.0 : 0.0;
-  const EdgeTide tide(mesh, input.tide, t_start, t_ref, ramp_s);
-  if (tide.missing_edges() > 0)
-    diag.warn(fmt::format("{} open-sea edges have no tidal values (held at η = 0)", tide.missing_edges()));
+  return ramp_s;
+}
 
-  // Kernel.
+/// Why the lattice kernel cannot run on this input and partition ("" when it can). Throws OptionError for a --kernel
+/// other than auto, general or lattice.
+std::string lattice_unavailable(const SimulationOptions& o, const SimulationInput& input,
+                                const std::string& partition) {
   if (o.kernel != "auto" && o.kernel != "general" && o.kernel != "lattice")
     throw OptionError("--kernel: expected auto, general or lattice, got '" + o.kernel + "'");
   std::string why_not;
   if (input.lattice.empty())
     why_not = "the input is not a grid folder with grid.nc (the block lattice)";
-  else if (res.partition == "metis")
+  else if (partition == "metis")
     why_not = "the cells are split by METIS, not by whole fragments";
-  std::optional<LatticeKernel> lattice;
-  if (o.kernel == "lattice" && !why_not.empty()) throw OptionError("--kernel lattice: " + why_not);
-  if (o.kernel != "general" && why_not.empty()) lattice.emplace(mesh, input.lattice, dist);
-  res.kernel = lattice ? "lattice" : "general";
+  return why_not;
+}
 
-  // Tidal potential (NTIP ≥ 1): node lon/lat from lon/lat input, else about SLAM0/SFEA0 at the domain's centre.
-  std::optional<TidalPotential> potential;
-  if (f15 && f15->ntip != 0 && !f15->tidal_potential.empty()) {
-    std::vector<double> lon(mesh.nodes.size()), latn(mesh.nodes.size());
-    if (geographic) {
-      for (std::size_t i = 0; i < mesh.nodes.size(); ++i)
-        lon[i] = input.mesh.input.xy[i].x, latn[i] = input.mesh.input.xy[i].y;
-    } else {
-      BBox box;
-      for (const Vec2& p : mesh.nodes)
-        box.add(p);
-      const double cx = 0.5 * (box.lo.x + box.hi.x), cy = 0.5 * (box.lo.y + box.hi.y);
-      constexpr double kR = 6378206.4, kDeg = 180.0 / M_PI;
-      const double coslat = std::cos(f15->sfea0 / kDeg);
-      for (std::size_t i = 0; i < mesh.nodes.size(); ++i) {
-        latn[i] = f15->sfea0 + (mesh.nodes[i].y - cy) / kR * kDeg;
-        lon[i] = f15->slam0 + (mesh.nodes[i].x - cx) / (kR * std::max(coslat, 1e-6)) * kDeg;
-      }
-    }
-    potential.emplace(mesh, lon, latn, f15->tidal_potential, t_start, t_ref, ramp_s, input.mesh.fort15_path, diag);
-    res.potential_constituents = potential->constituents();
+/// The nodes' longitudes and latitudes (degrees) for the tidal potential: the input's own on lon/lat input, else
+/// about SLAM0/SFEA0 at the domain's centre (a sphere of ADCIRC's radius).
+void potential_lon_lat(const SwMesh& mesh, const SimulationInput& input, const io::Fort15& f15, bool geographic,
+                       std::vector<double>& lon, std::vector<double>& latn) {
+  lon.assign(mesh.nodes.size(), 0.0);
+  latn.assign(mesh.nodes.size(), 0.0);
+  if (geographic) {
+    for (std::size_t i = 0; i < mesh.nodes.size(); ++i)
+      lon[i] = input.mesh.input.xy[i].x, latn[i] = input.mesh.input.xy[i].y;
+    return;
   }
+  BBox box;
+  for (const Vec2& p : mesh.nodes)
+    box.add(p);
+  const double cx = 0.5 * (box.lo.x + box.hi.x), cy = 0.5 * (box.lo.y + box.hi.y);
+  constexpr double kR = 6378206.4, kDeg = 180.0 / M_PI;
+  const double coslat = std::cos(f15.sfea0 / kDeg);
+  for (std::size_t i = 0; i < mesh.nodes.size(); ++i) {
+    latn[i] = f15.sfea0 + (mesh.nodes[i].y - cy) / kR * kDeg;
+    lon[i] = f15.slam0 + (mesh.nodes[i].x - cx) / (kR * std::max(coslat, 1e-6)) * kDeg;
+  }
+}
 
-  ShallowWaterSolver solver(mesh, tide, res.solver, &dist, lattice ? &*lattice : nullptr,
-                            potential ? &*potential : nullptr);
+/// Advances `solver` to o.days, sampling η at res.stations at the start and every o.interval_s (and at the end) into
+/// res.times and res.values (summed over the processes: each station from its owner); adds the steps to res.steps.
+/// Returns the wall time of the loop on this process (s).
+double run_time_loop(ShallowWaterSolver& solver, const Distribution& dist, const SimulationOptions& o, int rank,
+                     SimulationResult& res) {
   const double t_end = o.days * 86400.0;
   std::vector<double> row(res.stations.size());
   const auto sample = [&] {
@@ -258,7 +249,13 @@ SimulationResult run_simulation(const SimulationInput& input, const SimulationOp
     sample();
     if (target >= t_end) break;
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// res.ranks (cells, halo and loop seconds of every process, gathered), res.seconds (rank 0's), the time steps and
+/// the place of the cell that limited them.
+void record_run_figures(const ShallowWaterSolver& solver, const Distribution& dist, const SwMesh& mesh, double seconds,
+                        SimulationResult& res) {
   const auto secs = dist.all_gather(seconds);
   const auto cells = dist.all_gather(static_cast<double>(dist.owned_cells().size()));
   const auto halo = dist.all_gather(static_cast<double>(dist.halo_size()));
@@ -270,6 +267,64 @@ SimulationResult run_simulation(const SimulationInput& input, const SimulationOp
     res.limiting_xy = mesh.centroid[c];
     res.limiting_depth = mesh.depth[c];
   }
+}
+
+} // namespace
+
+SimulationResult run_simulation(const SimulationInput& input, const SimulationOptions& o, int rank, int size,
+                                bool use_mpi, Diagnostics& diag) {
+  if (!(o.days > 0.0) || !std::isfinite(o.days)) throw OptionError("--days must be positive");
+  if (!(o.interval_s > 0.0)) throw OptionError("--interval must be positive");
+  const io::Fort15* f15 = input.mesh.fort15 ? &*input.mesh.fort15 : nullptr;
+  const bool geographic = input.mesh.metric.crs.kind == CoordinateKind::ProjectedCpp;
+  SimulationResult res;
+  res.solver = solver_options(f15, o, geographic);
+  if (f15)
+    for (const IgnoredSetting& ig : ignored_fort15_settings(*f15, res.solver, geographic)) {
+      diag.warn(input.mesh.fort15_path, 0, ig.message);
+      res.fort15_ignored.push_back(ig.name);
+    }
+
+  std::vector<double> lat;
+  if (geographic)
+    for (const Vec2& p : input.mesh.input.xy)
+      lat.push_back(p.y);
+  const SwMesh mesh = build_sw_mesh(input.mesh.metric, lat);
+  res.cells = mesh.num_cells();
+
+  res.stations = locate_stations(station_points(o, f15, geographic), input.mesh.metric, diag);
+  for (const auto& s : res.stations)
+    res.station_names.push_back(s.name);
+
+  const Distribution dist(mesh, cell_owners(input, mesh, size, res.partition, diag), rank, size, use_mpi);
+
+  // Forcing and ramp.
+  const double ramp_s = ramp_seconds(o, f15);
+  const double t_start = f15 ? f15->statim * 86400.0 : 0.0, t_ref = f15 ? f15->reftim * 86400.0 : 0.0;
+  const EdgeTide tide(mesh, input.tide, t_start, t_ref, ramp_s);
+  if (tide.missing_edges() > 0)
+    diag.warn(fmt::format("{} open-sea edges have no tidal values (held at η = 0)", tide.missing_edges()));
+
+  // Kernel.
+  const std::string why_not = lattice_unavailable(o, input, res.partition);
+  std::optional<LatticeKernel> lattice;
+  if (o.kernel == "lattice" && !why_not.empty()) throw OptionError("--kernel lattice: " + why_not);
+  if (o.kernel != "general" && why_not.empty()) lattice.emplace(mesh, input.lattice, dist);
+  res.kernel = lattice ? "lattice" : "general";
+
+  // Tidal potential (NTIP ≥ 1).
+  std::optional<TidalPotential> potential;
+  if (f15 && f15->ntip != 0 && !f15->tidal_potential.empty()) {
+    std::vector<double> lon, latn;
+    potential_lon_lat(mesh, input, *f15, geographic, lon, latn);
+    potential.emplace(mesh, lon, latn, f15->tidal_potential, t_start, t_ref, ramp_s, input.mesh.fort15_path, diag);
+    res.potential_constituents = potential->constituents();
+  }
+
+  ShallowWaterSolver solver(mesh, tide, res.solver, &dist, lattice ? &*lattice : nullptr,
+                            potential ? &*potential : nullptr);
+  const double seconds = run_time_loop(solver, dist, o, rank, res);
+  record_run_figures(solver, dist, mesh, seconds, res);
   return res;
 }
 
