@@ -13,6 +13,7 @@
 
 #include <fmt/format.h>
 
+#include "adcirc_checks.hpp"
 #include "bsgen/examples/example_domains.hpp"
 #include "bsgen/fields/triangle_locator.hpp"
 #include "bsgen/geometry/projection.hpp"
@@ -28,53 +29,9 @@ namespace {
 
 const GeneratedGrid& archipelago() { return test::archipelago_grid(); }
 
-std::size_t active_count(const GeneratedGrid& g) {
-  std::size_t n = 0;
-  for (auto a : g.adapt.active)
-    n += a ? 1 : 0;
-  return n;
-}
-
-/// Every boundary edge of `m` is spanned by exactly one segment (consecutive nodes, plus last → first if closed), and
-/// every segment edge is a boundary edge in the domain-on-the-left direction.
-void expect_segments_cover_boundary(const OceanMesh& m) {
-  std::map<std::pair<int, int>, int> count;
-  for (const auto& e : boundary_edges(m))
-    count[{e.a, e.b}] = 0;
-  for (const auto& s : m.segments) {
-    ASSERT_GE(s.nodes.size(), 2u);
-    const std::size_t k = s.closed ? s.nodes.size() : s.nodes.size() - 1;
-    for (std::size_t i = 0; i < k; ++i) {
-      auto it = count.find({s.nodes[i], s.nodes[(i + 1) % s.nodes.size()]});
-      ASSERT_NE(it, count.end()) << "segment edge " << s.nodes[i] << "-" << s.nodes[(i + 1) % s.nodes.size()]
-                                 << " is no boundary edge with the domain on its left";
-      ++it->second;
-    }
-  }
-  for (const auto& [e, c] : count)
-    EXPECT_EQ(c, 1) << "boundary edge " << e.first << "-" << e.second;
-}
-
-/// Open segments first, then land; codes as documented.
-void expect_adcirc_order(const OceanMesh& m) {
-  bool land_seen = false;
-  for (const auto& s : m.segments) {
-    if (s.source == SegmentSource::OpenList) {
-      EXPECT_FALSE(land_seen) << "open segment after a land segment";
-      EXPECT_EQ(s.kind, BoundaryKind::OpenSea);
-      EXPECT_EQ(s.code, 0);
-    } else {
-      ASSERT_EQ(s.source, SegmentSource::LandList);
-      land_seen = true;
-      const int expected = s.kind == BoundaryKind::Island      ? 1
-                           : s.kind == BoundaryKind::River     ? output::kRiverIbtype
-                           : s.kind == BoundaryKind::Radiation ? 30
-                                                               : 0;
-      EXPECT_EQ(s.code, expected);
-      EXPECT_EQ(kind_from_ibtype(s.code), s.kind);
-    }
-  }
-}
+using test::active_count;
+using test::expect_adcirc_order;
+using test::expect_segments_cover_boundary;
 
 TEST(AdcircOutput, ActiveMeshIsAValidAdcircMesh) {
   const GeneratedGrid& g = archipelago();
@@ -208,6 +165,7 @@ std::string plain_fort15() {
   f.with_tail = false;
   return f.text();
 }
+
 const std::string kPlain = plain_fort15();
 
 TEST(AdcircOutput, Grid15RewritesTheForcingTables) {
@@ -438,60 +396,6 @@ TEST(AdcircOutput, Grid17IsTheEdgeFileOfGrid14WithEdgeForcing) {
   ASSERT_TRUE(lm.fort17.has_value());
   for (const auto& w : d2.warnings)
     EXPECT_EQ(w.find("overrides"), std::string::npos) << w;
-}
-
-TEST(AdcircOutput, BahamasGrid15WithoutTablesIsCopied) {
-  BSGEN_REQUIRE_MESH(path, "bahamas.14");
-  Diagnostics diag;
-  const io::LoadedMesh lm = io::load_mesh(path.string(), {}, diag);
-  ASSERT_TRUE(lm.fort15.has_value());
-  ASSERT_FALSE(lm.fort15->has_forcing_tables);
-  Options o;
-  o.blocks = 20;
-  o.refine.n = 5;
-  ForcingSources src;
-  src.fort15 = &*lm.fort15;
-  src.fort17 = lm.fort17 ? &*lm.fort17 : nullptr;
-  const GeneratedGrid g = generate_grid(lm.metric, o, nullptr, src);
-  std::vector<int> old_of;
-  const OceanMesh m = output::active_mesh(g, lm.input.crs, &old_of);
-  EXPECT_EQ(m.num_triangles(), active_count(g));
-  EXPECT_EQ(m.crs.kind, lm.input.crs.kind);
-  expect_segments_cover_boundary(m);
-  expect_adcirc_order(m);
-  std::size_t neta = 0;
-  for (const auto& s : m.segments)
-    if (s.source == SegmentSource::OpenList) neta += s.nodes.size();
-  EXPECT_GT(neta, 0u) << "Bahamas has an open boundary";
-  std::printf("[adcirc] bahamas: crs kind %d, %zu triangles, %zu segments, NETA %zu\n", static_cast<int>(m.crs.kind),
-              m.num_triangles(), m.segments.size(), neta);
-  // Back in the input's coordinates: inside the input's bounding box (grown by a tenth).
-  Vec2 lo = lm.input.xy[0], hi = lm.input.xy[0];
-  for (Vec2 p : lm.input.xy) {
-    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y)};
-    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y)};
-  }
-  const Vec2 pad = {0.1 * (hi.x - lo.x), 0.1 * (hi.y - lo.y)};
-  for (Vec2 p : m.xy) {
-    EXPECT_GE(p.x, lo.x - pad.x);
-    EXPECT_LE(p.x, hi.x + pad.x);
-    EXPECT_GE(p.y, lo.y - pad.y);
-    EXPECT_LE(p.y, hi.y + pad.y);
-  }
-
-  test::TempDir dir;
-  output::write_grid14((dir / "grid.14").string(), m);
-  output::write_grid15((dir / "grid.15").string(), *lm.fort15, m, g.forcing, old_of);
-  EXPECT_EQ(test::read_text_file(dir / "grid.15"), test::join_lines(lm.fort15->lines));
-  const io::Fort15 r = io::read_fort15((dir / "grid.15").string(), diag);
-  EXPECT_EQ(r.variant, lm.fort15->variant);
-  EXPECT_EQ(r.elevation_stations.size(), lm.fort15->elevation_stations.size());
-  EXPECT_EQ(r.boundary_forcing.size(), lm.fort15->boundary_forcing.size());
-  // The pair loads as the user's input would (grid.15 beside grid.14 is picked up).
-  const io::LoadedMesh back = io::load_mesh((dir / "grid.14").string(), {}, diag);
-  EXPECT_TRUE(back.fort15.has_value());
-  EXPECT_EQ(back.input.num_triangles(), m.num_triangles());
-  EXPECT_EQ(back.input.crs.kind, lm.input.crs.kind);
 }
 
 } // namespace

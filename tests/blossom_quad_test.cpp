@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "blossom_checks.hpp"
 #include "bsgen/examples/example_domains.hpp"
 #include "bsgen/io/fort14.hpp"
 #include "bsgen/mesh/topology.hpp"
@@ -15,38 +16,9 @@
 #include "test_support.hpp"
 
 using namespace bsgen;
+using bsgen::test::expect_valid_conversion;
 
 namespace {
-
-double triangle_area_sum(const OceanMesh& m) {
-  double a = 0.0;
-  for (const auto& t : m.triangles)
-    a += 0.5 * orient2d(m.xy[t[0]], m.xy[t[1]], m.xy[t[2]]);
-  return a;
-}
-
-/// Every property the quad conversion promises, against the triangle mesh it came from.
-void expect_valid_conversion(const OceanMesh& tri, const QuadMesh& q) {
-  ASSERT_EQ(q.quads.size() * 2, tri.triangles.size());
-  EXPECT_EQ(check_quad_mesh(q), "");
-  double area = 0.0;
-  for (std::size_t i = 0; i < q.quads.size(); ++i) {
-    const auto c = q.corners(i);
-    EXPECT_TRUE(is_simple_ccw_quad(c)) << "quad " << i;
-    area += quad_area(q, i);
-  }
-  const double ta = triangle_area_sum(tri);
-  EXPECT_NEAR(area, ta, 1e-9 * std::abs(ta));
-  EXPECT_TRUE(non_manifold_nodes(q).empty());
-  // The boundary edges and their kinds are those of the triangle mesh.
-  std::set<std::tuple<int, int, int>> want, got;
-  for (const auto& e : boundary_edges(tri))
-    want.insert({e.a, e.b, static_cast<int>(e.kind)});
-  for (const auto& e : q.boundary)
-    got.insert({e.a, e.b, static_cast<int>(e.kind)});
-  EXPECT_EQ(got, want);
-  EXPECT_EQ(q.xy.size(), tri.xy.size());
-}
 
 /// An nx×ny grid of spacing 1 with interior nodes moved by up to `jitter` and each cell cut along a random diagonal
 /// (the other one where the random one would give a non-positive triangle).
@@ -182,37 +154,4 @@ TEST(BlossomQuad, ArchipelagoExample) {
   std::cout << "archipelago seed 3: " << m.triangles.size() << " triangles -> " << q.quads.size()
             << " quads, external pairs " << rep.matching.external_pairs << ", merge steps " << rep.merge.steps
             << ", nonconvex " << rep.quality.nonconvex << ", mean eta " << rep.quality.mean_blossom << "\n";
-}
-
-namespace {
-void convert_real(const std::string& name, std::size_t expected_triangles) {
-  BSGEN_REQUIRE_MESH(path, name);
-  Diagnostics diag;
-  OceanMesh m = io::read_fort14(path.string(), diag);
-  ASSERT_EQ(m.triangles.size(), expected_triangles);
-  split_for_even_parity(m);
-  BlossomQuadResult rep;
-  QuadMesh q = blossom_quad(m, &rep);
-  expect_valid_conversion(m, q);
-  std::cout << name << ": " << m.triangles.size() << " triangles -> " << q.quads.size() << " quads; external pairs "
-            << rep.matching.external_pairs << (rep.matching.used_vertex_fallback ? " (vertex fallback)" : "")
-            << ", merge steps " << rep.merge.steps << ", repairs " << rep.repairs << ", nonconvex "
-            << rep.quality.nonconvex << ", eta min/mean " << rep.quality.min_blossom << "/" << rep.quality.mean_blossom
-            << ", matching " << rep.matching_s << " s, merging " << rep.merging_s << " s\n";
-}
-} // namespace
-
-TEST(BlossomQuad, RealBahamas) { convert_real("bahamas.14", 1696); }
-TEST(BlossomQuad, RealGalveston) { convert_real("galveston_utm.14", 3397); }
-TEST(BlossomQuad, RealGulfOfMexico3k) { convert_real("gulf_of_mexico_3k.14", 3325); }
-TEST(BlossomQuad, RealGulfOfMexico) { convert_real("gulf_of_mexico.14", 14269); }
-TEST(BlossomQuad, RealWnatEast3k) { convert_real("wnat_east_3k.14", 3420); }
-TEST(BlossomQuad, RealWnatEast) { convert_real("wnat_east.14", 18578); }
-
-TEST(BlossomQuad, BahamasGivesExactly848Quads) {
-  BSGEN_REQUIRE_MESH(path, "bahamas.14");
-  Diagnostics diag;
-  OceanMesh m = io::read_fort14(path.string(), diag);
-  EXPECT_EQ(split_for_even_parity(m), 0);
-  EXPECT_EQ(blossom_quad(m).quads.size(), 848u);
 }

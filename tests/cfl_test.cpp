@@ -1,6 +1,4 @@
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -11,32 +9,6 @@
 
 namespace bsgen {
 namespace {
-
-// Nodes and elements of a fort.14 only (no boundaries), triangles made CCW; enough for metric checks.
-OceanMesh read_nodes_and_elements(const std::string& path) {
-  std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);
-  std::size_t ne = 0, np = 0;
-  in >> ne >> np;
-  OceanMesh m;
-  m.xy.resize(np);
-  m.depth.resize(np);
-  for (std::size_t i = 0; i < np; ++i) {
-    long id;
-    in >> id >> m.xy[i].x >> m.xy[i].y >> m.depth[i];
-  }
-  m.triangles.resize(ne);
-  for (auto& t : m.triangles) {
-    long id, three;
-    in >> id >> three >> t[0] >> t[1] >> t[2];
-    for (int& v : t)
-      --v;
-    if (orient2d(m.xy[t[0]], m.xy[t[1]], m.xy[t[2]]) < 0) std::swap(t[1], t[2]);
-  }
-  if (!in) throw std::runtime_error("cannot parse " + path);
-  return m;
-}
 
 OceanMesh two_triangles() {
   OceanMesh m;
@@ -90,21 +62,6 @@ TEST(CflTest, RejectsGeographicAndBadFloor) {
   EXPECT_THROW(cfl_quotients(m, {CflRule::MinEdge, -1.0}), OptionError);
   m.crs.kind = CoordinateKind::Geographic;
   EXPECT_THROW(cfl_quotients(m), OptionError);
-}
-
-// Paper §5.1: the Gulf of Mexico input mesh has CFL quotients between 36 and 11580.
-TEST(CflTest, GulfOfMexicoMatchesPaperRange) {
-  BSGEN_REQUIRE_MESH(path, "gulf_of_mexico.14");
-  OceanMesh geo = read_nodes_and_elements(path.string());
-  ASSERT_EQ(geo.num_triangles(), 14269u);
-  ASSERT_TRUE(looks_geographic(geo));
-  geo.crs.kind = CoordinateKind::Geographic;
-  const OceanMesh m = project_to_metres(geo, CppProjection{-94.5, 29.0});
-  const CflStats s = cfl_stats(cfl_quotients(m));
-  EXPECT_EQ(s.dry, 0u);
-  // Measured 36.51 and 11580.52: the authors' per-edge rule reproduces the paper's figures.
-  EXPECT_NEAR(s.min, 36.5, 0.5);
-  EXPECT_NEAR(s.max, 11580.5, 1.0);
 }
 
 } // namespace

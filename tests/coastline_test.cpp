@@ -11,10 +11,13 @@
 #include "bsgen/fields/triangle_locator.hpp"
 #include "bsgen/geometry/segment_distance.hpp"
 #include "bsgen/io/fort14.hpp"
+#include "mesh_checks.hpp"
 #include "test_support.hpp"
 
 namespace bsgen {
 namespace {
+
+using test::expect_water_on_left;
 
 // The (distance², id) minimum over all segments, computed the slow way.
 std::pair<double, int> brute_nearest(const Coastline& c, Vec2 p) {
@@ -28,21 +31,6 @@ std::pair<double, int> brute_nearest(const Coastline& c, Vec2 p) {
     }
   }
   return {best, id};
-}
-
-// Every segment has water on its left: a point just left of its midpoint is in a triangle, just right is not.
-void expect_water_on_left(const Coastline& c, const OceanMesh& mesh, double offset) {
-  const TriangleLocator loc(mesh);
-  int checked = 0;
-  for (const auto& s : c.segments()) {
-    const Vec2 d = s.b - s.a;
-    const Vec2 n = Vec2{-d.y, d.x} / norm(d);
-    const Vec2 m = midpoint(s.a, s.b);
-    EXPECT_GE(loc.locate(m + n * offset), 0);
-    EXPECT_LT(loc.locate(m - n * offset), 0);
-    ++checked;
-  }
-  EXPECT_EQ(checked, static_cast<int>(c.size()));
 }
 
 TEST(Coastline, FromLoopsNormalisesOrientation) {
@@ -291,24 +279,6 @@ TEST(Coastline, HarbourArcsHaveTheirKinds) {
     EXPECT_EQ(c.kind_at(u * (ro + 500.0)), BoundaryKind::OpenSea) << th;
     EXPECT_EQ(c.kind_at(u * (ri + 500.0)), BoundaryKind::Land) << th;
   }
-}
-
-TEST(Coastline, BahamasKindsAndOrientation) {
-  BSGEN_REQUIRE_MESH(path, "bahamas.14");
-  const OceanMesh mesh = test::read_fort14_file(path);
-  const Coastline c = build_coastline(mesh);
-  EXPECT_EQ(c.loops().size(), 2u); // mainland + 1 island
-  int open = 0;
-  for (const auto& s : c.segments())
-    open += s.kind == BoundaryKind::OpenSea;
-  EXPECT_EQ(open, 38); // 39 open nodes
-  expect_water_on_left(c, mesh, 1e-3);
-  // A point just outside the middle of every open edge classifies as OpenSea.
-  for (const auto& s : c.segments())
-    if (s.kind == BoundaryKind::OpenSea) {
-      const Vec2 d = s.b - s.a;
-      EXPECT_EQ(c.kind_at(midpoint(s.a, s.b) - Vec2{-d.y, d.x} * 0.01), BoundaryKind::OpenSea);
-    }
 }
 
 } // namespace

@@ -1,13 +1,11 @@
 // fort.14 reader and writer: format coverage, one test per kind of bad input (each checks the line number and a word
-// about the problem), real meshes, and read → write → read round trips.
+// about the problem), and read → write → read round trips (the shared real meshes: e2e_readers_test.cpp).
 
 #include "bsgen/io/fort14.hpp"
 
 #include <algorithm>
 #include <cctype>
-#include <chrono>
 #include <fstream>
-#include <iostream>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -16,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "bsgen/mesh/validate.hpp"
+#include "mesh_checks.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -27,6 +26,8 @@ using bsgen::OceanMesh;
 using bsgen::SegmentSource;
 using bsgen::io::read_fort14;
 using bsgen::io::write_fort14;
+using bsgen::test::expect_same_mesh;
+using bsgen::test::round_trip;
 
 /// Lines of a grid mesh: (nx+1)×(ny+1) nodes at integer coordinates, ids row by row from 1, two CCW triangles per
 /// cell except `skip` cells (index r·nx + c). Title on line 1, sizes on line 2, nodes from line 3, then elements.
@@ -92,36 +93,6 @@ std::string truncated(const std::vector<std::string>& lines, std::size_t keep) {
 
 OceanMesh read_text(const std::vector<std::string>& lines, Diagnostics& diag) {
   return read_fort14("t.14", bsgen::test::join_lines(lines), diag);
-}
-
-void expect_same_mesh(const OceanMesh& a, const OceanMesh& b) {
-  EXPECT_EQ(a.title, b.title);
-  ASSERT_EQ(a.xy.size(), b.xy.size());
-  for (std::size_t i = 0; i < a.xy.size(); ++i) {
-    ASSERT_EQ(a.xy[i].x, b.xy[i].x) << "node " << i;
-    ASSERT_EQ(a.xy[i].y, b.xy[i].y) << "node " << i;
-  }
-  EXPECT_EQ(a.depth, b.depth);
-  EXPECT_EQ(a.triangles, b.triangles);
-  ASSERT_EQ(a.segments.size(), b.segments.size());
-  for (std::size_t s = 0; s < a.segments.size(); ++s) {
-    const auto &p = a.segments[s], &q = b.segments[s];
-    EXPECT_EQ(p.source, q.source) << "segment " << s;
-    EXPECT_EQ(p.kind, q.kind) << "segment " << s;
-    EXPECT_EQ(p.code, q.code) << "segment " << s;
-    EXPECT_EQ(p.nodes, q.nodes) << "segment " << s;
-    EXPECT_EQ(p.paired, q.paired) << "segment " << s;
-    EXPECT_EQ(p.extra, q.extra) << "segment " << s;
-    EXPECT_EQ(p.extra_stride, q.extra_stride) << "segment " << s;
-    EXPECT_EQ(p.closed, q.closed) << "segment " << s;
-  }
-}
-
-OceanMesh round_trip(const OceanMesh& m, Diagnostics& diag) {
-  bsgen::test::TempDir dir;
-  const auto path = (dir / "out.14").string();
-  write_fort14(m, path);
-  return read_fort14(path, diag);
 }
 
 // ---------------------------------------------------------------------------------------------------------------
@@ -509,80 +480,6 @@ TEST(Fort14Write, DerivedSegmentsGoToTheirSections) {
   EXPECT_EQ(r.segments[3].kind, BoundaryKind::Land);
   EXPECT_EQ(r.segments[3].code, 0);
   EXPECT_FALSE(r.segments[3].closed);
-}
-
-// ---------------------------------------------------------------------------------------------------------------
-// Real meshes
-
-struct RealMesh {
-  const char* file;
-  std::size_t nodes, triangles, open, islands;
-};
-
-void PrintTo(const RealMesh& m, std::ostream* os) {
-  *os << m.file << ": " << m.nodes << " nodes, " << m.triangles << " triangles";
-}
-
-class Fort14RealMesh : public ::testing::TestWithParam<RealMesh> {};
-
-TEST_P(Fort14RealMesh, ReadsAndRoundTrips) {
-  const RealMesh& want = GetParam();
-  BSGEN_REQUIRE_MESH(path, want.file);
-  Diagnostics diag;
-  const auto t0 = std::chrono::steady_clock::now();
-  const OceanMesh m = read_fort14(path.string(), diag);
-  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  std::cout << "[ info ] " << want.file << ": read in " << ms << " ms, " << diag.warnings.size() << " warning(s)\n";
-  for (const auto& w : diag.warnings)
-    std::cout << "[ info ]   " << w << "\n";
-  EXPECT_EQ(m.num_nodes(), want.nodes);
-  EXPECT_EQ(m.num_triangles(), want.triangles);
-  std::size_t open = 0, islands = 0;
-  for (const auto& s : m.segments) {
-    open += s.source == SegmentSource::OpenList;
-    islands += s.kind == BoundaryKind::Island;
-    if (s.kind == BoundaryKind::Island) {
-      EXPECT_TRUE(s.closed) << want.file;
-    }
-  }
-  EXPECT_EQ(open, want.open);
-  EXPECT_EQ(islands, want.islands);
-  for (const auto& t : m.triangles)
-    ASSERT_GT(bsgen::orient2d(m.xy[t[0]], m.xy[t[1]], m.xy[t[2]]), 0.0);
-
-  Diagnostics diag2;
-  const OceanMesh r = round_trip(m, diag2);
-  EXPECT_TRUE(diag2.warnings.empty());
-  expect_same_mesh(m, r);
-}
-
-INSTANTIATE_TEST_SUITE_P(
-    Shared, Fort14RealMesh,
-    ::testing::Values(RealMesh{"bahamas.14", 926, 1696, 1, 1}, RealMesh{"gulf_of_mexico.14", 8006, 14269, 2, 12},
-                      RealMesh{"gulf_of_mexico_3k.14", 1798, 3325, 2, 0}, RealMesh{"wnat_east.14", 10147, 18578, 1, 2},
-                      RealMesh{"wnat_east_3k.14", 2068, 3420, 1, 2}, RealMesh{"galveston_utm.14", 2113, 3397, 1, 17},
-                      RealMesh{"mediterranean.14", 83010, 134059, 1, 369}),
-    [](const auto& info) {
-      std::string n = info.param.file;
-      return n.substr(0, n.find('.'));
-    });
-
-TEST(Fort14RealMeshDetail, BahamasSegments) {
-  BSGEN_REQUIRE_MESH(path, "bahamas.14");
-  Diagnostics diag;
-  const OceanMesh m = read_fort14(path.string(), diag);
-  ASSERT_EQ(m.segments.size(), 3u);
-  EXPECT_EQ(m.segments[0].kind, BoundaryKind::OpenSea);
-  EXPECT_EQ(m.segments[0].nodes.size(), 39u);
-  EXPECT_EQ(m.segments[0].nodes.front(), 925); // node 926
-  EXPECT_EQ(m.segments[1].kind, BoundaryKind::Land);
-  EXPECT_EQ(m.segments[1].nodes.size(), 101u);
-  EXPECT_FALSE(m.segments[1].closed);
-  EXPECT_EQ(m.segments[2].kind, BoundaryKind::Island);
-  EXPECT_EQ(m.segments[2].nodes.size(), 18u);
-  EXPECT_TRUE(m.segments[2].closed);
-  EXPECT_EQ(m.xy[0], (bsgen::Vec2{56666.672, 5500.0}));
-  EXPECT_EQ(m.depth[0], 1.0);
 }
 
 } // namespace

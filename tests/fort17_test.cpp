@@ -1,9 +1,5 @@
 #include "bsgen/io/fort17.hpp"
 
-#include <algorithm>
-#include <map>
-#include <set>
-
 #include <gtest/gtest.h>
 
 #include "test_support.hpp"
@@ -14,8 +10,6 @@ using bsgen::io::read_fort17;
 using bsgen::io::read_fort17_text;
 
 namespace {
-
-std::array<int, 2> key(int a, int b) { return {std::min(a, b), std::max(a, b)}; }
 
 // Unit square split along 1-3: triangles (1,2,3) and (1,3,4); edge j of a triangle is opposite its vertex j.
 // Edges: 1=(2,3) 2=(3,1) interior 3=(1,2) 4=(3,4) 5=(4,1). Sea: edges 3 and 4; land: 1 and 5.
@@ -127,79 +121,4 @@ TEST(Fort17Errors, BadInputsNameTheLine) {
   l.at(11 - 1) = "1 2";
   test::expect_input_error([&] { rd(test::join_lines(l)); }, 11, "land list names interior edge 2");
   EXPECT_THROW(read_fort17("/nonexistent/fort.17", d), InputError);
-}
-
-TEST(Fort17Shared, BahamasMatchesTheMesh) {
-  BSGEN_REQUIRE_MESH(path, "bahamas.17");
-  BSGEN_REQUIRE_MESH(mesh14, "bahamas.14");
-  const test::Mini14 m = test::read_mini14(mesh14);
-  ASSERT_EQ(m.triangles.size(), 1696u);
-  std::map<std::array<int, 2>, int> uses;
-  for (const auto& t : m.triangles)
-    for (int j = 0; j < 3; ++j)
-      ++uses[key(t[j], t[(j + 1) % 3])];
-  const auto boundary =
-      static_cast<std::size_t>(std::count_if(uses.begin(), uses.end(), [](const auto& kv) { return kv.second == 1; }));
-  EXPECT_EQ(uses.size(), (3 * m.triangles.size() + boundary) / 2);
-
-  Diagnostics d;
-  const Fort17 f = read_fort17(path.string(), d);
-  EXPECT_TRUE(d.warnings.empty());
-  EXPECT_EQ(f.edges.size(), uses.size());
-  EXPECT_EQ(f.edges.size(), 2622u);
-  EXPECT_EQ(f.element_edges.size(), m.triangles.size());
-  EXPECT_EQ(f.interior.size(), 2466u);
-  EXPECT_EQ(f.land.size(), 118u);
-  EXPECT_TRUE(f.radiation.empty());
-  EXPECT_TRUE(f.river.empty());
-  EXPECT_EQ(f.sea.size(), 38u);
-  EXPECT_EQ(f.land.size() + f.sea.size(), boundary);
-
-  // Every edge is a mesh edge, on the boundary exactly when t2 is absent; edge j of element t is opposite vertex j.
-  for (const auto& e : f.edges) {
-    auto it = uses.find(key(e.nodes[0], e.nodes[1]));
-    ASSERT_NE(it, uses.end());
-    EXPECT_EQ(it->second == 1, e.elements[1] < 0);
-  }
-  for (std::size_t t = 0; t < m.triangles.size(); ++t)
-    for (int j = 0; j < 3; ++j) {
-      const auto& e = f.edges[static_cast<std::size_t>(f.element_edges[t][j])];
-      const auto& tri = m.triangles[t];
-      EXPECT_EQ(key(e.nodes[0], e.nodes[1]), key(tri[(j + 1) % 3], tri[(j + 2) % 3])) << "element " << t + 1;
-    }
-
-  // The sea edges are exactly the 38 edges of the 39-node open boundary; land edges lie on the land lists.
-  ASSERT_EQ(m.open_segments.size(), 1u);
-  ASSERT_EQ(m.open_segments[0].size(), 39u);
-  std::set<std::array<int, 2>> open;
-  for (std::size_t j = 0; j + 1 < m.open_segments[0].size(); ++j)
-    open.insert(key(m.open_segments[0][j], m.open_segments[0][j + 1]));
-  std::set<int> land_nodes;
-  for (const auto& s : m.land_segments)
-    land_nodes.insert(s.begin(), s.end());
-  const auto b = io::fort17_boundary_edges(f);
-  ASSERT_EQ(b.size(), 156u);
-  std::size_t sea = 0;
-  for (const auto& [nodes, kind] : b) {
-    if (kind == BoundaryKind::OpenSea) {
-      ++sea;
-      EXPECT_TRUE(open.count(key(nodes[0], nodes[1])));
-    } else {
-      EXPECT_EQ(kind, BoundaryKind::Land);
-      EXPECT_TRUE(land_nodes.count(nodes[0]) && land_nodes.count(nodes[1]));
-    }
-  }
-  EXPECT_EQ(sea, 38u);
-
-  // Five constituents (O1 K1 N2 M2 S2 in bahamas.15), one value per sea edge.
-  ASSERT_EQ(f.constituents.size(), 5u);
-  for (const auto& c : f.constituents) {
-    EXPECT_EQ(c.emo.size(), 38u);
-    EXPECT_EQ(c.efa.size(), 38u);
-  }
-  EXPECT_DOUBLE_EQ(f.constituents[0].emo[0], 0.075);
-  EXPECT_DOUBLE_EQ(f.constituents[0].efa[37], 194.806);
-  EXPECT_DOUBLE_EQ(f.constituents[1].emo[0], 0.095);
-  EXPECT_DOUBLE_EQ(f.constituents[4].emo[37], 0.06);
-  EXPECT_DOUBLE_EQ(f.constituents[4].efa[37], 42.9718);
 }

@@ -4,18 +4,19 @@
 #include <fstream>
 #include <map>
 #include <sstream>
-#include <unordered_set>
 
 #include <gtest/gtest.h>
 
 #include "bsgen/io/gmsh.hpp"
 #include "bsgen/mesh/topology.hpp"
+#include "mesh_checks.hpp"
 #include "test_support.hpp"
 
 using namespace bsgen;
 using bsgen::io::GmshFileInfo;
 using bsgen::io::GmshReadOptions;
 using bsgen::io::read_gmsh;
+using bsgen::test::expect_domain_on_left;
 
 namespace {
 
@@ -147,22 +148,6 @@ void expect_gmsh_error(const std::string& text, std::size_t line, const std::str
     EXPECT_EQ(e.file(), "mem.msh");
     EXPECT_EQ(e.line(), line) << e.what();
     EXPECT_NE(e.message().find(fragment), std::string::npos) << e.what();
-  }
-}
-
-// Every consecutive node pair of every segment is a directed edge of some triangle (domain on the left).
-void expect_domain_on_left(const OceanMesh& m) {
-  std::unordered_set<std::uint64_t> directed;
-  for (const auto& t : m.triangles)
-    for (int k = 0; k < 3; ++k)
-      directed.insert((static_cast<std::uint64_t>(t[k]) << 32) | static_cast<std::uint32_t>(t[(k + 1) % 3]));
-  for (const auto& s : m.segments) {
-    const std::size_t n = s.nodes.size();
-    for (std::size_t i = 0; i + 1 < n + (s.closed ? 1 : 0); ++i) {
-      const int a = s.nodes[i], b = s.nodes[(i + 1) % n];
-      EXPECT_TRUE(directed.count((static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint32_t>(b)))
-          << "segment " << s.code << " edge " << a << "-" << b;
-    }
   }
 }
 
@@ -432,60 +417,4 @@ TEST(GmshWrite, OceanMeshRoundTrip) {
   EXPECT_EQ(b.segments[1].kind, BoundaryKind::Island);
   EXPECT_EQ(b.segments[1].nodes, a.segments[1].nodes);
   EXPECT_TRUE(b.segments[1].closed);
-}
-
-TEST(GmshRead, NorthSea) {
-  BSGEN_REQUIRE_MESH(path, "north_sea.msh");
-  Diagnostics diag;
-  GmshFileInfo info;
-  const OceanMesh m = read_gmsh(path.string(), GmshReadOptions{}, diag, &info);
-  EXPECT_EQ(info.version, "2.2");
-  EXPECT_FALSE(info.depth_from_file);
-  EXPECT_TRUE(info.line_names.empty()); // the file has no $PhysicalNames
-  EXPECT_EQ(m.num_nodes(), 6565u);
-  EXPECT_EQ(m.num_triangles(), 10920u);
-  EXPECT_EQ(info.group_kinds.at(100), BoundaryKind::OpenSea);
-  EXPECT_EQ(info.group_kinds.at(200), BoundaryKind::Land);
-  expect_domain_on_left(m);
-
-  std::map<BoundaryKind, int> segs;
-  for (const auto& s : m.segments) {
-    ++segs[s.kind];
-    if (s.kind == BoundaryKind::Island) {
-      EXPECT_TRUE(s.closed);
-    }
-  }
-  const auto edges = boundary_edges(m);
-  std::map<BoundaryKind, int> kinds;
-  int unnamed = 0;
-  for (const auto& e : edges) {
-    ++kinds[e.kind];
-    if (e.segment < 0) ++unnamed;
-  }
-  EXPECT_EQ(unnamed, 0); // every boundary edge is a physical line
-  // 111 + 2169 line elements in physical 100 / 200; the coast is one mainland chain and 36 island loops.
-  EXPECT_EQ(edges.size(), 2280u);
-  EXPECT_EQ(kinds[BoundaryKind::OpenSea], 111);
-  EXPECT_EQ(kinds[BoundaryKind::Land], 846);
-  EXPECT_EQ(kinds[BoundaryKind::Island], 1323);
-  EXPECT_EQ(segs[BoundaryKind::OpenSea], 1);
-  EXPECT_EQ(segs[BoundaryKind::Land], 1);
-  EXPECT_EQ(segs[BoundaryKind::Island], 36);
-  std::cout << "north_sea.msh: " << edges.size() << " boundary edges: open " << kinds[BoundaryKind::OpenSea]
-            << ", land " << kinds[BoundaryKind::Land] << ", island " << kinds[BoundaryKind::Island]
-            << "; segments: open " << segs[BoundaryKind::OpenSea] << ", land " << segs[BoundaryKind::Land]
-            << ", island " << segs[BoundaryKind::Island] << "; " << diag.warnings.size() << " warnings\n";
-  for (const auto& w : diag.warnings)
-    std::cout << "  warning: " << w << "\n";
-
-  // Write and read back: same mesh, same kinds per edge.
-  test::TempDir dir;
-  io::write_gmsh41((dir / "ns.msh").string(), m);
-  const OceanMesh r = read_gmsh((dir / "ns.msh").string(), GmshReadOptions{}, diag);
-  EXPECT_EQ(r.xy, m.xy);
-  EXPECT_EQ(r.triangles, m.triangles);
-  const auto redges = boundary_edges(r);
-  ASSERT_EQ(redges.size(), edges.size());
-  for (std::size_t i = 0; i < edges.size(); ++i)
-    EXPECT_EQ(redges[i].kind, edges[i].kind) << i;
 }

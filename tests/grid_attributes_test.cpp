@@ -11,18 +11,19 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
-#include "bsgen/io/load_mesh.hpp"
 #include "bsgen/mesh/quad_mesh.hpp"
 #include "bsgen/refine/structured_refinement.hpp"
+#include "grid_attributes_checks.hpp"
 #include "test_support.hpp"
 
 using namespace bsgen;
 
 namespace {
 
-constexpr BoundaryKind kI = BoundaryKind::Interior;
-constexpr BoundaryKind kO = BoundaryKind::OpenSea;
-constexpr BoundaryKind kL = BoundaryKind::Land;
+using test::circular_diff;
+using test::kI;
+using test::kL;
+using test::kO;
 
 /// Square [0,4]² contour, S side open sea, the rest land.
 Coastline square_coast() {
@@ -35,11 +36,6 @@ Coastline square_coast() {
 /// grid_mesh(4, 4): node (i, j) = 5j + i, cell (i, j) triangles 2(4j + i) (lower) and +1 (upper).
 int nid(int i, int j) { return 5 * j + i; }
 int tri(int i, int j, int upper) { return 2 * (4 * j + i) + upper; }
-
-double circular_diff(double a, double b) {
-  double d = std::fmod(std::fabs(a - b), 360.0);
-  return std::min(d, 360.0 - d);
-}
 
 /// grid_mesh(4, 4) with the S side as one open segment (nodes 0 … 4, NETA order).
 OceanMesh open_square_mesh() {
@@ -380,84 +376,4 @@ TEST(GridAttributesForcing, Fort17EdgesAveragedAtNodes) {
   io::Fort17 bad = f17;
   bad.constituents[0].efa.pop_back();
   EXPECT_THROW(interpolate_open_forcing(g.xy, b, in, coast, nullptr, &bad), std::invalid_argument);
-}
-
-TEST(GridAttributesRealMesh, BahamasOpenNodesGetTheirOwnForcing) {
-  BSGEN_REQUIRE_MESH(path, "bahamas.14");
-  Diagnostics diag;
-  const io::LoadedMesh lm = io::load_mesh(path.string(), {}, diag);
-  ASSERT_TRUE(lm.fort15.has_value());
-  ASSERT_TRUE(lm.fort17.has_value());
-  const OceanMesh& in = lm.metric;
-  const Coastline coast = build_coastline(in);
-  const std::vector<std::uint8_t> active(in.triangles.size(), 1);
-  const ActiveBoundary b = classify_active_boundary(in.xy, in.triangles, active, coast);
-
-  // The input's own boundary edges get the input's kinds back.
-  std::map<std::pair<int, int>, BoundaryKind> input_kind;
-  for (const auto& e : boundary_edges(in))
-    input_kind[{e.a, e.b}] = e.kind;
-  ASSERT_EQ(b.edges.size(), input_kind.size());
-  for (const auto& e : b.edges)
-    EXPECT_EQ(e.kind, input_kind.at({e.a, e.b})) << e.a << "-" << e.b;
-
-  std::vector<int> neta;
-  for (const auto& s : in.segments)
-    if (s.source == SegmentSource::OpenList) neta.insert(neta.end(), s.nodes.begin(), s.nodes.end());
-  ASSERT_EQ(neta.size(), 39u);
-  for (int v : neta)
-    EXPECT_EQ(b.node_kind[v], kO) << v;
-
-  // fort.15 tables (the shared file has none: its forcing is in the fort.17), synthetic values per NETA row.
-  io::Fort15 f15 = *lm.fort15;
-  ASSERT_FALSE(f15.boundary_forcing.empty());
-  for (std::size_t c = 0; c < f15.boundary_forcing.size(); ++c) {
-    auto& bf = f15.boundary_forcing[c];
-    bf.amplitude.clear();
-    bf.phase_deg.clear();
-    for (std::size_t r = 0; r < neta.size(); ++r) {
-      bf.amplitude.push_back(0.1 + 0.01 * r + 0.001 * c);
-      bf.phase_deg.push_back(std::fmod(37.0 * r + 71.0 * c, 360.0));
-    }
-  }
-  f15.has_forcing_tables = true;
-  f15.forcing_nodes = neta.size();
-  const NodeForcing nf = interpolate_open_forcing(in.xy, b, in, coast, &f15, nullptr);
-  ASSERT_EQ(nf.names.size(), f15.boundary_forcing.size());
-  std::set<int> open(nf.open_nodes.begin(), nf.open_nodes.end());
-  for (std::size_t r = 0; r < neta.size(); ++r) {
-    ASSERT_TRUE(open.count(neta[r]));
-    for (std::size_t c = 0; c < nf.names.size(); ++c) {
-      EXPECT_NEAR(nf.amplitude[c][neta[r]], f15.boundary_forcing[c].amplitude[r], 1e-9);
-      EXPECT_LT(circular_diff(nf.phase_deg[c][neta[r]], f15.boundary_forcing[c].phase_deg[r]), 1e-9);
-    }
-  }
-
-  // The shared fort.17 forcing: each open node gets the complex mean of its sea edges.
-  const io::Fort17& f17 = *lm.fort17;
-  ASSERT_FALSE(f17.constituents.empty());
-  const NodeForcing n17 = interpolate_open_forcing(in.xy, b, in, coast, &*lm.fort15, &f17);
-  ASSERT_EQ(n17.names.size(), f17.constituents.size());
-  for (std::size_t c = 0; c < f17.constituents.size(); ++c) {
-    std::vector<std::complex<double>> z(in.xy.size());
-    std::vector<int> cnt(in.xy.size(), 0);
-    for (std::size_t r = 0; r < f17.sea.size(); ++r)
-      for (int v : f17.edges[f17.sea[r]].nodes) {
-        z[v] += std::polar(f17.constituents[c].emo[r], f17.constituents[c].efa[r] * std::numbers::pi / 180.0);
-        ++cnt[v];
-      }
-    for (int v : neta) {
-      ASSERT_GT(cnt[v], 0) << v;
-      const std::complex<double> mean = z[v] / double(cnt[v]);
-      EXPECT_NEAR(n17.amplitude[c][v], std::abs(mean), 1e-9);
-      EXPECT_LT(circular_diff(n17.phase_deg[c][v], std::arg(mean) * 180.0 / std::numbers::pi), 1e-9);
-    }
-  }
-
-  const int threads = omp_get_max_threads();
-  omp_set_num_threads(1);
-  const NodeForcing n1 = interpolate_open_forcing(in.xy, b, in, coast, &*lm.fort15, &f17);
-  omp_set_num_threads(threads);
-  EXPECT_EQ(n1.amplitude, n17.amplitude);
-  EXPECT_EQ(n1.phase_deg, n17.phase_deg);
 }

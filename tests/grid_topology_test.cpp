@@ -1,5 +1,5 @@
 // End-to-end water topology: generated grids audited against their input (metrics/topology_audit.hpp) on the
-// built-in barrier example at several N_B and U, and on the shared real meshes (suite *Slow*, Release CI only).
+// built-in barrier example at several N_B and U (the shared real meshes: e2e_pipeline_test.cpp).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -7,37 +7,18 @@
 
 #include "bsgen/adapt/masking.hpp"
 #include "bsgen/examples/barrier_domain.hpp"
-#include "bsgen/io/load_mesh.hpp"
 #include "bsgen/metrics/quality.hpp"
 #include "bsgen/pipeline/generate.hpp"
 #include "bsgen/report/grid_report.hpp"
 #include "test_support.hpp"
+#include "topology_checks.hpp"
 
 namespace bsgen {
 namespace {
 
-GeneratedGrid generate(const OceanMesh& metric, int blocks, int n) {
-  Options o;
-  o.blocks = blocks;
-  o.refine.n = n;
-  return generate_grid(metric, o);
-}
-
-void print(const char* what, int blocks, int n, const GeneratedGrid& g, const TopologyAudit& a) {
-  std::printf("[topology] %s N_B %d n %d: active %d, folds %d, land %d, shortcuts %d (%d pairs, ratio min %.2f), "
-              "spurious holes %d of %d, islands covered %d of %d resolvable, closed straits %d, %.2f s\n",
-              what, blocks, n, g.adapt.mask.active_triangles, a.overlapping_pairs_all, a.land_triangles, a.shortcuts,
-              a.shortcut_pairs, a.path_ratio_min, a.spurious_holes, a.grid_holes, a.covered_islands,
-              a.resolvable_islands, a.closed_straits, a.seconds);
-}
-
-void expect_clean(const TopologyAudit& a) {
-  EXPECT_EQ(a.overlapping_pairs_all, 0);
-  EXPECT_EQ(a.land_triangles, 0);
-  EXPECT_EQ(a.shortcuts, 0);
-  EXPECT_EQ(a.spurious_holes, 0);
-  EXPECT_EQ(a.covered_islands, 0);
-}
+using test::expect_clean;
+using test::generate;
+using test::print;
 
 /// The active triangle containing p, or −1.
 int active_at(const GeneratedGrid& g, const std::vector<std::array<int, 3>>& tris, Vec2 p) {
@@ -101,6 +82,7 @@ void check_barrier(const BarrierCase bc) {
 const auto barrier_name = [](const auto& info) {
   return std::to_string(info.param.blocks) + "x" + std::to_string(2 * (info.param.n - 1) * (info.param.n - 1));
 };
+
 INSTANTIATE_TEST_SUITE_P(Examples, BarrierTopology, ::testing::Values(BarrierCase{60, 9}, BarrierCase{240, 5}),
                          barrier_name);
 INSTANTIATE_TEST_SUITE_P(Examples, BarrierTopologySlow,
@@ -120,46 +102,6 @@ TEST(BarrierPaperMaskingSlow, WithoutTheClosureTheBarrierIsBreached) {
   print("barrier, paper's masking", 240, 9, g, a);
   EXPECT_GT(a.shortcuts + a.land_triangles + a.spurious_holes, 0);
 }
-
-struct TopologyCase {
-  const char* mesh;
-  int blocks;
-  double min_quality = 0.35; ///< of the active triangles
-};
-
-void PrintTo(const TopologyCase& c, std::ostream* os) { *os << c.mesh << " " << c.blocks << " blocks"; }
-
-class TopologySlow : public ::testing::TestWithParam<TopologyCase> {};
-
-TEST_P(TopologySlow, RealMeshKeepsItsWaterTopology) {
-  const TopologyCase rc = GetParam();
-  BSGEN_REQUIRE_MESH(path, rc.mesh);
-  Diagnostics diag;
-  const auto lm = io::load_mesh(path.string(), {}, diag);
-  const GeneratedGrid g = generate(lm.metric, rc.blocks, 9);
-  EXPECT_EQ(check_block_grid(g.grid), "");
-  const TopologyAudit a = measure_grid_topology(g);
-  print(rc.mesh, rc.blocks, 9, g, a);
-  expect_clean(a);
-  double q = 1.0;
-  const auto tris = g.grid.triangles();
-  for (std::size_t t = 0; t < tris.size(); ++t)
-    if (g.adapt.active[t])
-      q = std::min(q, mean_ratio(g.grid.xy[tris[t][0]], g.grid.xy[tris[t][1]], g.grid.xy[tris[t][2]]));
-  EXPECT_GE(q, rc.min_quality);
-}
-
-INSTANTIATE_TEST_SUITE_P(Shared, TopologySlow,
-                         ::testing::Values(TopologyCase{"gulf_of_mexico.14", 300},
-                                           TopologyCase{"gulf_of_mexico.14", 112}, TopologyCase{"north_sea.msh", 170},
-                                           TopologyCase{"north_sea.msh", 86}, TopologyCase{"galveston_utm.14", 50},
-                                           TopologyCase{"galveston_utm.14", 120},
-                                           // very coarse: released coast vertices once went 130 km out to sea
-                                           TopologyCase{"mediterranean.14", 1171, 0.2}),
-                         [](const auto& info) {
-                           std::string s = info.param.mesh;
-                           return s.substr(0, s.find('.')) + "_" + std::to_string(info.param.blocks);
-                         });
 
 } // namespace
 } // namespace bsgen

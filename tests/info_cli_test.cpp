@@ -1,97 +1,18 @@
-// End-to-end tests of `bsgen info`, `bsgen example` and `bsgen convert` through the CLI, on the shared meshes.
+// Tests of `bsgen info`, `bsgen example` and `bsgen convert` through the CLI on built-in and hand-made meshes (the
+// shared meshes: e2e_readers_test.cpp).
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
+
+#include "bsgen/io/fort14.hpp"
+#include "cli_json.hpp"
 #include "test_support.hpp"
 
 using bsgen::test::cli_path;
+using bsgen::test::info_json;
 using bsgen::test::run_command;
-
-namespace {
-
-nlohmann::json info_json(const std::string& mesh) {
-  std::string out;
-  int rc = run_command(cli_path() + " info --json '" + mesh + "' 2>/dev/null", &out);
-  EXPECT_EQ(rc, 0) << out;
-  return nlohmann::json::parse(out);
-}
-
-} // namespace
-
-TEST(InfoCli, Bahamas) {
-  BSGEN_REQUIRE_MESH(path, "bahamas.14");
-  auto j = info_json(path.string());
-  EXPECT_EQ(j["nodes"], 926);
-  EXPECT_EQ(j["triangles"], 1696);
-  EXPECT_EQ(j["open_boundaries"]["segments"], 1);
-  EXPECT_EQ(j["open_boundaries"]["nodes"], 39);
-  EXPECT_EQ(j["islands"], 1);
-  EXPECT_EQ(j["components"], 1);
-  EXPECT_EQ(j["coordinates"]["system"], "cartesian");
-  EXPECT_EQ(j["boundary"]["open_sea"]["edges"], 38);
-  EXPECT_EQ(j["boundary"]["island"]["edges"], 18);
-  EXPECT_EQ(j["boundary"]["land"]["edges"], 100);
-  EXPECT_EQ(j["unlisted_boundary_edges"], 0);
-  EXPECT_EQ(j["quality"]["inverted"], 0);
-  EXPECT_GT(j["quality"]["min"].get<double>(), 0.6);
-  EXPECT_EQ(j["forcing"]["constituents"].size(), 5u);
-  EXPECT_EQ(j["forcing"]["elevation_stations"], 4);
-  EXPECT_EQ(j["fort17"]["forcing_groups"], 5);
-  EXPECT_EQ(j["fort17"]["sea_edges"], 38);
-}
-
-TEST(InfoCli, GulfOfMexicoIsGeographicWithCentreFromFort15) {
-  BSGEN_REQUIRE_MESH(path, "gulf_of_mexico.14");
-  auto j = info_json(path.string());
-  EXPECT_EQ(j["nodes"], 8006);
-  EXPECT_EQ(j["triangles"], 14269);
-  EXPECT_EQ(j["open_boundaries"]["segments"], 2);
-  EXPECT_EQ(j["islands"], 12);
-  EXPECT_EQ(j["boundary"]["island"]["segments"], 12);
-  EXPECT_EQ(j["coordinates"]["system"], "geographic");
-  EXPECT_EQ(j["coordinates"]["cpp_centre"]["from"], "fort15");
-  EXPECT_DOUBLE_EQ(j["coordinates"]["cpp_centre"]["lon"].get<double>(), -94.5);
-  EXPECT_DOUBLE_EQ(j["coordinates"]["cpp_centre"]["lat"].get<double>(), 29.0);
-  // The paper's input CFL quotient range for this mesh: 36 to 11580.
-  EXPECT_NEAR(j["cfl_quotient"]["min"].get<double>(), 36.5, 0.5);
-  EXPECT_NEAR(j["cfl_quotient"]["max"].get<double>(), 11580.5, 1.0);
-  // Projected extent is about 1600 km × 1400 km.
-  const double w = j["bbox_m"]["xmax"].get<double>() - j["bbox_m"]["xmin"].get<double>();
-  EXPECT_NEAR(w, 1.6146e6, 2e3);
-}
-
-TEST(InfoCli, NorthSeaGmshTagsAndAbsentDepth) {
-  BSGEN_REQUIRE_MESH(path, "north_sea.msh");
-  auto j = info_json(path.string());
-  EXPECT_EQ(j["format"], "gmsh");
-  EXPECT_EQ(j["nodes"], 6565);
-  EXPECT_EQ(j["triangles"], 10920);
-  EXPECT_EQ(j["boundary"]["open_sea"]["edges"], 111);
-  EXPECT_EQ(j["boundary"]["land"]["edges"].get<int>() + j["boundary"]["island"]["edges"].get<int>(), 2169);
-  EXPECT_EQ(j["open_boundaries"]["segments"], 1);
-  EXPECT_FALSE(j["depth"]["from_file"].get<bool>());
-  EXPECT_EQ(j["coordinates"]["system"], "cartesian");
-}
-
-TEST(InfoCli, EveryFort14InTheSharedFolderIsDescribed) {
-  for (const char* name :
-       {"gulf_of_mexico_3k.14", "wnat_east.14", "wnat_east_3k.14", "galveston_utm.14", "mediterranean.14"}) {
-    const auto path = bsgen::test::shared_mesh(name);
-    if (path.empty()) GTEST_SKIP() << "shared meshes absent";
-    auto j = info_json(path.string());
-    EXPECT_GT(j["triangles"].get<int>(), 0) << name;
-    EXPECT_EQ(j["quality"]["inverted"], 0) << name;
-    EXPECT_EQ(j["components"], 1) << name;
-  }
-  auto med = info_json(bsgen::test::shared_mesh("mediterranean.14").string());
-  EXPECT_EQ(med["islands"], 369);
-  EXPECT_EQ(med["nodes"], 83010);
-  EXPECT_EQ(med["triangles"], 134059);
-  auto wnat = info_json(bsgen::test::shared_mesh("wnat_east.14").string());
-  EXPECT_EQ(wnat["forcing"]["elevation_stations"], 147);
-  EXPECT_EQ(wnat["coordinates"]["system"], "geographic");
-}
 
 TEST(InfoCli, ExampleThenInfoThenConvert) {
   bsgen::test::TempDir dir;
@@ -133,4 +54,42 @@ TEST(InfoCli, BadInputExitsWithCode2AndNamesFileAndLine) {
   EXPECT_EQ(run_command(cli_path() + " convert " + (dir / "bad.14").string() + " -o " + (dir / "y.14").string(), &out),
             2);
   EXPECT_TRUE(std::filesystem::is_empty(dir.path()) || !std::filesystem::exists(dir / "y.14"));
+}
+
+TEST(InfoCli, SquareCountsItsBoundaryKindsLengthsAndQuality) {
+  // 4 × 4 cells of 1 km, each split into two right isosceles triangles (mean ratio √3/2): the south side an open
+  // segment, the other three sides one land segment; then the same without the land list.
+  bsgen::OceanMesh m = bsgen::test::grid_mesh(4, 4, 1000.0);
+  m.segments.push_back(bsgen::test::open_segment({0, 1, 2, 3, 4}));
+  bsgen::BoundarySegment land;
+  land.nodes = {4, 9, 14, 19, 24, 23, 22, 21, 20, 15, 10, 5, 0};
+  m.segments.push_back(land);
+  bsgen::test::TempDir dir;
+  bsgen::io::write_fort14(m, (dir / "square.14").string());
+  auto j = info_json((dir / "square.14").string());
+  EXPECT_EQ(j["nodes"], 25);
+  EXPECT_EQ(j["triangles"], 32);
+  EXPECT_EQ(j["open_boundaries"]["segments"], 1);
+  EXPECT_EQ(j["open_boundaries"]["nodes"], 5);
+  EXPECT_EQ(j["boundary"]["open_sea"]["edges"], 4);
+  EXPECT_DOUBLE_EQ(j["boundary"]["open_sea"]["length_m"].get<double>(), 4000.0);
+  EXPECT_EQ(j["boundary"]["land"]["edges"], 12);
+  EXPECT_EQ(j["boundary"]["land"]["segments"], 1);
+  EXPECT_DOUBLE_EQ(j["boundary"]["land"]["length_m"].get<double>(), 12000.0);
+  EXPECT_EQ(j["boundary"]["island"]["edges"], 0);
+  EXPECT_EQ(j["unlisted_boundary_edges"], 0);
+  EXPECT_EQ(j["islands"], 0);
+  EXPECT_EQ(j["components"], 1);
+  EXPECT_EQ(j["coordinates"]["system"], "cartesian");
+  EXPECT_EQ(j["quality"]["inverted"], 0);
+  EXPECT_NEAR(j["quality"]["min"].get<double>(), std::sqrt(3.0) / 2, 1e-12);
+  EXPECT_NEAR(j["quality"]["mean"].get<double>(), std::sqrt(3.0) / 2, 1e-12);
+  // Without the land list its edges are still land, now unlisted.
+  m.segments.pop_back();
+  bsgen::io::write_fort14(m, (dir / "open_only.14").string());
+  j = info_json((dir / "open_only.14").string());
+  EXPECT_EQ(j["unlisted_boundary_edges"], 12);
+  EXPECT_EQ(j["boundary"]["land"]["edges"], 12);
+  EXPECT_EQ(j["boundary"]["land"]["segments"], 0);
+  EXPECT_EQ(j["boundary"]["open_sea"]["edges"], 4);
 }

@@ -11,11 +11,6 @@
 #include "bsgen/core/error.hpp"
 #include "bsgen/examples/example_domains.hpp"
 #include "bsgen/fields/signed_distance.hpp"
-#include "bsgen/io/load_mesh.hpp"
-#if __has_include("bsgen/pipeline/block_structure.hpp")
-#include "bsgen/pipeline/block_structure.hpp"
-#define BSGEN_MASKING_HAVE_PIPELINE 1
-#endif
 #include "bsgen/refine/structured_refinement.hpp"
 #include "test_support.hpp"
 
@@ -296,117 +291,6 @@ TEST(Masking, CountsBowTies) {
   EXPECT_EQ(count_non_manifold_vertices(xy.size(), tris, active), 0);
   EXPECT_EQ(active_components(xy.size(), tris, active, comp), 1);
 }
-
-/// Shared checks of a masked real grid: no non-manifold vertex, no active triangle entirely outside, every triangle
-/// wholly inside an island masked. Returns the number of such island triangles.
-int expect_real_mask(const std::vector<Vec2>& xy, const std::vector<std::array<int, 3>>& tris, const Coastline& coast,
-                     const MaskResult& r) {
-  EXPECT_EQ(r.non_manifold_vertices, 0);
-  EXPECT_EQ(count_non_manifold_vertices(xy.size(), tris, r.active), 0);
-  int fully_out_active = 0, island_tris = 0, island_active = 0;
-  for (std::size_t t = 0; t < tris.size(); ++t) {
-    const auto& v = tris[t];
-    const double h =
-        std::min({distance(xy[v[0]], xy[v[1]]), distance(xy[v[1]], xy[v[2]]), distance(xy[v[2]], xy[v[0]])});
-    const double tol = 1e-6 * h;
-    const Vec2 c = (xy[v[0]] + xy[v[1]] + xy[v[2]]) / 3.0;
-    fully_out_active +=
-        r.active[t] && r.sdf[v[0]] > tol && r.sdf[v[1]] > tol && r.sdf[v[2]] > tol && signed_distance(coast, c) > 0;
-    const NearestHit hit = coast.nearest(c);
-    if (hit.segment >= 0 && coast.loops()[coast.segments()[hit.segment].loop].is_island() &&
-        r.outside_fraction[t] == 1.0) {
-      ++island_tris;
-      island_active += r.active[t];
-    }
-  }
-  EXPECT_EQ(fully_out_active, 0);
-  EXPECT_EQ(island_active, 0) << island_tris << " island triangles";
-  return island_tris;
-}
-
-TEST(Masking, BahamasUnderARectangularGrid) {
-  BSGEN_REQUIRE_MESH(path, "bahamas.14");
-  Diagnostics diag;
-  const io::LoadedMesh lm = io::load_mesh(path.string(), {}, diag);
-  const Coastline coast = build_coastline(lm.metric);
-  const BBox box = coast.bbox();
-  const double h = std::max(box.size().x, box.size().y) / 12.0;
-  const int nx = static_cast<int>(std::ceil(box.size().x / h)), ny = static_cast<int>(std::ceil(box.size().y / h));
-  const BlockGrid g = refine_blocks(test::square_quads(box.lo, nx, ny, h), {.n = 9});
-  const auto tris = g.triangles();
-  const MaskResult r = mask_grid(g.xy, tris, coast);
-  const int island_tris = expect_real_mask(g.xy, tris, coast, r);
-  EXPECT_GT(island_tris, 0);
-  double out_area = 0, total = 0;
-  for (std::size_t t = 0; t < tris.size(); ++t) {
-    const double a = 0.5 * orient2d(g.xy[tris[t][0]], g.xy[tris[t][1]], g.xy[tris[t][2]]);
-    out_area += r.outside_fraction[t] * a;
-    total += a;
-  }
-  EXPECT_NEAR(r.masked_fraction, out_area / total, 0.03);
-  // The local crossing parity of the sampler agrees with the exact domain_side at the same samples.
-  int compared = 0, sample_diff = 0;
-  for (std::size_t t = 0; t < tris.size(); ++t) {
-    if (!(r.outside_fraction[t] > 0.0 && r.outside_fraction[t] < 1.0)) continue;
-    const Vec2 a = g.xy[tris[t][0]], b = g.xy[tris[t][1]], c = g.xy[tris[t][2]];
-    const Vec2 e1 = (b - a) / 16.0, e2 = (c - a) / 16.0;
-    int out = 0;
-    for (int i = 0; i < 16; ++i)
-      for (int j = 0; i + j < 16; ++j) {
-        out += domain_side(coast, a + (i + 1.0 / 3.0) * e1 + (j + 1.0 / 3.0) * e2) == DomainSide::Outside;
-        if (i + j < 15)
-          out += domain_side(coast, a + (i + 2.0 / 3.0) * e1 + (j + 2.0 / 3.0) * e2) == DomainSide::Outside;
-      }
-    sample_diff += std::abs(out - static_cast<int>(std::lround(r.outside_fraction[t] * 256)));
-    ++compared;
-  }
-  EXPECT_GT(compared, 100);
-  EXPECT_EQ(sample_diff, 0);
-  std::cout << "bahamas under " << nx << "x" << ny << " blocks, n=9: |T| " << tris.size() << ", mu "
-            << r.masked_fraction << " (outside area share " << out_area / total << "), island triangles " << island_tris
-            << ", restored " << r.counts.strait_restored << ", rules " << r.counts.outside << "/"
-            << r.counts.major_outside << "/" << r.counts.vertex_rule << "/" << r.counts.manifold_masked << "-"
-            << r.counts.manifold_unmasked << "/" << r.counts.zigzag << ", mask_grid " << r.seconds << " s\n";
-}
-
-#ifdef BSGEN_MASKING_HAVE_PIPELINE
-TEST(Masking, BahamasN53N9) {
-  BSGEN_REQUIRE_MESH(path, "bahamas.14");
-  Diagnostics diag;
-  const io::LoadedMesh lm = io::load_mesh(path.string(), {}, diag);
-  Options opt;
-  opt.blocks = 53;
-  using Clock = std::chrono::steady_clock;
-  const auto t0 = Clock::now();
-  const BlockStructure bs = build_block_structure(lm.metric, opt);
-  const auto t1 = Clock::now();
-  ASSERT_EQ(check_quad_mesh(bs.quads), "");
-  BlockGrid g;
-  try {
-    g = refine_blocks(bs.quads, {.n = 9});
-  } catch (const std::exception& e) {
-    FAIL() << e.what();
-  }
-  const auto tris = g.triangles();
-  const auto t2 = Clock::now();
-  const Coastline coast = build_coastline(lm.metric);
-  const auto t3 = Clock::now();
-  const MaskResult r = mask_grid(g.xy, tris, coast);
-  ASSERT_EQ(tris.size(), 53u * 128u);
-  EXPECT_GT(r.masked_fraction, 0.02);
-  EXPECT_LT(r.masked_fraction, 0.2);
-  const int island_tris = expect_real_mask(g.xy, tris, coast, r);
-  EXPECT_GT(island_tris, 0);
-  auto sec = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
-  std::cout << "bahamas timings: block structure " << sec(t0, t1) << " s, refine " << sec(t1, t2) << " s, coastline "
-            << sec(t2, t3) << " s\n";
-  std::cout << "bahamas N_B=53 n=9: |T| " << tris.size() << ", |F| " << r.active_triangles << ", mu "
-            << r.masked_fraction << ", island triangles masked " << island_tris << ", restored "
-            << r.counts.strait_restored << ", rules " << r.counts.outside << "/" << r.counts.major_outside << "/"
-            << r.counts.vertex_rule << "/" << r.counts.manifold_masked << "-" << r.counts.manifold_unmasked << "/"
-            << r.counts.zigzag << ", mask_grid " << r.seconds << " s\n";
-}
-#endif
 
 } // namespace
 } // namespace bsgen

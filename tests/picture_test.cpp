@@ -1,5 +1,5 @@
 // Tests of the Cairo pictures (draw/picture.hpp): valid PNGs of the requested size, masked triangles red where they
-// are, zoom, colour maps, automatic element edges, size checks, and one real grid (Bahamas).
+// are, zoom, colour maps, automatic element edges, and size checks (a real grid: e2e_outputs_test.cpp).
 
 #include "bsgen/draw/picture.hpp"
 
@@ -10,9 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "bsgen/adapt/masking.hpp"
-#include "bsgen/io/load_mesh.hpp"
 #include "bsgen/metrics/quality.hpp"
-#include "bsgen/pipeline/block_structure.hpp"
 #include "bsgen/refine/structured_refinement.hpp"
 #include "png_image.hpp"
 #include "test_support.hpp"
@@ -21,6 +19,10 @@ using namespace bsgen;
 using bsgen::test::TempDir;
 
 namespace {
+
+using bsgen::test::Image;
+using bsgen::test::PngHeader;
+using bsgen::test::read_header;
 
 /// nx × ny unit squares as a quad mesh (CCW, boundary sides Land).
 QuadMesh square_quads(int nx, int ny) {
@@ -38,53 +40,6 @@ QuadMesh square_quads(int nx, int ny) {
   q.boundary = unshared_sides(q, quad_adjacency(q));
   return q;
 }
-
-struct PngHeader {
-  bool signature = false;
-  std::uint32_t width = 0, height = 0;
-  std::uintmax_t bytes = 0;
-};
-
-/// The PNG signature and the IHDR chunk (always first: bytes 8–15 length and "IHDR", 16–23 width and height).
-PngHeader read_header(const std::filesystem::path& path) {
-  PngHeader h;
-  std::ifstream in(path, std::ios::binary);
-  unsigned char b[24] = {};
-  if (!in.read(reinterpret_cast<char*>(b), 24)) return h;
-  static constexpr unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  h.signature = std::equal(sig, sig + 8, b) && std::string(reinterpret_cast<char*>(b + 12), 4) == "IHDR";
-  auto be32 = [&](int o) {
-    return std::uint32_t(b[o]) << 24 | std::uint32_t(b[o + 1]) << 16 | std::uint32_t(b[o + 2]) << 8 | b[o + 3];
-  };
-  h.width = be32(16);
-  h.height = be32(20);
-  h.bytes = std::filesystem::file_size(path);
-  return h;
-}
-
-/// The decoded image: pixel (x, y) as 0–255 RGB, and where it is red.
-class Image : public test::PngImage {
-public:
-  using PngImage::PngImage;
-  std::array<int, 3> at(int x, int y) const {
-    const auto px = rgb(x, y);
-    return {int(px >> 16 & 255), int(px >> 8 & 255), int(px & 255)};
-  }
-  bool red(int x, int y) const {
-    const auto c = at(x, y);
-    return c[0] > 200 && c[1] < 70 && c[2] < 70;
-  }
-  /// Fraction of red pixels and their centroid.
-  double red_fraction(double* cx = nullptr, double* cy = nullptr) const {
-    double n = 0, sx = 0, sy = 0;
-    for (int y = 0; y < height(); ++y)
-      for (int x = 0; x < width(); ++x)
-        if (red(x, y)) ++n, sx += x, sy += y;
-    if (cx) *cx = n > 0 ? sx / n : -1;
-    if (cy) *cy = n > 0 ? sy / n : -1;
-    return n / (double(width()) * height());
-  }
-};
 
 std::string bytes_of(const std::filesystem::path& p) { return bsgen::test::read_text_file(p); }
 
@@ -317,83 +272,4 @@ TEST(PictureHistogram, BarsAndSize) {
   const auto bar = img.at(x8, 300), empty = img.at(x0, 300);
   EXPECT_LT(bar[2], 200); // viridis, not white
   EXPECT_EQ(empty[0] + empty[1] + empty[2] > 700, true);
-}
-
-TEST(PictureStages, SixPanelsOfTheRealPipeline) {
-  BSGEN_REQUIRE_MESH(mesh_path, "bahamas.14");
-  TempDir dir;
-  Diagnostics diag;
-  const io::LoadedMesh lm = io::load_mesh(mesh_path.string(), {}, diag);
-  Options opt;
-  opt.blocks = 53;
-  const BlockStructure bs = build_block_structure(lm.metric, opt);
-  const BlockGrid g = refine_blocks(bs.quads, {.n = 5});
-  const Coastline coast = build_coastline(lm.metric);
-  const MaskResult mask = mask_grid(g.xy, g.triangles(), coast);
-  std::vector<int> rank(g.num_fragments());
-  for (int f = 0; f < g.num_fragments(); ++f)
-    rank[f] = f * 4 / g.num_fragments(); // four ranks in index order
-  const int masked = static_cast<int>(g.num_triangles()) - mask.active_triangles;
-  ASSERT_GT(masked, 0);
-
-  draw::PictureStyle style;
-  style.width = 1400;
-  const auto overview = dir / "bahamas_overview.png";
-  draw::render_grid_png(overview.string(), g, mask.active, rank, &coast, style, "Bahamas, N_B = 53, n = 5, 4 ranks");
-  test::keep_picture(overview);
-  const PngHeader h = read_header(overview);
-  EXPECT_TRUE(h.signature);
-  EXPECT_EQ(h.width, 1400u);
-  Image img(overview);
-  ASSERT_TRUE(img.ok());
-  // Masked triangles are a few percent of the grid; their red shows in proportion (the plot covers part of the image).
-  double cx = 0, cy = 0;
-  const double red = img.red_fraction(&cx, &cy);
-  EXPECT_GT(red, 0.001);
-  EXPECT_LT(red, 0.2);
-  // Every rank's fill colour appears somewhere.
-  for (int r = 0; r < 4; ++r) {
-    const auto want = draw::class_colour(r);
-    bool found = false;
-    for (int y = 0; y < img.height() && !found; y += 3)
-      for (int x = 0; x < img.width() && !found; x += 3) {
-        const auto c = img.at(x, y);
-        found = std::abs(c[0] - 255 * want[0]) < 3 && std::abs(c[1] - 255 * want[1]) < 3 &&
-                std::abs(c[2] - 255 * want[2]) < 3;
-      }
-    EXPECT_TRUE(found) << "rank " << r;
-  }
-
-  // The six steps of Fig. 1 in one figure, then a quality map and histogram of the refined grid.
-  const OceanMesh refined = to_ocean_mesh(g);
-  const std::vector<double> quality = triangle_quality(refined);
-  std::vector<std::uint8_t> all_active(g.num_triangles(), 1);
-  const std::vector<draw::StagePanel> panels{{"input", draw::MeshPanel{&lm.metric}},
-                                             {"simplified", draw::MeshPanel{&bs.simplified}},
-                                             {"quads", draw::QuadPanel{&bs.quads}},
-                                             {"refined", draw::GridPanel{&g, all_active, {}}},
-                                             {"masked", draw::GridPanel{&g, mask.active, {}}},
-                                             {"final, 4 ranks", draw::GridPanel{&g, mask.active, rank}}};
-  const auto stages = dir / "bahamas_stages.png";
-  draw::render_stages_png(stages.string(), panels, nullptr, style, "Bahamas, N_B = 53");
-  test::keep_picture(stages);
-  const PngHeader hs = read_header(stages);
-  EXPECT_TRUE(hs.signature);
-  EXPECT_EQ(hs.width, 1400u);
-  EXPECT_GT(hs.height, 400u);
-  Image simg(stages);
-  ASSERT_TRUE(simg.ok());
-  EXPECT_GT(simg.red_fraction(), 0.0); // panels (e) and (f) show the mask
-
-  style.value_label = "mean ratio";
-  style.value_min = 0.0;
-  style.value_max = 1.0;
-  const auto qmap = dir / "bahamas_quality.png";
-  draw::render_mesh_png(qmap.string(), refined, &quality, &coast, style, "Bahamas, element quality");
-  test::keep_picture(qmap);
-  EXPECT_TRUE(read_header(qmap).signature);
-  const auto hist = dir / "bahamas_histogram.png";
-  draw::render_histogram_png(hist.string(), quality_stats(quality).histogram, "Bahamas, element quality");
-  test::keep_picture(hist);
-  EXPECT_TRUE(read_header(hist).signature);
 }

@@ -1,22 +1,25 @@
-// Quad block smoothing (quad/quad_smoothing.hpp): hand-checkable cases, random jittered quad grids and quad meshes
-// from the real pipeline (simplify → remesh → Blossom-Quad) before and after smoothing.
+// Quad block smoothing (quad/quad_smoothing.hpp): hand-checkable cases and random jittered quad grids before and after
+// smoothing (quad meshes of the real pipeline on the shared meshes: e2e_blocks_test.cpp).
 #include "bsgen/quad/quad_smoothing.hpp"
 
 #include <cmath>
-#include <iostream>
 #include <random>
 
 #include <gtest/gtest.h>
 #include <omp.h>
 
 #include "bsgen/core/error.hpp"
-#include "bsgen/io/load_mesh.hpp"
-#include "bsgen/pipeline/block_structure.hpp"
+#include "quad_smoothing_checks.hpp"
 #include "test_support.hpp"
 
 namespace {
 
 using namespace bsgen;
+
+using test::expect_improved;
+using test::identical;
+using test::print;
+using test::same_boundary;
 
 QuadMesh finish(QuadMesh m) {
   m.depth.assign(m.xy.size(), 10.0);
@@ -50,84 +53,6 @@ QuadMesh jittered_grid(int n, double jitter, unsigned seed) {
       }
     }
   return finish(std::move(m));
-}
-
-bool same_boundary(const QuadMesh& a, const QuadMesh& b) {
-  if (a.boundary.size() != b.boundary.size()) return false;
-  for (std::size_t i = 0; i < a.boundary.size(); ++i) {
-    const auto &x = a.boundary[i], &y = b.boundary[i];
-    if (x.a != y.a || x.b != y.b || x.kind != y.kind) return false;
-    if (!(a.xy[x.a] == b.xy[y.a]) || !(a.xy[x.b] == b.xy[y.b])) return false;
-  }
-  return true;
-}
-
-/// The contract's postconditions, plus the observed improvement every test case must show.
-void expect_improved(const QuadMesh& before, const QuadMesh& after, const QuadSmoothingResult& rep,
-                     const QuadSmoothingOptions& o = {}, bool expect_fewer_nonconvex = true) {
-  EXPECT_EQ(after.num_quads(), before.num_quads());
-  EXPECT_EQ(check_quad_mesh(after), "");
-  EXPECT_TRUE(same_boundary(before, after));
-  EXPECT_EQ(rep.after.invalid, 0u);
-  for (std::size_t q = 0; q < after.num_quads(); ++q)
-    ASSERT_TRUE(is_simple_ccw_quad(after.corners(q))) << "quad " << q;
-  const QuadQualityStats b = quad_quality_stats(before), a = quad_quality_stats(after);
-  EXPECT_EQ(rep.before.nonconvex, b.nonconvex);
-  EXPECT_EQ(rep.after.nonconvex, a.nonconvex);
-  EXPECT_LE(a.nonconvex, b.nonconvex);
-  if (b.nonconvex > 0 && expect_fewer_nonconvex) {
-    EXPECT_LT(a.nonconvex, b.nonconvex);
-  }
-  // Guaranteed for the chosen metric.
-  EXPECT_GE(rep.metric_min_after, rep.metric_min_before);
-  EXPECT_GE(rep.metric_mean_after, rep.metric_mean_before);
-  double mn = INFINITY;
-  for (std::size_t q = 0; q < after.num_quads(); ++q)
-    mn = std::min(mn, quad_metric_quality(after.corners(q), o.metric));
-  EXPECT_DOUBLE_EQ(mn, rep.metric_min_after);
-  // Observed for η and the condition measure on every case here.
-  EXPECT_GE(a.min_blossom, b.min_blossom);
-  EXPECT_GT(a.mean_blossom, b.mean_blossom);
-  EXPECT_GE(a.min_condition, b.min_condition);
-  EXPECT_GT(a.mean_condition, b.mean_condition);
-}
-
-/// Where the reflex (or flat) corners of the non-convex quads sit: "b<k>" a boundary node in k quads, "i<k>" an
-/// interior node of valence k.
-std::string reflex_corners(const QuadMesh& m) {
-  std::vector<int> valence(m.num_nodes(), 0);
-  std::vector<char> boundary(m.num_nodes(), 0);
-  for (const auto& q : m.quads)
-    for (int v : q)
-      ++valence[v];
-  for (const auto& e : m.boundary)
-    boundary[e.a] = boundary[e.b] = 1;
-  std::string out;
-  for (std::size_t q = 0; q < m.num_quads(); ++q) {
-    const auto c = m.corners(q);
-    for (int k = 0; k < 4; ++k)
-      if (!(orient2d(c[(k + 3) % 4], c[k], c[(k + 1) % 4]) > 0.0)) {
-        const int v = m.quads[q][k];
-        out += (boundary[v] ? " b" : " i") + std::to_string(valence[v]);
-      }
-  }
-  return out;
-}
-
-void print(const std::string& name, const QuadSmoothingResult& r) {
-  std::cout << name << ": nonconvex " << r.before.nonconvex << " -> " << r.after.nonconvex << ", eta min/mean "
-            << r.before.min_blossom << "/" << r.before.mean_blossom << " -> " << r.after.min_blossom << "/"
-            << r.after.mean_blossom << ", condition min/mean " << r.before.min_condition << "/"
-            << r.before.mean_condition << " -> " << r.after.min_condition << "/" << r.after.mean_condition
-            << "; sweeps " << r.sweeps << ", moves " << r.moves << ", resplits " << r.resplits << ", "
-            << r.seconds * 1e3 << " ms\n";
-}
-
-bool identical(const QuadMesh& a, const QuadMesh& b) {
-  if (a.quads != b.quads || a.xy.size() != b.xy.size()) return false;
-  for (std::size_t i = 0; i < a.xy.size(); ++i)
-    if (!(a.xy[i] == b.xy[i])) return false;
-  return true;
 }
 
 } // namespace
@@ -267,49 +192,3 @@ TEST(QuadSmoothing, InvalidOptionsAndMeshesThrow) {
   std::swap(bad.quads[0][1], bad.quads[0][3]); // clockwise quad
   EXPECT_THROW(smooth_quad_mesh(bad), std::invalid_argument);
 }
-
-namespace {
-
-QuadMesh pipeline_quads(const std::filesystem::path& path, int blocks) {
-  Diagnostics diag;
-  const io::LoadedMesh lm = io::load_mesh(path.string(), {}, diag);
-  Options o;
-  o.blocks = blocks;
-  o.quad_smoothing.enabled = false; // the raw Blossom-Quad output
-  return build_block_structure(lm.metric, o).quads;
-}
-
-void real_case(const std::string& name, int blocks, bool expect_fewer_nonconvex = true) {
-  BSGEN_REQUIRE_MESH(path, name);
-  const QuadMesh raw = pipeline_quads(path, blocks);
-  ASSERT_EQ(raw.num_quads(), std::size_t(blocks));
-  QuadMesh m = raw;
-  const auto rep = smooth_quad_mesh(m);
-  print(name + " N_B=" + std::to_string(blocks), rep);
-  std::cout << "  reflex corners before:" << reflex_corners(raw) << "\n  after:" << reflex_corners(m) << "\n";
-  expect_improved(raw, m, rep, {}, expect_fewer_nonconvex);
-  // Determinism: a second run and a run on one thread give the same mesh.
-  QuadMesh again = raw;
-  smooth_quad_mesh(again);
-  EXPECT_TRUE(identical(m, again));
-  const int threads = omp_get_max_threads();
-  omp_set_num_threads(1);
-  QuadMesh one = raw;
-  smooth_quad_mesh(one);
-  omp_set_num_threads(2);
-  QuadMesh two = raw;
-  smooth_quad_mesh(two);
-  omp_set_num_threads(threads);
-  EXPECT_TRUE(identical(m, one));
-  EXPECT_TRUE(identical(m, two));
-}
-
-} // namespace
-
-TEST(QuadSmoothing, RealBahamas53) { real_case("bahamas.14", 53); }
-// Gulf's single non-convex quad has its reflex corner on a concave coast node that no move or re-split fixes.
-TEST(QuadSmoothing, RealGulfOfMexico300) { real_case("gulf_of_mexico.14", 300, false); }
-TEST(QuadSmoothing, RealWnatEast300) { real_case("wnat_east.14", 300); }
-// Slow under the sanitizers (40 s): the Release pass runs it; the other real cases run in both.
-TEST(QuadSmoothingSlow, RealWnatEast1000) { real_case("wnat_east.14", 1000); }
-TEST(QuadSmoothing, RealNorthSea250) { real_case("north_sea.msh", 250); }

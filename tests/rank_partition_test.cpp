@@ -3,7 +3,6 @@
 #include "bsgen/partition/rank_partition.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <numeric>
 #include <random>
 
@@ -11,15 +10,18 @@
 #include <omp.h>
 
 #include "bsgen/core/error.hpp"
-#include "bsgen/io/load_mesh.hpp"
 #include "bsgen/mesh/quad_mesh.hpp"
-#include "bsgen/pipeline/block_structure.hpp"
 #include "bsgen/refine/structured_refinement.hpp"
+#include "rank_partition_checks.hpp"
 #include "test_support.hpp"
 
 using namespace bsgen;
 
 namespace {
+
+using test::brute_force_shared_sides;
+using test::expect_consistent;
+using test::expect_exact;
 
 /// A k×m lattice of unit quads with its lower-left corner at (x0, 0), appended to `mesh` (quads listed row by row
 /// unless `order` permutes them afterwards).
@@ -48,59 +50,6 @@ BlockGrid lattice_grid(int k, int m, unsigned shuffle_seed = 0) {
   QuadMesh mesh;
   add_lattice(mesh, k, m, 0.0);
   return refine(std::move(mesh), shuffle_seed);
-}
-
-/// Shared sides found from the node lists alone (a side of f and a side of g with the same nodes in reverse order),
-/// ignoring the stored neighbour relations.
-int brute_force_shared_sides(const BlockGrid& grid, const std::vector<int>& rank) {
-  const int nf = grid.num_fragments();
-  std::vector<std::vector<int>> sides; // side 4f+s, reversed
-  for (int f = 0; f < nf; ++f)
-    for (int s = 0; s < 4; ++s) {
-      sides.push_back(grid.side_nodes(f, Side(s)));
-      std::reverse(sides.back().begin(), sides.back().end());
-    }
-  int shared = 0;
-  for (int f = 0; f < nf; ++f)
-    for (int g = f + 1; g < nf; ++g)
-      for (int s = 0; s < 4; ++s)
-        for (int t = 0; t < 4; ++t)
-          if (rank[f] != rank[g] && sides[4 * f + s] == grid.side_nodes(g, Side(t))) ++shared;
-  return shared;
-}
-
-/// Every invariant of a RankPartition that does not depend on the method.
-void expect_consistent(const BlockGrid& grid, std::span<const std::uint8_t> active, const RankPartition& r) {
-  const int nf = grid.num_fragments();
-  ASSERT_EQ(static_cast<int>(r.rank.size()), nf);
-  ASSERT_EQ(static_cast<int>(r.comm_id.size()), nf);
-  ASSERT_EQ(static_cast<int>(r.fragments_per_rank.size()), r.ranks);
-  ASSERT_EQ(static_cast<int>(r.active_per_rank.size()), r.ranks);
-  std::vector<int> next(r.ranks, 0);
-  std::vector<long long> act(r.ranks, 0);
-  const int U = grid.triangles_per_fragment();
-  for (int f = 0; f < nf; ++f) {
-    ASSERT_GE(r.rank[f], 0);
-    ASSERT_LT(r.rank[f], r.ranks);
-    EXPECT_EQ(r.comm_id[f], next[r.rank[f]]++) << "fragment " << f; // index among its rank's, by fragment id
-    for (int t = f * U; t < (f + 1) * U; ++t)
-      act[r.rank[f]] += active.empty() || active[t];
-  }
-  EXPECT_EQ(next, r.fragments_per_rank);
-  EXPECT_EQ(act, r.active_per_rank);
-  for (int c : r.fragments_per_rank)
-    EXPECT_GE(c, 1);
-  const long long total = std::accumulate(act.begin(), act.end(), 0LL);
-  if (total > 0) {
-    EXPECT_DOUBLE_EQ(r.active_imbalance, double(*std::max_element(act.begin(), act.end())) * r.ranks / total);
-  }
-  EXPECT_EQ(r.shared_sides, brute_force_shared_sides(grid, r.rank));
-  EXPECT_EQ(r.rank[0], 0); // canonical numbering
-}
-
-void expect_exact(const BlockGrid& grid, const RankPartition& r) {
-  for (int c : r.fragments_per_rank)
-    EXPECT_EQ(c, grid.num_fragments() / r.ranks);
 }
 
 } // namespace
@@ -268,39 +217,4 @@ TEST(RankPartition, ActiveModeBalancesAMaskedHalf) {
   const RankPartition plain = partition_ranks(grid, {}, {.ranks = P, .balance = BalanceMode::Active});
   expect_consistent(grid, {}, plain);
   EXPECT_LT(plain.active_imbalance, 1.0 + 1.5 / 24); // within one fragment of 24 per rank
-}
-
-namespace {
-
-BlockGrid real_block_grid(const std::filesystem::path& path, int blocks) {
-  Diagnostics diag;
-  const io::LoadedMesh lm = io::load_mesh(path.string(), {}, diag);
-  Options opt;
-  opt.blocks = blocks;
-  const BlockStructure bs = build_block_structure(lm.metric, opt);
-  return refine_blocks(bs.quads, {.n = 3});
-}
-
-void compare_on_real_mesh(const BlockGrid& grid, int P, const std::string& what) {
-  SCOPED_TRACE(what);
-  const auto t0 = std::chrono::steady_clock::now();
-  const RankPartition r = partition_ranks(grid, {}, {.ranks = P});
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const RankPartition idx = index_order_partition(grid, {}, P);
-  expect_consistent(grid, {}, r);
-  expect_exact(grid, r);
-  EXPECT_LT(r.shared_sides, idx.shared_sides);
-  std::cout << "[ figures  ] " << what << ": shared sides " << r.method << " " << r.shared_sides << " vs index order "
-            << idx.shared_sides << "; split ranks " << r.split_ranks << " vs " << idx.split_ranks << " ("
-            << seconds * 1e3 << " ms)\n";
-}
-
-} // namespace
-
-// Slow under the sanitizers (20 s): the Release pass runs it.
-TEST(RankPartitionRealSlow, BahamasAndGulfOfMexicoBeatIndexOrder) {
-  BSGEN_REQUIRE_MESH(bahamas, "bahamas.14");
-  compare_on_real_mesh(real_block_grid(bahamas, 84), 4, "Bahamas N_B=84 P=4");
-  BSGEN_REQUIRE_MESH(gulf, "gulf_of_mexico.14");
-  compare_on_real_mesh(real_block_grid(gulf, 300), 12, "Gulf of Mexico N_B=300 P=12");
 }

@@ -1,7 +1,7 @@
 // Remeshing stage (paper §3.2): unit tests of the edge split, the valence flip rule (hand-computed valences with the
-// boundary correction) and the exact-count pass on small grids; the whole stage on the shared real meshes after the
-// simplification and on the archipelago example: exact count 2·N_B, manifold, CCW, quality improved, boundary kinds
-// and features kept, relative-length spread reduced.
+// boundary correction) and the exact-count pass on small grids; the whole stage after the simplification on the
+// archipelago example: exact count 2·N_B, manifold, CCW, quality improved, boundary kinds and features kept,
+// relative-length spread reduced (the shared real meshes: e2e_blocks_test.cpp).
 
 #include <algorithm>
 #include <cmath>
@@ -24,6 +24,7 @@
 #include "bsgen/remesh/valence_flip.hpp"
 #include "bsgen/simplify/collapse_rules.hpp"
 #include "bsgen/simplify/edge_collapse_simplification.hpp"
+#include "remesh_checks.hpp"
 #include "test_support.hpp"
 
 namespace bsgen {
@@ -31,23 +32,11 @@ namespace {
 
 using OpenMesh::EdgeHandle;
 using OpenMesh::VertexHandle;
-
-std::size_t edges_of_kind(const HalfedgeMesh& hm, BoundaryKind k) {
-  std::size_t n = 0;
-  for (auto e : hm.mesh.edges())
-    n += !hm.mesh.status(e).deleted() && hm.mesh.property(hm.kind, e) == k ? 1 : 0;
-  return n;
-}
-
-// Every boundary edge carries a boundary kind and every interior edge Interior.
-bool kinds_consistent(const HalfedgeMesh& hm) {
-  for (auto e : hm.mesh.edges()) {
-    if (hm.mesh.status(e).deleted()) continue;
-    const bool b = hm.mesh.is_boundary(e);
-    if (b != (hm.mesh.property(hm.kind, e) != BoundaryKind::Interior)) return false;
-  }
-  return true;
-}
+using test::edges_of_kind;
+using test::expect_sound;
+using test::kinds_consistent;
+using test::simplify_and_remesh;
+using test::StageOutcome;
 
 VertexHandle grid_vertex(int nx, int i, int j) { return VertexHandle(j * (nx + 1) + i); }
 
@@ -269,102 +258,6 @@ TEST(RemeshStage, BadOptionsThrow) {
   o = {};
   o.min_mean_ratio = 1.0;
   EXPECT_THROW(remesh_to_faces(g.hm, g.size, 10, o), OptionError);
-}
-
-// ---- the stage on real meshes ----
-
-struct StageOutcome {
-  RemeshResult r;
-  MeshCheck check;
-  std::size_t open_before = 0, open_after = 0;
-  std::vector<Vec2> features_before, features_after;
-};
-
-StageOutcome simplify_and_remesh(const OceanMesh& input, int blocks, const RemeshOptions& ro = {}) {
-  const MeshFields fields = build_fields(input);
-  SimplifyOptions so;
-  so.target_faces = 2 * static_cast<std::size_t>(blocks);
-  SimplifyResult s = simplify_to_faces(input, fields.size, so);
-  StageOutcome o;
-  o.open_before = edges_of_kind(s.mesh, BoundaryKind::OpenSea);
-  o.features_before = test::boundary_feature_points(to_ocean_mesh(s.mesh));
-  o.r = remesh_to_faces(s.mesh, fields.size, 2 * blocks, ro);
-  o.check = check_mesh(s.mesh, 0.0);
-  o.open_after = edges_of_kind(s.mesh, BoundaryKind::OpenSea);
-  o.features_after = test::boundary_feature_points(to_ocean_mesh(s.mesh));
-  EXPECT_TRUE(kinds_consistent(s.mesh));
-  if (std::getenv("BSGEN_VERBOSE")) {
-    const RemeshResult& r = o.r;
-    std::printf("N_B=%d in=%zu out=%zu it=%d conv=%d exact +%zu/-%zu q %.3f/%.3f -> %.3f/%.3f band in %.2f -> %.2f "
-                "(below %.2f->%.2f above %.2f->%.2f) open %zu->%zu feat %zu->%zu %.3fs (split %.3f coll %.3f flip "
-                "%.3f smooth %.3f exact %.3f)\n",
-                blocks, r.input_faces, r.faces, r.iterations, int(r.converged), r.exact_splits, r.exact_collapses,
-                r.min_quality_before, r.mean_quality_before, r.min_quality_after, r.mean_quality_after,
-                r.bands_before.inside, r.bands_after.inside, r.bands_before.below, r.bands_after.below,
-                r.bands_before.above, r.bands_after.above, o.open_before, o.open_after, o.features_before.size(),
-                o.features_after.size(), r.total_s, r.split_s, r.collapse_s, r.flip_s, r.smooth_s, r.exact_s);
-    if (std::getenv("BSGEN_VERBOSE")[0] == '2')
-      for (const RemeshIteration& it : r.per_iteration)
-        std::printf("  +%zu -%zu flips %zu -> %zu\n", it.splits, it.collapses, it.flips, it.faces);
-  }
-  return o;
-}
-
-// Properties every remeshed mesh must have. `min_q` is the honest lower bound measured on these meshes.
-void expect_sound(const StageOutcome& o, int blocks, double min_q) {
-  const std::size_t target = 2 * static_cast<std::size_t>(blocks);
-  EXPECT_EQ(o.r.faces, target);
-  EXPECT_EQ(o.check.faces, target);
-  EXPECT_EQ(o.check.nonmanifold_vertices, 0u);
-  EXPECT_EQ(o.check.inverted, 0u);
-  EXPECT_GE(o.check.min_quality, min_q);
-  EXPECT_GT(o.r.mean_quality_after, o.r.mean_quality_before);
-  if (o.r.input_faces >= target - 1) {
-    EXPECT_GT(o.r.min_quality_after, o.r.min_quality_before) << "remeshing did not raise the minimum quality";
-  }
-  // The spread shrinks when the stage starts from the simplifier's uneven mesh. When N_B exceeds what the input can
-  // be simplified to, the input itself (a fine, usually very uniform mesh) is refined and only has to stay mostly
-  // inside the band.
-  if (o.r.input_faces >= target - 1) {
-    EXPECT_GT(o.r.bands_after.inside, o.r.bands_before.inside);
-  } else {
-    EXPECT_GT(o.r.bands_after.inside, 0.8);
-  }
-  EXPECT_GT(o.open_after, 0u);
-  EXPECT_GT(o.open_before, 0u);
-  for (const Vec2& f : o.features_before)
-    EXPECT_NE(std::find(o.features_after.begin(), o.features_after.end(), f), o.features_after.end())
-        << "feature moved or lost at " << f.x << " " << f.y;
-}
-
-TEST(RemeshStage, Bahamas) {
-  BSGEN_REQUIRE_MESH(path, "bahamas.14");
-  const OceanMesh input = test::load_metric(path.string());
-  for (int blocks : {50, 53, 100, 250, 2000}) {
-    SCOPED_TRACE(blocks);
-    const StageOutcome o = simplify_and_remesh(input, blocks);
-    expect_sound(o, blocks, 0.45); // measured min 0.501 … 0.676
-  }
-}
-
-// The larger real meshes are Slow (20–30 s each under the sanitizers, which keep RemeshStage.Bahamas).
-TEST(RemeshStageSlow, GulfOfMexico) {
-  BSGEN_REQUIRE_MESH(path, "gulf_of_mexico.14");
-  const OceanMesh input = test::load_metric(path.string(), CppProjection{-94.5, 29.0});
-  for (int blocks : {300, 999}) {
-    SCOPED_TRACE(blocks);
-    const StageOutcome o = simplify_and_remesh(input, blocks);
-    // Measured min 0.468 (N_B = 300; simplified 0.149) and 0.397 (N_B = 999). Without the final quality flips
-    // N_B = 300 ends at 0.178: a poor triangle with all vertices on the coast, which smoothing cannot move.
-    expect_sound(o, blocks, 0.35);
-  }
-}
-
-TEST(RemeshStageSlow, WesternNorthAtlantic) {
-  BSGEN_REQUIRE_MESH(path, "wnat_east.14");
-  const OceanMesh input = test::load_metric(path.string());
-  const StageOutcome o = simplify_and_remesh(input, 1000);
-  expect_sound(o, 1000, 0.4); // measured min 0.500
 }
 
 TEST(RemeshStageSlow, ArchipelagoRandomBlockCounts) {

@@ -1,6 +1,6 @@
 // Signed distance to the coastline (fields/signed_distance.hpp) and point location in the input triangulation
 // (fields/triangle_locator.hpp): hand values on a square with a square island, brute force and triangle location on
-// the archipelago and real meshes, orientation independence, determinism.
+// the archipelago, orientation independence, determinism (the shared real meshes: e2e_blocks_test.cpp).
 #include <algorithm>
 #include <random>
 
@@ -13,17 +13,13 @@
 #include "bsgen/geometry/segment_distance.hpp"
 #include "bsgen/io/fort14.hpp"
 #include "bsgen/mesh/mesh_projection.hpp"
+#include "signed_distance_checks.hpp"
 #include "test_support.hpp"
 
 namespace bsgen {
 namespace {
 
-double brute_distance(const Coastline& c, Vec2 p) {
-  double best = INFINITY;
-  for (const auto& s : c.segments())
-    best = std::min(best, segment_distance2(p, s.a, s.b));
-  return std::sqrt(best);
-}
+using test::check_against_mesh;
 
 // Hand values on the water square [0, 9]² with the island [3, 6]² (the same domain two ways).
 void check_square_with_island(const Coastline& c) {
@@ -119,75 +115,9 @@ TEST(SignedDistance, SharpVerticesAndNarrowGaps) {
   EXPECT_EQ(signed_distance(c, {2 + 1e-6, 2}), 0.0);
 }
 
-// Every random point: |sdf| equals brute force, and sdf < 0 exactly when the point is in a triangle of the mesh.
-void check_against_mesh(const OceanMesh& mesh, int n, unsigned seed) {
-  const Coastline c = build_coastline(mesh);
-  const TriangleLocator loc(mesh);
-  auto pts = test::random_points(c.bbox(), n, seed, 0.1);
-  // Boundary vertices (sdf 0) and points very close to the contour on both sides.
-  std::mt19937 rng(seed);
-  for (std::size_t s = 0; s < c.size(); s += 3) {
-    const auto& sg = c.segments()[s];
-    pts.push_back(sg.a);
-    const Vec2 d = sg.b - sg.a;
-    const Vec2 nrm = Vec2{-d.y, d.x} / norm(d);
-    const double f = std::uniform_real_distribution<double>(0.05, 0.95)(rng);
-    pts.push_back(sg.a + d * f + nrm * (1e-6 * norm(d)));
-    pts.push_back(sg.a + d * f - nrm * (1e-6 * norm(d)));
-  }
-  const auto batch = signed_distance(c, std::span<const Vec2>(pts));
-  int inside = 0, outside = 0, on = 0;
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    const double sdf = signed_distance(c, pts[i]);
-    ASSERT_EQ(batch[i], sdf) << i;
-    const double d = brute_distance(c, pts[i]);
-    if (sdf == 0.0) {
-      ++on;
-      ASSERT_LT(d, 1e-9 * norm(c.bbox().size())) << i;
-      ASSERT_GE(loc.locate(pts[i]), 0) << i; // a contour point is in a closed triangle
-      continue;
-    }
-    ASSERT_EQ(std::fabs(sdf), d) << i;
-    const bool in_mesh = loc.locate(pts[i]) >= 0;
-    ASSERT_EQ(sdf < 0.0, in_mesh) << i << " at " << pts[i].x << "," << pts[i].y << " sdf " << sdf;
-    (sdf < 0 ? inside : outside)++;
-  }
-  EXPECT_GT(inside, n / 20);
-  EXPECT_GT(outside, n / 20);
-  EXPECT_GT(on, 0);
-}
-
 TEST(SignedDistance, ArchipelagoMatchesBruteForceAndTriangleLocation) {
   check_against_mesh(make_example({"archipelago", 0.0, 1}), 20000, 3);
   check_against_mesh(make_example({"archipelago", 0.0, 5}), 5000, 4);
-}
-
-TEST(SignedDistance, BahamasMatchesBruteForceAndTriangleLocation) {
-  BSGEN_REQUIRE_MESH(path, "bahamas.14");
-  check_against_mesh(test::read_fort14_file(path), 20000, 5);
-}
-
-TEST(SignedDistance, GulfOfMexicoProjectedMatchesTriangleLocation) {
-  BSGEN_REQUIRE_MESH(path, "gulf_of_mexico.14");
-  OceanMesh geo = test::read_fort14_file(path);
-  geo.crs.kind = CoordinateKind::Geographic;
-  check_against_mesh(project_to_metres(geo, CppProjection{-94.5, 29.0}), 5000, 6);
-}
-
-TEST(SignedDistance, MediterraneanSignMatchesTriangleLocation) {
-  BSGEN_REQUIRE_MESH(path, "mediterranean.14");
-  const OceanMesh mesh = test::read_fort14_file(path);
-  const Coastline c = build_coastline(mesh);
-  EXPECT_EQ(c.loops().size(), 370u); // mainland + 369 islands
-  const TriangleLocator loc(mesh);
-  const auto pts = test::random_points(c.bbox(), 50000, 8, 0.1);
-  const auto sdf = signed_distance(c, std::span<const Vec2>(pts));
-  for (std::size_t i = 0; i < pts.size(); ++i)
-    if (sdf[i] != 0.0) {
-      ASSERT_EQ(sdf[i] < 0.0, loc.locate(pts[i]) >= 0) << i;
-    }
-  for (std::size_t i = 0; i < pts.size(); i += 250)
-    ASSERT_EQ(std::fabs(sdf[i]), brute_distance(c, pts[i])) << i;
 }
 
 TEST(SignedDistance, BatchIsDeterministicAcrossThreadCounts) {

@@ -1,14 +1,14 @@
-// Shallow-water solver: lake at rest (well-balanced to round-off at both orders, with dry cells, over rough and real
-// bathymetry), the Lynch & Gray harbour (linear, linear friction, M2) against the analytic solution of
-// solve/lynch_gray.hpp with mesh refinement at first and second order, the nonlinear harbour against a refined run,
-// lateral viscosity against the analytic decay of a shear mode, the tidal potential against the equilibrium tide of a
-// small closed basin, and the hybrid friction table against its formula.
+// Shallow-water solver: lake at rest (well-balanced to round-off at both orders, with dry cells, over rough
+// bathymetry; the shared meshes' real bathymetry: e2e_solver_test.cpp), the Lynch & Gray harbour (linear, linear
+// friction, M2) against the analytic solution of solve/lynch_gray.hpp with mesh refinement at first and second order,
+// the nonlinear harbour against a refined run, lateral viscosity against the analytic decay of a shear mode, the
+// tidal potential against the equilibrium tide of a small closed basin, and the hybrid friction table against its
+// formula.
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <complex>
-#include <initializer_list>
 
 #include "bsgen/examples/example_domains.hpp"
 #include "bsgen/io/load_mesh.hpp"
@@ -20,23 +20,14 @@
 #include "bsgen/solve/sw_mesh.hpp"
 #include "bsgen/solve/tidal_forcing.hpp"
 #include "bsgen/solve/tidal_potential.hpp"
+#include "solve_checks.hpp"
 #include "test_support.hpp"
 
 namespace bsgen {
 namespace {
 
-constexpr double kM2Period = 44712.0;
-
-/// max |η − η_rest| and max |q| over the cells (η_rest = 0 where wet at the datum, else the dry bottom).
-std::pair<double, double> rest_error(const ShallowWaterSolver& s, const SwMesh& sw) {
-  double max_eta = 0.0, max_q = 0.0;
-  for (std::size_t c = 0; c < sw.num_cells(); ++c) {
-    const double eta_rest = sw.depth[c] < 0.0 ? -sw.depth[c] : 0.0;
-    max_eta = std::max(max_eta, std::abs(s.state().eta[c] - eta_rest));
-    max_q = std::max(max_q, std::hypot(s.state().qx[c], s.state().qy[c]));
-  }
-  return {max_eta, max_q};
-}
+using test::kM2Period;
+using test::rest_error;
 
 TEST(SolveLakeAtRest, RoughBathymetryWithDryCellsStaysAtRest) {
   OceanMesh mesh = make_example({"harbour", 10000.0, 1});
@@ -168,56 +159,6 @@ TEST(SolveTimeStep, RecordsTheStepsAndTheCellThatLimitsThem) {
   EXPECT_NEAR(ts.max_s, o.cfl * best, 1e-12 * best); // at rest the step never changes
   EXPECT_NEAR(ts.sum_s, static_cast<double>(steps) * o.cfl * best, 1e-9 * steps * best);
   EXPECT_EQ(ts.at_s, 0.0);
-}
-
-// The shared meshes' own bathymetry (dry land included), their open boundaries held at η = 0, quadratic friction and
-// Coriolis: `steps` steps of both orders stay at rest to 1e-12 m (η, and the velocity, since q's round-off grows with
-// g h², the pressure). Returns how many of the meshes were found.
-int expect_shared_meshes_at_rest(std::initializer_list<const char*> names, int steps) {
-  int tested = 0;
-  for (const char* name : names) {
-    const auto path = test::shared_mesh(name);
-    if (path.empty()) continue;
-    Diagnostics diag;
-    io::LoadOptions lo;
-    lo.auto_forcing = false;
-    const io::LoadedMesh lm = io::load_mesh(path.string(), lo, diag);
-    const SwMesh sw = build_sw_mesh(lm.metric);
-    const EdgeTide tide(sw, uniform_tide(sw, {"M2", 2.0 * M_PI / kM2Period, 1.0, 0.0}, 0.0, 0.0), 0.0, 0.0, 0.0);
-    for (int order : {1, 2}) {
-      SolverOptions o;
-      o.order = order;
-      o.friction = FrictionLaw::Quadratic;
-      o.coriolis = 7e-5;
-      ShallowWaterSolver s(sw, tide, o);
-      const double dt = s.stable_dt();
-      for (int k = 0; k < steps; ++k)
-        s.step(dt);
-      const auto [max_eta, max_q] = rest_error(s, sw);
-      double max_u = 0.0;
-      for (std::size_t c = 0; c < sw.num_cells(); ++c)
-        if (const double h = s.column(static_cast<int>(c)); h > 0.0)
-          max_u = std::max(max_u, std::hypot(s.state().qx[c], s.state().qy[c]) / h);
-      std::printf("%s order %d: %zu cells, max |eta - rest| %.2e m, max |u| %.2e m/s\n", name, order, sw.num_cells(),
-                  max_eta, max_u);
-      EXPECT_LT(max_eta, 1e-12) << name << " order " << order;
-      EXPECT_LT(max_u, 1e-12) << name << " order " << order;
-    }
-    ++tested;
-  }
-  return tested;
-}
-
-TEST(SolveLakeAtRest, SharedMeshesStayAtRestAtBothOrders) {
-  if (expect_shared_meshes_at_rest({"bahamas.14", "galveston_utm.14", "gulf_of_mexico_3k.14", "wnat_east_3k.14"}, 40) ==
-      0)
-    GTEST_SKIP() << "no shared mesh found in " << test::mesh_dir();
-}
-
-// The large shared meshes (the Mediterranean's 134 000 cells among them): as above, 20 steps.
-TEST(SlowSolveLakeAtRest, LargeSharedMeshesStayAtRestAtBothOrders) {
-  if (expect_shared_meshes_at_rest({"gulf_of_mexico.14", "wnat_east.14", "mediterranean.14"}, 20) == 0)
-    GTEST_SKIP() << "no shared mesh found in " << test::mesh_dir();
 }
 
 struct HarbourError {

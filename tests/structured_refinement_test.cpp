@@ -10,11 +10,15 @@
 #include "bsgen/metrics/quad_quality.hpp"
 #include "bsgen/quad/blossom_quad.hpp"
 #include "bsgen/quad/parity_split.hpp"
+#include "refinement_checks.hpp"
 #include "test_support.hpp"
 
 using namespace bsgen;
 
 namespace {
+
+using test::bilinear_grid;
+using test::expect_valid_refinement;
 
 QuadMesh single_quad(std::array<Vec2, 4> c) {
   QuadMesh m;
@@ -67,73 +71,6 @@ OceanMesh jittered(int nx, int ny, bool hole, double amount, unsigned seed) {
     }
   }
   return m;
-}
-
-/// Bilinear canonical-frame grid of quad q (the placement before any repair).
-std::vector<Vec2> bilinear_grid(const QuadMesh& m, int q, int n) {
-  const auto c = m.corners(q);
-  std::vector<Vec2> g(n * n);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) {
-      const double u = double(j) / (n - 1), v = double(i) / (n - 1);
-      g[i * n + j] = (c[0] * (1 - u) + c[1] * u) * (1 - v) + (c[3] * (1 - u) + c[2] * u) * v;
-    }
-  return g;
-}
-
-/// Every promise of refine_blocks, checked against the quad mesh.
-void expect_valid_refinement(const QuadMesh& m, const BlockGrid& g, const RefinementResult& rep, int n) {
-  ASSERT_EQ(check_block_grid(g), "");
-  ASSERT_EQ(g.num_fragments(), static_cast<int>(m.quads.size()));
-  EXPECT_EQ(g.num_triangles(), m.quads.size() * std::size_t(2 * (n - 1) * (n - 1)));
-  EXPECT_EQ(g.triangles().size(), g.num_triangles());
-  EXPECT_GT(rep.quality.min, 0.0);
-  // Node count: used quad nodes + (n−2) per coarse edge + (n−2)² per block.
-  const std::size_t edges = (4 * m.quads.size() + m.boundary.size()) / 2;
-  EXPECT_EQ(static_cast<std::size_t>(g.num_nodes()),
-            m.num_nodes() + edges * (n - 2) + m.quads.size() * std::size_t((n - 2) * (n - 2)));
-  // Boundary sides carry the quad mesh's boundary kinds.
-  std::size_t boundary_sides = 0;
-  for (int f = 0; f < g.num_fragments(); ++f)
-    for (const auto& s : g.fragments[f].sides)
-      boundary_sides += s.neighbour < 0;
-  EXPECT_EQ(boundary_sides, m.boundary.size());
-  for (const QuadBoundaryEdge& e : m.boundary) {
-    const Fragment& fr = g.fragments[e.quad];
-    const int k = (e.side - fr.rotation + 4) % 4;
-    EXPECT_EQ(fr.sides[k].neighbour, -1);
-    EXPECT_EQ(fr.sides[k].kind, e.kind);
-    const auto nodes = g.side_nodes(e.quad, static_cast<Side>(k));
-    EXPECT_EQ(g.source_node[nodes.front()], e.a);
-    EXPECT_EQ(g.source_node[nodes.back()], e.b);
-  }
-  // Orientation: the chosen placement is at least as good as the other one, and as the other bilinear placement.
-  ASSERT_EQ(rep.blocks.size(), m.quads.size());
-  for (int q = 0; q < g.num_fragments(); ++q) {
-    const BlockChoice& ch = rep.blocks[q];
-    const int r = g.fragments[q].rotation;
-    EXPECT_EQ(ch.rotation, r);
-    EXPECT_GE(ch.chosen.min, ch.other.min) << "block " << q;
-    const auto bil = bilinear_grid(m, q, n);
-    EXPECT_GE(ch.chosen.min, structured_quality(bil, n, 1 - r).min) << "block " << q;
-    // The reported quality is that of the block's actual triangles.
-    std::vector<Vec2> own(n * n);
-    for (int i = 0; i < n; ++i)
-      for (int j = 0; j < n; ++j)
-        own[i * n + j] = g.xy[g.node(q, i, j)];
-    const TriangulationQuality actual = structured_quality(own, n, 0);
-    EXPECT_DOUBLE_EQ(actual.min, ch.chosen.min);
-    EXPECT_NEAR(actual.mean, ch.chosen.mean, 1e-12);
-    if (!ch.repaired) {
-      // Bilinear placement: positions match the map (edge nodes are linear, equal up to rounding).
-      for (int i = 0; i < n; ++i)
-        for (int j = 0; j < n; ++j) {
-          const auto ij = canonical_cell(n, r, i, j);
-          const Vec2 want = bil[ij[0] * n + ij[1]];
-          EXPECT_NEAR(distance(own[i * n + j], want), 0.0, 1e-9 * (1.0 + norm(want)));
-        }
-    }
-  }
 }
 
 } // namespace
@@ -243,48 +180,6 @@ TEST(StructuredRefinement, JitteredGridsThroughBlossomQuad) {
         }
       }
     }
-  }
-}
-
-TEST(StructuredRefinement, BahamasN5AndN9) {
-  BSGEN_REQUIRE_MESH(path, "bahamas.14");
-  Diagnostics diag;
-  OceanMesh tri = io::read_fort14(path.string(), diag);
-  ASSERT_EQ(split_for_even_parity(tri), 0);
-  const QuadMesh qm = blossom_quad(tri);
-  ASSERT_EQ(qm.quads.size(), 848u);
-  for (int n : {5, 9}) {
-    SCOPED_TRACE(n);
-    RefinementResult rep, authors;
-    const BlockGrid g = refine_blocks(qm, {.n = n}, &rep);
-    expect_valid_refinement(qm, g, rep, n);
-    EXPECT_EQ(g.num_triangles(), 848u * 2 * (n - 1) * (n - 1));
-    // The open boundary reaches the fragments.
-    int open = 0;
-    for (const auto& f : g.fragments)
-      for (const auto& s : f.sides)
-        open += s.kind == BoundaryKind::OpenSea;
-    EXPECT_GT(open, 0);
-    // The paper's rule is per-block optimal, so its worst triangle is no worse than the authors' heuristic's.
-    const BlockGrid ga = refine_blocks(qm, {.n = n, .orientation = OrientationRule::MaxAngle}, &authors);
-    EXPECT_EQ(check_block_grid(ga), "");
-    EXPECT_GE(rep.quality.min, authors.quality.min);
-    EXPECT_GE(rep.quality.mean, authors.quality.mean - 1e-3);
-    // Without the repair of poor blocks the placement is purely bilinear, valid, and not better.
-    RefinementResult plain;
-    const BlockGrid gp = refine_blocks(qm, {.n = n, .repair_below = 0.0}, &plain);
-    EXPECT_EQ(check_block_grid(gp), "");
-    EXPECT_EQ(plain.repaired_blocks, 0);
-    EXPECT_GE(rep.quality.min, plain.quality.min);
-    if (n == 9) {
-      EXPECT_GT(rep.quality.min, 0.3); // measured 0.352 (0.169 bilinear only)
-    }
-    const OceanMesh view = to_ocean_mesh(g);
-    EXPECT_EQ(view.triangles.size(), g.num_triangles());
-    std::cout << "bahamas n=" << n << ": q_min " << rep.quality.min << " (max-angle rule " << authors.quality.min
-              << "), q_mean " << rep.quality.mean << " (" << authors.quality.mean << "), nonconvex "
-              << rep.nonconvex_blocks << ", repaired " << rep.repaired_blocks << ", rotated " << rep.rotated_blocks
-              << ", bilinear only q_min " << plain.quality.min << "\n";
   }
 }
 

@@ -353,4 +353,9 @@ void ArchipelagoMeshTest::SetUp() {
   ASSERT_EQ(run_command(cli_path() + " -q example archipelago -o " + mesh_, &out), 0) << out;
 }
 
+io::LoadedMesh load_shared(const std::filesystem::path& path) {
+  Diagnostics diag;
+  return io::load_mesh(path.string(), {}, diag);
+}
+
 } // namespace bsgen::test

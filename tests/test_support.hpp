@@ -53,11 +53,15 @@ int run_command(const std::string& command, std::string* output = nullptr);
 #include "bsgen/core/error.hpp"
 #include "bsgen/dmo/dmo.hpp"
 #include "bsgen/geometry/projection.hpp"
+#include "bsgen/io/load_mesh.hpp"
 #include "bsgen/mesh/ocean_mesh.hpp"
 #include "bsgen/mesh/quad_mesh.hpp"
 #include "bsgen/pipeline/generate.hpp"
 
 namespace bsgen::test {
+/// `path` read by io::load_mesh with the default options, its warnings dropped (the e2e tests on the shared meshes).
+io::LoadedMesh load_shared(const std::filesystem::path& path);
+
 /// The whole file as a string ("" when it cannot be read).
 std::string read_text_file(const std::filesystem::path& path);
 /// Lines of `text` without their newlines; join_lines is the inverse (every line ends with a newline).

@@ -75,9 +75,11 @@ MaskResult mask_grid(const std::vector<Vec2>& nodes, const std::vector<std::arra
   const std::vector<std::uint8_t> outside = outside_vertices(nodes, triangles, res.sdf, opt.coast_tolerance);
 
   const std::vector<int> loop_body = water_body_of_loops(coast);
-  Masker mk{tp, nodes, coast, opt, {}, {}, {}, {},      {}, std::max<int>(1, static_cast<int>(loop_body.size())),
-            0,  {},    false, {},  {}, {}, {}, nullptr, {}, {},
-            0};
+  Masker mk{.tp = tp,
+            .xy = nodes,
+            .coast = coast,
+            .opt = opt,
+            .num_bodies = std::max<int>(1, static_cast<int>(loop_body.size()))};
   mk.active.assign(nt, 1);
   mk.locked.assign(nt, 0);
   mk.just.assign(nt, 0);

@@ -53,26 +53,26 @@ struct Masker {
   const std::vector<Vec2>& xy;
   const Coastline& coast;
   const MaskOptions& opt;
-  std::vector<std::uint8_t> active, locked, just;
-  std::vector<double> frac;
-  std::vector<int> body;
+  std::vector<std::uint8_t> active{}, locked{}, just{};
+  std::vector<double> frac{};
+  std::vector<int> body{};
   int num_bodies = 1;
   int restored_total = 0;
 
   /// The components of the current active set, kept from the last restore() for the next apply()'s `before`; only
   /// valid while `components_current` (anything else that changes `active` clears it). A full labelling of the grid
   /// per call was most of masking's sequential time.
-  std::vector<int> current_components;
+  std::vector<int> current_components{};
   bool components_current = false;
 
-  std::vector<double> dist;       ///< Dijkstra scratch (reset through `touched`)
-  std::vector<std::uint8_t> mark; ///< bounded-search scratch of stays_connected (all zero between calls)
-  std::vector<int> pred, touched;
+  std::vector<double> dist{};       ///< Dijkstra scratch (reset through `touched`)
+  std::vector<std::uint8_t> mark{}; ///< bounded-search scratch of stays_connected (all zero between calls)
+  std::vector<int> pred{}, touched{};
 
   /// The local closure (rule 0), when the input's water is known: the pieces, and per triangle whether it may never
   /// be active (a bridge, or masked for good by rule 4) and which of its edges are conflicts (bit k).
   const WaterPieces* pieces = nullptr;
-  std::vector<std::uint8_t> forbidden, conflict;
+  std::vector<std::uint8_t> forbidden{}, conflict{};
   int forced_total = 0;
 
   bool closure() const { return pieces != nullptr; }
