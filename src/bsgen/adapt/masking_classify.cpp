@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "bsgen/adapt/water_closure.hpp"
+#include "bsgen/geometry/point_in_polygon.hpp"
 #include "bsgen/mesh/embedding.hpp"
 
 namespace bsgen::masking_detail {
@@ -15,8 +16,7 @@ namespace {
 bool point_in_loop(const Coastline& coast, const CoastLoop& loop, Vec2 p) {
   bool in = false;
   for (int s = loop.first; s < loop.first + loop.count; ++s) {
-    const Vec2 a = coast.segments()[s].a, b = coast.segments()[s].b;
-    if ((a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y)) in = !in;
+    if (crosses_ray_right(p, coast.segments()[s].a, coast.segments()[s].b)) in = !in;
   }
   return in;
 }

@@ -19,7 +19,7 @@
 
 #include "bsgen/core/error.hpp"
 #include "bsgen/examples/mesh_improve.hpp"
-#include "bsgen/examples/polygon_detail.hpp"
+#include "bsgen/geometry/point_in_polygon.hpp"
 
 namespace bsgen {
 namespace {
@@ -264,10 +264,10 @@ std::vector<DomainPolygon> normalised_polygons(const PolygonDomain& domain) {
 /// Throws OptionError unless every island (polygons 1..) lies inside the outer polygon and outside every other island.
 void check_island_nesting(const std::vector<DomainPolygon>& polys) {
   for (std::size_t p = 1; p < polys.size(); ++p) {
-    if (!detail::point_in_polygon(polys[p].points[0], polys[0].points))
+    if (!point_in_polygon(polys[p].points[0], polys[0].points))
       throw OptionError("mesh_polygon_domain: island " + std::to_string(p - 1) + " lies outside the outer polygon");
     for (std::size_t q = 1; q < polys.size(); ++q)
-      if (q != p && detail::point_in_polygon(polys[p].points[0], polys[q].points))
+      if (q != p && point_in_polygon(polys[p].points[0], polys[q].points))
         throw OptionError("mesh_polygon_domain: island " + std::to_string(p - 1) + " lies inside island " +
                           std::to_string(q - 1));
   }

@@ -13,7 +13,7 @@
 #include "bsgen/core/error.hpp"
 #include "bsgen/examples/barrier_domain.hpp"
 #include "bsgen/examples/cgal_mesher.hpp"
-#include "bsgen/examples/polygon_detail.hpp"
+#include "bsgen/geometry/point_in_polygon.hpp"
 
 namespace bsgen {
 namespace {
@@ -418,7 +418,7 @@ bool draw_archipelago(unsigned seed, unsigned draw, double f, Archipelago& out) 
   // Clearances: islands inside the water, ≥ 2 local sizes from the mainland, the open sea and each other. The strait
   // passes this too (its width is 3 local sizes).
   for (std::size_t i = 0; i < L.islands.size(); ++i) {
-    if (!detail::point_in_polygon(L.islands[i].polygon.front(), L.outer)) return false;
+    if (!point_in_polygon(L.islands[i].polygon.front(), L.outer)) return false;
     if (!clear_of(L.islands[i].polygon, L.outer, *F)) return false;
     for (std::size_t j = 0; j < i; ++j)
       if (!clear_of(L.islands[i].polygon, L.islands[j].polygon, *F)) return false;

@@ -12,6 +12,7 @@
 #include "bsgen/core/cpu_features.hpp"
 #include "bsgen/core/error.hpp"
 #include "bsgen/fields/signed_distance.hpp"
+#include "bsgen/geometry/point_in_polygon.hpp"
 #include "bsgen/geometry/segment_distance.hpp"
 #include "bsgen/mesh/topology.hpp"
 
@@ -97,8 +98,7 @@ CoastLoop loop_record(int first, const std::vector<Vec2>& pts) {
 bool in_polygon(Vec2 p, const std::vector<Vec2>& pts) {
   bool in = false;
   for (std::size_t i = 0, j = pts.size() - 1; i < pts.size(); j = i++) {
-    const Vec2 a = pts[j], b = pts[i];
-    if ((a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y)) in = !in;
+    if (crosses_ray_right(p, pts[j], pts[i])) in = !in;
   }
   return in;
 }

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "bsgen/geometry/point_in_polygon.hpp"
 #include "bsgen/metrics/topology_audit_detail.hpp"
 
 namespace bsgen::detail {
@@ -14,15 +15,6 @@ double polygon_area(const std::vector<Vec2>& p) {
   for (std::size_t i = 0; i < p.size(); ++i)
     s += cross(p[i], p[(i + 1) % p.size()]);
   return 0.5 * s;
-}
-
-bool point_in_polygon(const std::vector<Vec2>& poly, Vec2 p) {
-  bool in = false;
-  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-    const Vec2 a = poly[i], b = poly[j];
-    if ((a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y)) in = !in;
-  }
-  return in;
 }
 
 /// The islands measured against the active triangles near them, each on its own (in parallel).
@@ -98,7 +90,7 @@ private:
     }
     centres_.query(is.box, cand);
     for (const int i : cand)
-      if (point_in_polygon(is.ring, g_.centre[i])) near.push_back(i);
+      if (point_in_polygon(g_.centre[i], is.ring)) near.push_back(i);
     std::sort(near.begin(), near.end());
     near.erase(std::unique(near.begin(), near.end()), near.end());
   }
@@ -112,7 +104,7 @@ private:
       if (!boxes_meet(tboxes_[i], is.box) || g_.hint[t] == WaterHint::AllWater) continue;
       const Vec2 p = g_.nodes[g_.tris[t][0]], q = g_.nodes[g_.tris[t][1]], r = g_.nodes[g_.tris[t][2]];
       if (g_.hint[t] == WaterHint::AllLand)
-        cov += point_in_polygon(is.ring, g_.centre[i]) ? g_.area[i] : 0.0;
+        cov += point_in_polygon(g_.centre[i], is.ring) ? g_.area[i] : 0.0;
       else
         cov += polygon_in_triangle_area(is.ring, p, q, r);
     }
