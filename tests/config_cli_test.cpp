@@ -54,6 +54,25 @@ TEST_F(ConfigCli, EffectiveConfigRepeatsTheRunAndCommandLineOverrides) {
   EXPECT_EQ(k["triangles"], 28 * 32);
 }
 
+// What turns something off is repeated as given: the flag --no-cfl-raise (CLI11's negated flags printed their bound
+// value instead) and an option set to false (left out before, so a rerun from config.toml undid both).
+TEST_F(ConfigCli, OffSettingsAreRepeated) {
+  std::string out;
+  for (const bool off : {true, false}) {
+    const std::string dir = (dir_ / (off ? "off" : "on")).string();
+    ASSERT_EQ(run_command(cli_path() + " -q generate " + mesh_ + " -b 12 -U 32" +
+                              (off ? " --no-cfl-raise --keep-land-closed false" : "") + " -o " + dir,
+                          &out),
+              0)
+        << out;
+    const std::string config = read_text_file(std::filesystem::path(dir) / "config.toml");
+    EXPECT_EQ(config.find("generate.no-cfl-raise=true") != std::string::npos, off) << config;
+    EXPECT_EQ(config.find("no-cfl-raise=false"), std::string::npos) << config;
+    EXPECT_NE(config.find(off ? "generate.keep-land-closed=false" : "generate.keep-land-closed=1"), std::string::npos)
+        << config;
+  }
+}
+
 TEST_F(ConfigCli, BadFilesNameFileAndLine) {
   std::string out;
   const std::string bad1 = (dir_ / "bad1.toml").string(), bad2 = (dir_ / "bad2.toml").string();

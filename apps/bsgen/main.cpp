@@ -7,7 +7,6 @@
 #include <string>
 #include <vector>
 
-#include <malloc.h>
 #include <omp.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -38,24 +37,11 @@ std::vector<std::string> config_first(int argc, char** argv, std::string& config
   return front;
 }
 
-/// glibc hands blocks above a dynamic threshold (128 KiB at first) to mmap and returns freed heap tops to the kernel,
-/// so each stage's fresh arrays (meshes, grids, per-node fields of megabytes) page-faulted in again. Below 32 MiB
-/// (glibc's largest threshold) blocks come from the heap, and freed memory stays for the next stage: fewer faults for
-/// a little more peak memory. The heap grows by at least 64 MiB at a time, whole huge pages
-/// (reexec_with_huge_page_heap).
-void keep_freed_memory() {
-#ifdef __GLIBC__
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
-  mallopt(M_TOP_PAD, 64 << 20);
-#endif
-}
-
 } // namespace
 
 int main(int argc, char** argv) {
   bsgen::reexec_with_huge_page_heap(argv);
-  keep_freed_memory();
+  bsgen::keep_freed_memory();
   auto logger = spdlog::stderr_color_st("bsgen");
   spdlog::set_default_logger(logger);
   spdlog::set_pattern("%^%l%$: %v");

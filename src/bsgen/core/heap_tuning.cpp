@@ -1,6 +1,11 @@
 #include "bsgen/core/heap_tuning.hpp"
 
+#include <atomic>
 #include <cstdlib>
+
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 #include <unistd.h>
 
@@ -27,6 +32,33 @@ void reexec_with_huge_page_heap(char** argv) {
     unsetenv("GLIBC_TUNABLES");
 #else
   (void)argv;
+#endif
+}
+
+void keep_freed_memory() {
+#ifdef __GLIBC__
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  mallopt(M_TOP_PAD, 64 << 20);
+#endif
+}
+
+namespace {
+std::atomic<int> kept_depth{0}; // FreedMemoryKept objects alive (runs in several Python threads at once)
+} // namespace
+
+FreedMemoryKept::FreedMemoryKept() {
+  if (kept_depth.fetch_add(1) == 0) keep_freed_memory();
+}
+
+FreedMemoryKept::~FreedMemoryKept() {
+  if (kept_depth.fetch_sub(1) != 1) return;
+#ifdef __GLIBC__
+  // glibc's defaults (mallopt(3)): 128 KiB each.
+  mallopt(M_MMAP_THRESHOLD, 128 << 10);
+  mallopt(M_TRIM_THRESHOLD, 128 << 10);
+  mallopt(M_TOP_PAD, 128 << 10);
+  malloc_trim(0);
 #endif
 }
 

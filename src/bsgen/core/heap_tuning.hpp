@@ -20,4 +20,23 @@ std::optional<std::string> huge_page_tunables(const char* current);
 /// allocator), off glibc, or when the exec fails (the environment is then restored). Results never depend on it.
 void reexec_with_huge_page_heap(char** argv);
 
+/// glibc hands blocks above a dynamic threshold (128 KiB at first) to mmap and returns freed heap tops to the kernel,
+/// so each stage's fresh arrays (meshes, grids, per-node fields of megabytes) page-faulted in again. After this call,
+/// blocks below 32 MiB (glibc's largest threshold) come from the heap, freed memory stays for the next stage (fewer
+/// faults for a little more peak memory), and the heap grows by at least 64 MiB at a time. Process-wide: what the CLI
+/// sets at its start. Does nothing off glibc.
+void keep_freed_memory();
+
+/// keep_freed_memory for the lifetime of the object, for runs inside a long-lived process (the Python module):
+/// afterwards glibc's default settings are restored (dynamic mmap threshold excepted: it stays at its start value,
+/// 128 KiB) and the freed memory is handed back to the system (malloc_trim). Nested objects leave the settings to
+/// the outermost one.
+class FreedMemoryKept {
+public:
+  FreedMemoryKept();
+  ~FreedMemoryKept();
+  FreedMemoryKept(const FreedMemoryKept&) = delete;
+  FreedMemoryKept& operator=(const FreedMemoryKept&) = delete;
+};
+
 } // namespace bsgen

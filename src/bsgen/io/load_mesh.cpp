@@ -9,7 +9,9 @@
 
 #include "bsgen/io/fort14.hpp"
 #include "bsgen/mesh/mesh_projection.hpp"
+#include "bsgen/mesh/segment_repair.hpp"
 #include "bsgen/mesh/topology.hpp"
+#include "bsgen/mesh/validate.hpp"
 
 namespace bsgen::io {
 
@@ -72,27 +74,10 @@ void apply_fort17(OceanMesh& mesh, const Fort17& f17, const std::string& f17_pat
     diag.warn(f17_path + ": overrides the fort.14 boundary kind of " + std::to_string(changed) + " edges");
 }
 
-} // namespace
-
-LoadedMesh load_mesh(const std::string& path, const LoadOptions& options, Diagnostics& diag) {
-  LoadedMesh out;
-  out.path = path;
-  out.format = detect_format(path);
-  if (out.format == MeshFormat::Gmsh) {
-    GmshFileInfo& info = out.gmsh;
-    out.input = read_gmsh(path, options.gmsh, diag, &info);
-    out.lines = std::move(info.lines);
-    out.depth_from_file = info.depth_from_file;
-    if (!info.depth_from_file)
-      diag.warn(
-          fmt::format("{}: no depth in the file; using {} m everywhere (--depth)", path, options.gmsh.default_depth));
-  } else {
-    if (!options.gmsh.open_boundary.empty())
-      throw OptionError("--open-boundary names Gmsh physical groups; " + path +
-                        " is a fort.14, whose open boundaries are its NOPE segments");
-    out.input = read_fort14(path, diag, &out.lines);
-  }
-
+/// The fort.15 (options.forcing, else the sibling when options.auto_forcing) and, for a fort.14, the fort.17 beside
+/// it, whose boundary kinds override the mesh's.
+void read_forcing(LoadedMesh& out, const LoadOptions& options, Diagnostics& diag) {
+  const std::string& path = out.path;
   fs::path f15 = options.forcing;
   if (f15.empty() && options.auto_forcing) {
     fs::path s = sibling(path, ".15");
@@ -114,7 +99,11 @@ LoadedMesh load_mesh(const std::string& path, const LoadOptions& options, Diagno
       apply_fort17(out.input, *out.fort17, out.fort17_path, diag);
     }
   }
+}
 
+/// Lon/lat detection and out.metric: the CPP projection of lon/lat input, else out.input itself.
+void project(LoadedMesh& out, const LoadOptions& options) {
+  const std::string& path = out.path;
   std::optional<int> ics;
   if (out.fort15) ics = out.fort15->ics;
   bool geographic = false;
@@ -150,6 +139,55 @@ LoadedMesh load_mesh(const std::string& path, const LoadOptions& options, Diagno
                                "ICS)");
     out.metric = out.input;
   }
+}
+
+} // namespace
+
+LoadedMesh load_mesh(const std::string& path, const LoadOptions& options, Diagnostics& diag) {
+  LoadedMesh out;
+  out.path = path;
+  out.format = detect_format(path);
+  if (out.format == MeshFormat::Gmsh) {
+    GmshFileInfo& info = out.gmsh;
+    out.input = read_gmsh(path, options.gmsh, diag, &info);
+    out.lines = std::move(info.lines);
+    out.depth_from_file = info.depth_from_file;
+    if (!info.depth_from_file)
+      diag.warn(
+          fmt::format("{}: no depth in the file; using {} m everywhere (--depth)", path, options.gmsh.default_depth));
+  } else {
+    if (!options.gmsh.open_boundary.empty())
+      throw OptionError("--open-boundary names Gmsh physical groups; " + path +
+                        " is a fort.14, whose open boundaries are its NOPE segments");
+    out.input = read_fort14(path, diag, &out.lines);
+  }
+
+  read_forcing(out, options, diag);
+  project(out, options);
+  return out;
+}
+
+LoadedMesh load_mesh_arrays(OceanMesh mesh, const std::string& name, const LoadOptions& options, Diagnostics& diag) {
+  if (!options.gmsh.open_boundary.empty())
+    throw OptionError("--open-boundary names Gmsh physical groups; a mesh built from arrays has its open boundaries "
+                      "as segments of kind open");
+  LoadedMesh out;
+  out.path = name;
+  out.format = MeshFormat::Fort14;
+  const auto n = static_cast<long long>(mesh.num_nodes());
+  for (std::size_t k = 0; k < mesh.segments.size(); ++k)
+    for (const int v : mesh.segments[k].nodes)
+      if (v < 0 || v >= n)
+        throw InputError(name, 0, fmt::format("boundary segment {} names node {}, but the mesh has {} nodes", k, v, n));
+  SourceLines lines;
+  tidy_boundary_lists(mesh, name, lines, diag);
+  validate_mesh(mesh, name, lines, diag);
+  orient_boundary_lists(mesh, name, lines, diag);
+  out.input = std::move(mesh);
+  LoadOptions forcing_only = options;
+  forcing_only.auto_forcing = false; // no file, so nothing beside it
+  read_forcing(out, forcing_only, diag);
+  project(out, options);
   return out;
 }
 

@@ -52,4 +52,11 @@ struct LoadedMesh {
 /// (`--open-boundary` for a fort.14; --cartesian for coordinates that cross the 180° meridian as longitudes).
 LoadedMesh load_mesh(const std::string& path, const LoadOptions& options, Diagnostics& diag);
 
+/// A mesh built in memory (the Python module's Mesh.from_arrays), checked and repaired as read_fort14 checks a file's
+/// (tidy_boundary_lists, validate_mesh, orient_boundary_lists; messages name `name`, with entity numbers for lines),
+/// then treated as load_mesh treats one read: the fort.15 of options.forcing (nothing is looked for beside it), lon/lat
+/// detection and the projection to metres. `name` is also LoadedMesh::path (report.json's input file; its stem names
+/// the ExaStencils files). Throws InputError and OptionError as load_mesh does.
+LoadedMesh load_mesh_arrays(OceanMesh mesh, const std::string& name, const LoadOptions& options, Diagnostics& diag);
+
 } // namespace bsgen::io

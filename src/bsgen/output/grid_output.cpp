@@ -2,9 +2,10 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <functional>
-#include <numeric>
 
+#include "bsgen/core/error.hpp"
 #include "bsgen/core/side_by_side.hpp"
 #include "bsgen/core/version.hpp"
 #include "bsgen/io/atomic_file.hpp"
@@ -22,17 +23,36 @@ std::span<const GridWriter> grid_writers() {
   return writers;
 }
 
+bool same_name(std::string_view a, std::string_view b) {
+  return std::ranges::equal(a, b, [](char x, char y) {
+    return std::tolower(static_cast<unsigned char>(x)) == std::tolower(static_cast<unsigned char>(y));
+  });
+}
+
+void check_formats(const std::vector<std::string>& formats) {
+  std::string known;
+  for (const GridWriter& w : grid_writers())
+    known += (known.empty() ? "" : ", ") + std::string(w.name);
+  for (const std::string& f : formats)
+    if (std::ranges::none_of(grid_writers(), [&](const GridWriter& w) { return same_name(f, w.name); }))
+      throw OptionError("formats: unknown format '" + f + "' (one of " + known + ")");
+}
+
 std::vector<std::string> write_generated_grid(const std::filesystem::path& dir, const GeneratedGrid& g,
                                               const GridReport& r, nlohmann::json report,
                                               const OutputContext& context) {
+  check_formats(context.formats);
   std::filesystem::create_directories(dir);
   // The files do not depend on each other: the writers are jobs taken by whichever core is free, the longest first
   // (fixed sections, one per core, left the pictures alone on one core, and one core of these VMs is often slower).
   // Each file is written atomically on its own; files and notes are listed in the writers' order.
   const std::span<const GridWriter> writers = grid_writers();
   std::vector<WriterResult> results(writers.size());
-  std::vector<std::size_t> order(writers.size());
-  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::vector<std::size_t> order;
+  for (std::size_t w = 0; w < writers.size(); ++w)
+    if (context.formats.empty() ||
+        std::ranges::any_of(context.formats, [&](const std::string& f) { return same_name(f, writers[w].name); }))
+      order.push_back(w);
   std::stable_sort(order.begin(), order.end(),
                    [&](std::size_t a, std::size_t b) { return writers[a].relative_cost > writers[b].relative_cost; });
   const WriterInput in{dir, g, r, context};

@@ -38,6 +38,9 @@ struct OutputContext {
   bool stages = false;      ///< also write stages.png (Fig. 1) and cfl.png
   std::optional<BBox> zoom; ///< detail box (metres, grid.vtu coordinates) for every picture
   std::string config_toml;  ///< the effective configuration, written as config.toml when not empty
+  /// The writers to run, by GridWriter::name in any case ("vtu", "adcirc", …); empty: all. report.json (and
+  /// config.toml) are written either way.
+  std::vector<std::string> formats;
 };
 
 /// A writer's input: the folder (exists), the grid, its measures and the context. Writers run side by side: each
@@ -76,5 +79,11 @@ WriterResult write_picture_files(const WriterInput& in);
 
 /// The writers of `bsgen generate`, in the order report.json lists their files.
 std::span<const GridWriter> grid_writers();
+
+/// Whether two writer names are equal ignoring case.
+bool same_name(std::string_view a, std::string_view b);
+
+/// Throws OptionError naming the first entry of `formats` that names no writer of grid_writers(), with the names.
+void check_formats(const std::vector<std::string>& formats);
 
 } // namespace bsgen::output

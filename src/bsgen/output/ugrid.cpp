@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <stdexcept>
@@ -11,6 +12,7 @@
 #include <fmt/format.h>
 
 #include <netcdf.h>
+#include <netcdf_mem.h>
 #include <unistd.h>
 
 #include "bsgen/core/version.hpp"
@@ -125,8 +127,12 @@ void write_ugrid(const std::string& path, const GeneratedGrid& g, const std::vec
   write_ugrid(path, g, rank, quality, o);
 }
 
-void write_ugrid(const std::string& path, const GeneratedGrid& g, const std::vector<int>& rank,
-                 const std::vector<double>& quality, const UgridOptions& options) {
+namespace {
+
+/// write_ugrid's work: into the file `path` (through a temporary file), or with `memory` into that buffer (`path`
+/// then only names the dataset in messages).
+void put_ugrid(const std::string& path, std::vector<unsigned char>* memory, const GeneratedGrid& g,
+               const std::vector<int>& rank, const std::vector<double>& quality, const UgridOptions& options) {
   const BlockGrid& grid = g.grid;
   const std::vector<std::array<int, 3>> tris = grid.triangles();
   const std::size_t nf = tris.size();
@@ -166,8 +172,11 @@ void write_ugrid(const std::string& path, const GeneratedGrid& g, const std::vec
   }
 
   const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
-  TempDataset ds(tmp);
-  check(nc_create(tmp.c_str(), NC_CLOBBER | NC_64BIT_OFFSET, &ds.ncid_), "create", path);
+  TempDataset ds(memory ? std::string() : tmp);
+  if (memory)
+    check(nc_create_mem(path.c_str(), NC_64BIT_OFFSET, 0, &ds.ncid_), "create in memory", path);
+  else
+    check(nc_create(tmp.c_str(), NC_CLOBBER | NC_64BIT_OFFSET, &ds.ncid_), "create", path);
   const int nc = ds.ncid_;
   Writer w(nc, path);
 
@@ -394,6 +403,17 @@ void write_ugrid(const std::string& path, const GeneratedGrid& g, const std::vec
   check(nc_put_var_schar(nc, v_mask, mask.data()), "mesh2d_mask", path);
   check(nc_put_var_double(nc, v_q, quality.data()), "mesh2d_quality", path);
 
+  if (memory) {
+    NC_memio io{};
+    const int status = nc_close_memio(nc, &io);
+    ds.ncid_ = -1;
+    ds.done_ = true;
+    check(status, "close in memory", path);
+    const auto* bytes = static_cast<const unsigned char*>(io.memory);
+    memory->assign(bytes, bytes + io.size);
+    std::free(io.memory);
+    return;
+  }
   const int status = nc_close(nc);
   ds.ncid_ = -1;
   check(status, "close", path);
@@ -401,6 +421,20 @@ void write_ugrid(const std::string& path, const GeneratedGrid& g, const std::vec
   std::filesystem::rename(tmp, path, ec);
   if (ec) throw std::runtime_error("UGRID " + path + ": rename: " + ec.message());
   ds.done_ = true;
+}
+
+} // namespace
+
+void write_ugrid(const std::string& path, const GeneratedGrid& g, const std::vector<int>& rank,
+                 const std::vector<double>& quality, const UgridOptions& options) {
+  put_ugrid(path, nullptr, g, rank, quality, options);
+}
+
+std::vector<unsigned char> ugrid_bytes(const GeneratedGrid& g, const std::vector<int>& rank,
+                                       const std::vector<double>& quality, const UgridOptions& options) {
+  std::vector<unsigned char> bytes;
+  put_ugrid("grid.nc", &bytes, g, rank, quality, options);
+  return bytes;
 }
 
 } // namespace bsgen::output

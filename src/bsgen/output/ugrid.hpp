@@ -59,6 +59,10 @@ std::string crs_proj4(const CoordinateSystem& crs);
 /// does not exist).
 void write_ugrid(const std::string& path, const GeneratedGrid& g, const std::vector<int>& rank,
                  const std::vector<double>& quality, const UgridOptions& options);
+/// The bytes write_ugrid would write, made in memory (the Python module's Grid.to_xarray reads them without a file).
+/// Throws as write_ugrid does.
+std::vector<unsigned char> ugrid_bytes(const GeneratedGrid& g, const std::vector<int>& rank,
+                                       const std::vector<double>& quality, const UgridOptions& options);
 /// Same with only the input's coordinate system (null: g.blocks.simplified.crs).
 void write_ugrid(const std::string& path, const GeneratedGrid& g, const std::vector<int>& rank,
                  const std::vector<double>& quality, const CoordinateSystem* input_crs = nullptr);

@@ -247,6 +247,7 @@ double run_time_loop(ShallowWaterSolver& solver, const Distribution& dist, const
     const double target = std::min(t_end, k * o.interval_s);
     res.steps += solver.advance_to(target);
     sample();
+    if (o.progress) o.progress->update(target / t_end);
     if (target >= t_end) break;
   }
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

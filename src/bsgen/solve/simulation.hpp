@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bsgen/core/progress.hpp"
 #include "bsgen/solve/grid_input.hpp"
 #include "bsgen/solve/shallow_water.hpp"
 #include "bsgen/solve/stations.hpp"
@@ -32,6 +33,9 @@ struct SimulationOptions {
   /// "lattice": the block-lattice kernel (a grid folder with grid.nc, whole fragments per process); "general": the
   /// edge-table kernel; "auto": lattice where it applies, else general.
   std::string kernel = "auto";
+  /// Told the simulated fraction after every sampling interval (null: no reports). It may throw to end the run (the
+  /// Python module's Ctrl-C and callbacks); with several processes every one must then throw at the same interval.
+  Progress* progress = nullptr;
 };
 
 /// The solver options a fort.15 asks for, with the overrides of `o`. f15 null: no friction, no Coriolis.
