@@ -17,6 +17,7 @@ option(BSGEN_BUILD_BENCH "Build the Google Benchmark programs" ON)
 # A clean build of the library compiles in 40 % of the time as one translation unit per stage folder (the whole
 # Release build on 2 cores: 391 s instead of 574 s); -DBSGEN_UNITY=OFF for quick rebuilds while editing one file.
 option(BSGEN_UNITY "Unity build of the library and the CLI (one translation unit per stage folder)" ON)
+option(BSGEN_PYTHON "The Python module `import bsgen` (python/; needs Debian's pybind11-dev and python3-dev)" ON)
 option(BSGEN_FUZZ "libFuzzer targets in fuzz/ (clang; instruments the whole build with ASan/UBSan)" OFF)
 if(BSGEN_FUZZ)
   add_subdirectory(fuzz)
@@ -28,6 +29,27 @@ add_compile_options(-Wall -Wextra)
 if(BSGEN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+
+# The Python module is built for Debian's python3 (the one with numpy, xarray and pytest from scripts/install-deps),
+# not whatever python3 comes first on PATH. It links the static libraries into a shared object, so they are
+# compiled as position-independent code; -fno-semantic-interposition keeps the inlining of -fPIE (the executables'
+# default), so the CLI's code and speed stay as they were.
+set(BSGEN_WITH_PYTHON OFF)
+if(BSGEN_PYTHON)
+  if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 CONFIG QUIET)
+  if(Python3_Development.Module_FOUND AND pybind11_FOUND)
+    set(BSGEN_WITH_PYTHON ON)
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+    add_compile_options(-fno-semantic-interposition)
+  else()
+    message(STATUS "bsgen: Python module off (needs pybind11-dev and python3-dev; scripts/install-deps installs them)")
+  endif()
 endif()
 
 find_package(OpenMesh REQUIRED)
@@ -91,10 +113,17 @@ endif()
 add_executable(bsgen apps/bsgen/main.cpp)
 target_link_libraries(bsgen PRIVATE bsgen_cli)
 set_target_properties(bsgen PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+# MPI's link flags carry their own run path, which CMake cannot rewrite at install time: the binary is linked as it
+# is installed.
+set_target_properties(bsgen PROPERTIES BUILD_WITH_INSTALL_RPATH ON)
+install(TARGETS bsgen RUNTIME DESTINATION bin)
 
 if(BSGEN_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(BSGEN_WITH_PYTHON)
+  add_subdirectory(python)
 endif()
 if(BSGEN_BUILD_BENCH)
   add_subdirectory(bench)

@@ -1,0 +1,87 @@
+"""Runs from Python: the GIL is released, progress is reported, Ctrl-C and exceptions from the callback stop a run,
+and the solver gives the series of the CLI."""
+
+import os
+import signal
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import bsgen
+from conftest import run_cli
+
+
+def test_generation_releases_the_gil(archipelago):
+    ticks = []
+    done = threading.Event()
+
+    def other():
+        while not done.is_set():
+            ticks.append(time.perf_counter())
+            time.sleep(0.001)
+
+    t = threading.Thread(target=other)
+    t.start()
+    t0 = time.perf_counter()
+    bsgen.generate(archipelago, blocks=120, block_elements=128, ranks=2, threads=2)
+    t1 = time.perf_counter()
+    done.set()
+    t.join()
+    during = [x for x in ticks if t0 < x < t1]
+    # With the GIL held the other thread would not run at all during the generation; released, it ticks every ms.
+    assert t1 - t0 > 0.3
+    assert len(during) > 0.3 * (t1 - t0) / 0.001
+
+
+def test_progress_reports_every_stage(archipelago):
+    seen = []
+    bsgen.generate(archipelago, blocks=30, block_elements=32, progress=lambda s, f, d: seen.append((s, f, d)))
+    stages = [s for s, f, _ in seen if f == 0.0]
+    for s in ("simplify", "refine", "adapt", "partition"):
+        assert s in stages
+    assert all(0.0 <= f <= 1.0 for _, f, _ in seen)
+    assert any(d for _, f, d in seen if f == 1.0)
+
+
+def test_an_exception_in_the_callback_stops_the_run(archipelago):
+    class Stop(Exception):
+        pass
+
+    def progress(stage, fraction, detail):
+        if stage == "refine":
+            raise Stop(stage)
+
+    with pytest.raises(Stop, match="refine"):
+        bsgen.generate(archipelago, blocks=30, block_elements=32, progress=progress)
+
+
+def test_ctrl_c_interrupts_a_generation(archipelago):
+    t0 = time.perf_counter()
+    bsgen.generate(archipelago, blocks=120, block_elements=128, threads=2)
+    full = time.perf_counter() - t0
+    timer = threading.Timer(0.25 * full, lambda: os.kill(os.getpid(), signal.SIGINT))
+    t0 = time.perf_counter()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        bsgen.generate(archipelago, blocks=120, block_elements=128, threads=2)
+    assert time.perf_counter() - t0 < 0.8 * full
+
+
+def test_simulation_gives_the_series_of_the_cli(examples, tmp_path):
+    mesh = str(examples / "inlet.14")
+    grid = bsgen.generate(mesh, blocks=40, block_elements=32)
+    run = bsgen.simulate(grid, days=0.02, interval=120)
+    assert run.values.shape == (len(run.times), len(run.stations)) and run.values.dtype == np.float64
+    assert run.times[0] == 0 and run.times[-1] == pytest.approx(0.02 * 86400)
+    assert run.kernel == "lattice" and run.steps > 0
+    assert np.abs(run.values).max() > 0
+    grid.write(str(tmp_path / "grid"))
+    run_cli("simulate", tmp_path / "grid", "--days", 0.02, "--interval", 120, "-o", tmp_path / "sim")
+    run.write(str(tmp_path / "py_sim"))
+    assert (tmp_path / "sim" / "stations.csv").read_bytes() == (tmp_path / "py_sim" / "stations.csv").read_bytes()
+    c = bsgen.compare(str(tmp_path / "sim" / "stations.csv"), run)
+    assert c["stations"] and all(s["rms_m"] == 0 for s in c["stations"])
+    with pytest.raises(bsgen.OptionError, match="--order"):
+        bsgen.simulate(grid, days=0.02, order=3)
