@@ -30,9 +30,10 @@ def test_generation_releases_the_gil(archipelago):
     done.set()
     t.join()
     during = [x for x in ticks if t0 < x < t1]
-    # With the GIL held the other thread would not run at all during the generation; released, it ticks every ms.
+    # With the GIL held the other thread would not run at all during the generation; released, it ticks every ms
+    # (fewer on a loaded machine, but hundreds in a run of a second or more).
     assert t1 - t0 > 0.3
-    assert len(during) > 0.3 * (t1 - t0) / 0.001
+    assert len(during) >= 100
 
 
 def test_progress_reports_every_stage(archipelago):
@@ -57,16 +58,35 @@ def test_an_exception_in_the_callback_stops_the_run(archipelago):
         bsgen.generate(archipelago, blocks=30, block_elements=32, progress=progress)
 
 
-def test_ctrl_c_interrupts_a_generation(archipelago):
+def interrupted_after(seconds, run):
+    """Sends SIGINT to this process `seconds` into run(); returns how long after the signal KeyboardInterrupt came."""
+    fired = []
+
+    def interrupt():
+        fired.append(time.perf_counter())
+        os.kill(os.getpid(), signal.SIGINT)
+
+    timer = threading.Timer(seconds, interrupt)
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        run()
+    late = time.perf_counter() - fired[0]
+    timer.join()
+    return late
+
+
+def test_ctrl_c_interrupts_a_generation(archipelago, tmp_path):
     t0 = time.perf_counter()
     bsgen.generate(archipelago, blocks=120, block_elements=128, threads=2)
     full = time.perf_counter() - t0
-    timer = threading.Timer(0.25 * full, lambda: os.kill(os.getpid(), signal.SIGINT))
-    t0 = time.perf_counter()
-    timer.start()
-    with pytest.raises(KeyboardInterrupt):
-        bsgen.generate(archipelago, blocks=120, block_elements=128, threads=2)
-    assert time.perf_counter() - t0 < 0.8 * full
+    late = interrupted_after(0.3 * full, lambda: bsgen.generate(archipelago, blocks=120, block_elements=128, threads=2))
+    assert late < max(0.5, 0.3 * full)
+
+
+def test_ctrl_c_interrupts_a_simulation(examples):
+    grid = bsgen.generate(str(examples / "inlet.14"), blocks=40, block_elements=32)
+    late = interrupted_after(0.5, lambda: bsgen.simulate(grid, days=2, interval=60))
+    assert late < 0.5
 
 
 def test_simulation_gives_the_series_of_the_cli(examples, tmp_path):
