@@ -1,7 +1,7 @@
 // libFuzzer target: CLI11's TOML config reader (CLI::ConfigTOML, the default config formatter) as `bsgen --config
 // FILE generate` uses it, without the bsgen library. The fallback for config_fuzz, which registers the real options
 // through bsgen_cli and so needs the whole instrumented library: here the main options and a `generate` subcommand
-// carry options of the same names, types, expected counts and checks as apps/bsgen/cmd_generate.cpp (keep them in
+// carry options of the same names, types, expected counts and checks as apps/bsgen/generate_options.cpp (keep them in
 // step), and the app is configured as main.cpp configures it (config option, unknown keys are errors). Each input is
 // written to a private /dev/shm file and parsed; it must end in a CLI::Error or parse, and a parsed config must print
 // back (config_to_str, what generate writes to OUT/config.toml).

@@ -43,15 +43,30 @@ __all__ = [
 ]
 
 
+class _ProgressLines:
+    """progress=True: one line per stage on stderr when it ends, as the CLI prints off a terminal."""
+
+    def __call__(self, stage, fraction, detail):
+        import sys
+
+        if fraction == 1.0:
+            print(f"{stage:14s} {detail}", file=sys.stderr, flush=True)
+
+
+def _progress(progress):
+    return _ProgressLines() if progress is True else (None if progress is False else progress)
+
+
 def generate(mesh, blocks, block_elements=128, ranks=1, masks=True, progress=None, threads=None, **advanced):
     """The whole pipeline of ``bsgen generate`` on ``mesh`` (a bsgen.Mesh, or a path read with the load options
     forcing=, geographic=, cartesian=, depth=, open_boundary=): exactly ``blocks`` blocks of ``block_elements``
     triangles on ``ranks`` ranks, masked (``masks=False``: every triangle active) and fitted to the coastline,
     measured against the input as report.json is. ``advanced`` takes every other option of ``bsgen generate --help``
     by its name with '_' (q_hat=, fit_rounds=, balance="active", component="largest", …). ``progress``: called as
-    progress(stage, fraction, detail) on the calling thread; an exception from it stops the run. ``threads``: OpenMP
+    progress(stage, fraction, detail) on the calling thread; an exception from it stops the run; True prints one line
+    per stage to stderr. ``threads``: OpenMP
     threads for this run (default all cores); the grid is the same for any count. Returns a bsgen.Grid."""
-    return _bsgen._generate(mesh, progress=progress, blocks=blocks, block_elements=block_elements, ranks=ranks,
+    return _bsgen._generate(mesh, progress=_progress(progress), blocks=blocks, block_elements=block_elements, ranks=ranks,
                             masks=masks, threads=threads, **advanced)
 
 
@@ -103,4 +118,4 @@ def simulate(target, days=None, forcing=None, stations=None, progress=None, thre
                 kwargs["forcing"] = target.forcing
         else:
             path = _os.fspath(target)
-        return _bsgen._simulate(path, progress=progress, **kwargs)
+        return _bsgen._simulate(path, progress=_progress(progress), **kwargs)

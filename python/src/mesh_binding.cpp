@@ -239,7 +239,7 @@ or built from arrays, with its fort.15 forcing when one came with it. Arrays are
                   py::arg("name") = "arrays", py::arg("forcing") = py::none(),
                   R"(A mesh from numpy arrays (e.g. an oceanmesh result): nodes (n, 2), triangles (m, 3) 0-based, depth
 (n,) positive below the datum, boundaries a list of (kind, nodes) with kind open, land, island, river or radiation
-(a closed loop repeats its first node at the end), geographic None to detect lon/lat as for files. Checked and
+(an island ring may repeat its first node at the end or not), geographic None to detect lon/lat as for files. Checked and
 repaired as a fort.14 would be (clockwise triangles turned, unused nodes dropped, with warnings); errors raise
 bsgen.InputError naming `name`.)");
 

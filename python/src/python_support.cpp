@@ -91,8 +91,8 @@ void PythonProgress::begin(std::string_view stage) {
 }
 
 void PythonProgress::update(double fraction) {
-  // Every whole percent at most: DMO sweeps report hundreds of times a second.
-  if (fraction < 1.0 && fraction - last_fraction_ < 0.01) return;
+  // Every whole percent at most (DMO sweeps report hundreds of times a second), and below 1: end() reports 1.
+  if (!(fraction < 1.0) || fraction - last_fraction_ < 0.01) return;
   last_fraction_ = fraction;
   report(fraction, "");
 }

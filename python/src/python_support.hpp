@@ -70,7 +70,9 @@ std::vector<std::string> cli_arguments(const py::dict& kwargs, const CLI::App& c
 /// Parses `arguments` (without the program name) with `app`. Throws OptionError with the CLI's one-line message.
 void parse_arguments(CLI::App& app, const std::vector<std::string>& arguments);
 
-/// Progress of a run as calls of an optional Python callable callback(stage, fraction, detail), and the run's
+/// Progress of a run as calls of an optional Python callable callback(stage, fraction, detail) — fraction 0 when a
+/// stage begins, then rising below 1 at most every whole percent, exactly 1 with the stage's detail when it ends —,
+/// and the run's
 /// Ctrl-C checkpoint: every report, made on the thread that started the run outside a parallel region, takes the GIL,
 /// runs the signal handlers (KeyboardInterrupt after Ctrl-C) and the callback; a Python exception from either is kept
 /// and the run unwound with Cancelled, which run() turns back into that exception.

@@ -46,8 +46,11 @@ std::shared_ptr<SimulationObject> simulate(const std::string& path, const py::ob
     const SimulationInput input = load_simulation_input(path, args.forcing, diag);
     o.days = cli::simulation_days(o, input);
     if (!args.allow_no_tide) cli::check_tide(input);
+    report.end(0.0, fmt::format("{} cells, tide from {}", input.mesh.metric.num_triangles(), input.tide_source));
     report.begin("simulate");
     out->result = run_simulation(input, o, 0, 1, false, diag);
+    report.end(out->result.seconds,
+               fmt::format("{} days, {} steps, {} kernel", o.days, out->result.steps, out->result.kernel));
     out->input = path;
     out->forcing = input.mesh.fort15_path;
     out->tide_source = input.tide_source;

@@ -45,10 +45,14 @@ def test_views_are_read_only_and_keep_the_mesh_alive(examples):
 def test_from_arrays_gives_the_grid_of_the_file(examples, archipelago, small_grid):
     m = archipelago
     closed = [s for s in m.boundaries if s["closed"]]
-    b = [(s["kind"], np.append(s["nodes"], s["nodes"][0]) if s["closed"] else s["nodes"]) for s in m.boundaries]
     assert closed
-    a = bsgen.Mesh.from_arrays(m.nodes, m.triangles, m.depth, boundaries=b, geographic=False, name="arch")
-    assert a.nodes.shape == m.nodes.shape and len(a.boundaries) == len(m.boundaries)
+    # Island rings with their first node repeated at the end, or as fort.14 files list them (closed by the geometry).
+    for repeat in (True, False):
+        b = [(s["kind"], np.append(s["nodes"], s["nodes"][0]) if s["closed"] and repeat else s["nodes"])
+             for s in m.boundaries]
+        a = bsgen.Mesh.from_arrays(m.nodes, m.triangles, m.depth, boundaries=b, geographic=False, name="arch")
+        assert a.nodes.shape == m.nodes.shape and len(a.boundaries) == len(m.boundaries)
+        assert [s["closed"] for s in a.boundaries] == [s["closed"] for s in m.boundaries]
     g = bsgen.generate(a, blocks=30, block_elements=32, ranks=2)
     np.testing.assert_array_equal(g.nodes, small_grid.nodes)
     np.testing.assert_array_equal(g.mask, small_grid.mask)

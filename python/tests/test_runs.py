@@ -46,6 +46,12 @@ def test_progress_reports_every_stage(archipelago):
     assert any(d for _, f, d in seen if f == 1.0)
 
 
+def test_progress_true_prints_a_line_per_stage(archipelago, capfd):
+    bsgen.generate(archipelago, blocks=12, block_elements=32, progress=True)
+    lines = capfd.readouterr().err.splitlines()
+    assert any(line.startswith("simplify") for line in lines) and any(line.startswith("partition") for line in lines)
+
+
 def test_an_exception_in_the_callback_stops_the_run(archipelago):
     class Stop(Exception):
         pass

@@ -57,7 +57,7 @@ public:
     read_boundaries();
     tidy_boundary_lists(mesh_, in_.file(), lines_, diag_);
     validate_mesh(mesh_, in_.file(), lines_, diag_);
-    close_by_geometry(); // before orienting: a reversed loop keeps its first node
+    close_loops_by_geometry(mesh_); // before orienting: a reversed loop keeps its first node
     orient_boundary_lists(mesh_, in_.file(), lines_, diag_);
     return std::move(mesh_);
   }
@@ -346,40 +346,6 @@ private:
 
     if (next_nonblank())
       diag_.warn(in_.file(), in_.line_number(), "ignored trailing content after the boundary sections");
-  }
-
-  /// A land segment whose closing edge last → first is a boundary edge that no segment names is a loop (islands are
-  /// usually listed without repeating the first node). Runs after validation: indices are final and valid.
-  void close_by_geometry() {
-    std::unordered_set<std::uint64_t> named;
-    for (const auto& seg : mesh_.segments) {
-      for (std::size_t j = 1; j < seg.nodes.size(); ++j)
-        named.insert(undirected_key(seg.nodes[j - 1], seg.nodes[j]));
-      if (seg.closed && seg.nodes.size() > 2) named.insert(undirected_key(seg.nodes.back(), seg.nodes.front()));
-    }
-    std::unordered_map<std::uint64_t, int> candidates; // closing edge → number of triangles using it
-    for (const auto& seg : mesh_.segments)
-      if (seg.source == SegmentSource::LandList && !seg.closed && seg.nodes.size() >= 3 &&
-          seg.nodes.front() != seg.nodes.back()) {
-        const auto key = undirected_key(seg.nodes.back(), seg.nodes.front());
-        if (!named.count(key)) candidates.emplace(key, 0);
-      }
-    if (candidates.empty()) return;
-    // Only edges at a candidate's end node need the hash lookup.
-    std::vector<char> endpoint(mesh_.xy.size(), 0);
-    for (const auto& [key, n] : candidates)
-      endpoint[static_cast<std::size_t>(key >> 32)] = 1;
-    for (const auto& t : mesh_.triangles)
-      for (int k = 0; k < 3; ++k) {
-        const int a = t[k], b = t[(k + 1) % 3];
-        if (!endpoint[std::min(a, b)]) continue;
-        if (auto it = candidates.find(undirected_key(a, b)); it != candidates.end()) ++it->second;
-      }
-    for (auto& seg : mesh_.segments)
-      if (seg.source == SegmentSource::LandList && !seg.closed && seg.nodes.size() >= 3) {
-        auto it = candidates.find(undirected_key(seg.nodes.back(), seg.nodes.front()));
-        if (it != candidates.end() && it->second == 1) seg.closed = true;
-      }
   }
 };
 

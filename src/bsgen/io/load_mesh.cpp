@@ -182,6 +182,7 @@ LoadedMesh load_mesh_arrays(OceanMesh mesh, const std::string& name, const LoadO
   SourceLines lines;
   tidy_boundary_lists(mesh, name, lines, diag);
   validate_mesh(mesh, name, lines, diag);
+  close_loops_by_geometry(mesh);
   orient_boundary_lists(mesh, name, lines, diag);
   out.input = std::move(mesh);
   LoadOptions forcing_only = options;

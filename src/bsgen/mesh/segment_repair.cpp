@@ -1,6 +1,10 @@
 #include "bsgen/mesh/segment_repair.hpp"
 
 #include <algorithm>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "bsgen/mesh/edge_key.hpp"
 
 #include "bsgen/mesh/topology.hpp"
 
@@ -161,6 +165,38 @@ void orient_boundary_lists(OceanMesh& mesh, const std::string& file, SourceLines
   }
   reversed.flush();
   back_faces.flush();
+}
+
+void close_loops_by_geometry(OceanMesh& mesh) {
+  std::unordered_set<std::uint64_t> named;
+  for (const auto& seg : mesh.segments) {
+    for (std::size_t j = 1; j < seg.nodes.size(); ++j)
+      named.insert(undirected_key(seg.nodes[j - 1], seg.nodes[j]));
+    if (seg.closed && seg.nodes.size() > 2) named.insert(undirected_key(seg.nodes.back(), seg.nodes.front()));
+  }
+  std::unordered_map<std::uint64_t, int> candidates; // closing edge → number of triangles using it
+  for (const auto& seg : mesh.segments)
+    if (seg.source == SegmentSource::LandList && !seg.closed && seg.nodes.size() >= 3 &&
+        seg.nodes.front() != seg.nodes.back()) {
+      const auto key = undirected_key(seg.nodes.back(), seg.nodes.front());
+      if (!named.count(key)) candidates.emplace(key, 0);
+    }
+  if (candidates.empty()) return;
+  // Only edges at a candidate's end node need the hash lookup.
+  std::vector<char> endpoint(mesh.xy.size(), 0);
+  for (const auto& [key, n] : candidates)
+    endpoint[static_cast<std::size_t>(key >> 32)] = 1;
+  for (const auto& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k) {
+      const int a = t[k], b = t[(k + 1) % 3];
+      if (!endpoint[std::min(a, b)]) continue;
+      if (auto it = candidates.find(undirected_key(a, b)); it != candidates.end()) ++it->second;
+    }
+  for (auto& seg : mesh.segments)
+    if (seg.source == SegmentSource::LandList && !seg.closed && seg.nodes.size() >= 3) {
+      auto it = candidates.find(undirected_key(seg.nodes.back(), seg.nodes.front()));
+      if (it != candidates.end() && it->second == 1) seg.closed = true;
+    }
 }
 
 } // namespace bsgen

@@ -20,6 +20,12 @@ namespace bsgen {
 /// `lines.segment` follows every change.
 void tidy_boundary_lists(OceanMesh& mesh, const std::string& file, SourceLines& lines, Diagnostics& diag);
 
+/// After validate_mesh (the OceanMesh invariants hold): a land list (SegmentSource::LandList) of at least three nodes
+/// whose closing edge last → first is a boundary edge that no segment names, used by one triangle, is a loop and
+/// marked `closed` (islands are usually listed without repeating their first node). Before orient_boundary_lists: a
+/// reversed loop keeps its first node.
+void close_loops_by_geometry(OceanMesh& mesh);
+
 /// After validate_mesh (the OceanMesh invariants hold):
 ///  - a land list whose every edge runs with the domain on its right is reversed, with its paired nodes, barrier
 ///    values and lines (warning "boundary.reversed_list"; ADCIRC's NBVV keeps land on the right, i.e. the domain on
