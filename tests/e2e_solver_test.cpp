@@ -67,6 +67,18 @@ TEST(GridFilesCli, ForcingWithoutTideIsRefusedUnlessAllowed) {
   EXPECT_FALSE(fs::exists(dir / "x"));
   EXPECT_EQ(run_command(run + (dir / "y").string() + " --allow-no-tide", &out), 0) << out;
   EXPECT_TRUE(fs::exists(dir / "y" / "stations.csv"));
+  // A grid of it has no tidal values either (no tables, no fort.17, so none in grid.vtu): its folder is treated as
+  // the mesh is, refused with the reason, run when allowed (it was refused for missing arrays even then).
+  ASSERT_EQ(
+      run_command(cli_path() + " -q generate " + (dir / "b.14").string() + " -b 40 -U 32 -o " + (dir / "grid").string(),
+                  &out),
+      0)
+      << out;
+  const std::string grid_run = cli_path() + " simulate " + (dir / "grid").string() + " --days 0.02 -o ";
+  EXPECT_EQ(run_command(grid_run + (dir / "gx").string(), &out), 2) << out;
+  EXPECT_NE(out.find("no EMO/EFA tables and no fort.17"), std::string::npos) << out;
+  EXPECT_EQ(run_command(grid_run + (dir / "gy").string() + " --allow-no-tide", &out), 0) << out;
+  EXPECT_TRUE(fs::exists(dir / "gy" / "stations.csv"));
 }
 
 // ---- The lake at rest over real bathymetry (unit tests: solve_shallow_water_test.cpp)

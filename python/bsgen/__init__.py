@@ -83,11 +83,13 @@ def _to_xarray(self):
     import netCDF4
     import xarray
 
-    nc = netCDF4.Dataset("grid.nc", mode="r", memory=self._ugrid_bytes())
-    try:
-        return xarray.open_dataset(xarray.backends.NetCDF4DataStore(nc)).load()
-    finally:
-        nc.close()
+    data = self._ugrid_bytes()
+    with _bsgen._netcdf_lock():  # netCDF-C is not thread-safe: one dataset at a time in this process
+        nc = netCDF4.Dataset("grid.nc", mode="r", memory=data)
+        try:
+            return xarray.open_dataset(xarray.backends.NetCDF4DataStore(nc)).load()
+        finally:
+            nc.close()
 
 
 Grid.report = property(_report)
@@ -96,26 +98,22 @@ Grid.to_xarray = _to_xarray
 
 def simulate(target, days=None, forcing=None, stations=None, progress=None, threads=None, **options):
     """The validation solver of ``bsgen simulate`` on one process: ``target`` is a bsgen.Grid (run from the folder
-    it was written to, else from a temporary one with its files), a bsgen.Mesh read from a file, or a path (a mesh
-    file or a generate folder). ``days`` (default the fort.15's RNDAY), ``forcing`` (a fort.15; default beside the
-    mesh, grid.15 in a folder), ``stations`` (a CSV name,x,y or name,lon,lat; default the fort.15's) and the CLI's
-    other options by name (interval=, friction="quadratic:0.0025", order=1, scheme="rk3", kernel="general",
-    linear=True, coriolis=False, ramp_days=, cfl=, dt=, allow_no_tide=True). Returns a bsgen.SimulationResult."""
-    import tempfile
-
+    it was written to, else from a temporary one with its files), a bsgen.Mesh (simulated as it was read: its
+    forcing and read options, also one built from arrays), or a path (a mesh file or a generate folder). ``days``
+    (default the fort.15's RNDAY), ``forcing`` (a fort.15 for a path; default beside the mesh, grid.15 in a folder),
+    ``stations`` (a CSV name,x,y or name,lon,lat; default the fort.15's) and the CLI's other options by name
+    (interval=, friction="quadratic:0.0025", order=1, scheme="rk3", kernel="general", linear=True, coriolis=False,
+    ramp_days=, cfl=, dt=, allow_no_tide=True). Returns a bsgen.SimulationResult."""
     kwargs = dict(options, days=days, forcing=forcing, stations=stations, threads=threads)
-    with tempfile.TemporaryDirectory(prefix="bsgen-") as tmp:
-        if isinstance(target, Grid):
-            path = target.folder
-            if path is None:
-                path = _os.path.join(tmp, "grid")
-                target.write(path, formats=["vtu", "adcirc", "ugrid"])
-        elif isinstance(target, Mesh):
-            if not _os.path.isfile(target.path):
-                raise OptionError("simulate: this Mesh was built from arrays; write it as a fort.14 and give the path")
-            path = target.path
-            if forcing is None and target.forcing is not None:
-                kwargs["forcing"] = target.forcing
-        else:
-            path = _os.fspath(target)
-        return _bsgen._simulate(path, progress=_progress(progress), **kwargs)
+    if isinstance(target, Grid) and target.folder is None:
+        import tempfile
+
+        with tempfile.TemporaryDirectory(prefix="bsgen-") as tmp:
+            path = _os.path.join(tmp, "grid")
+            target._write_unrecorded(path, formats=["vtu", "adcirc", "ugrid"])
+            return _bsgen._simulate(path, progress=_progress(progress), **kwargs)
+    if isinstance(target, Grid):
+        target = target.folder
+    elif not isinstance(target, Mesh):
+        target = _os.fspath(target)
+    return _bsgen._simulate(target, progress=_progress(progress), **kwargs)

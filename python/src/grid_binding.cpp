@@ -3,6 +3,8 @@
 
 #include <cstring>
 
+#include <pybind11/stl/filesystem.h>
+
 #include "bsgen/core/heap_tuning.hpp"
 #include "bsgen/core/resource_limits.hpp"
 #include "bsgen/core/version.hpp"
@@ -38,7 +40,7 @@ std::shared_ptr<const MeshObject> mesh_of(const py::object& mesh_or_path, const 
     out->mesh = io::load_mesh(args.mesh, options, diag);
   }
   out->warnings = diag.warnings;
-  warn_all(out->warnings);
+  warn_all(out->warnings, 2); // bsgen.generate → _generate
   return out;
 }
 
@@ -82,9 +84,11 @@ std::shared_ptr<GridObject> generate(const py::object& mesh_or_path, const py::o
 }
 
 /// Grid.write: the files of `bsgen generate` with the same options, into `folder` (replaced as a whole with force).
-std::vector<std::string> write(GridObject& g, const std::string& folder,
+/// `record`: remember the folder in Grid.folder (not for the temporary folders of bsgen.simulate).
+std::vector<std::string> write(GridObject& g, const std::filesystem::path& folder_path,
                                const std::optional<std::vector<std::string>>& formats, bool force, bool stages,
-                               const py::object& zoom, const std::string& outside_stations, int threads) {
+                               const py::object& zoom, const std::string& outside_stations, int threads, bool record) {
+  const std::string folder = folder_path.string();
   // The same arguments as the generate call plus those of writing: config.toml and the checks as the CLI's.
   cli::GenerateArgs args;
   CLI::App app;
@@ -103,6 +107,7 @@ std::vector<std::string> write(GridObject& g, const std::string& folder,
   output::OutputContext ctx;
   ctx.zoom = cli::zoom_box(args.zoom);
   if (formats) {
+    if (formats->empty()) throw OptionError("formats: name at least one (None writes them all)");
     output::check_formats(*formats);
     ctx.formats = *formats;
   }
@@ -123,8 +128,8 @@ std::vector<std::string> write(GridObject& g, const std::string& folder,
   }
   const py::object warn = py::module_::import("warnings").attr("warn");
   for (const std::string& n : notes)
-    warn(n, py::module_::import("bsgen._bsgen").attr("OutputWarning"), 2);
-  g.folder = folder;
+    warn(n, py::module_::import("bsgen._bsgen").attr("OutputWarning"), 1);
+  if (record) g.folder = folder;
   return files;
 }
 
@@ -271,10 +276,20 @@ from. Arrays are read-only; coordinates are metres (ADCIRC's CPP projection of l
       .def_property_readonly(
           "_report_text", [](const GridObject& g) { return g.measured.report_json.dump(); }, "report.json's measures")
       .def("_ugrid_bytes", &ugrid, "grid.nc's bytes, made in memory")
-      .def("write", &write, py::arg("folder"), py::arg("formats") = py::none(), py::arg("force") = false,
-           py::arg("stages") = false, py::arg("zoom") = py::none(), py::arg("outside_stations") = "move",
-           py::arg("threads") = 0,
-           R"(Writes the files of `bsgen generate` with the same options into `folder`: grid.vtu, grid.14 (and
+      .def(
+          "_write_unrecorded",
+          [](GridObject& g, const std::filesystem::path& folder, const std::vector<std::string>& formats) {
+            return write(g, folder, formats, false, false, py::none(), "move", 0, false);
+          },
+          py::arg("folder"), py::arg("formats"))
+      .def(
+          "write",
+          [](GridObject& g, const std::filesystem::path& folder, const std::optional<std::vector<std::string>>& formats,
+             bool force, bool stages, const py::object& zoom, const std::string& outside_stations,
+             int threads) { return write(g, folder, formats, force, stages, zoom, outside_stations, threads, true); },
+          py::arg("folder"), py::arg("formats") = py::none(), py::arg("force") = false, py::arg("stages") = false,
+          py::arg("zoom") = py::none(), py::arg("outside_stations") = "move", py::arg("threads") = 0,
+          R"(Writes the files of `bsgen generate` with the same options into `folder`: grid.vtu, grid.14 (and
 grid.15/.17 with forcing), grid.nc, exastencils/, the pictures, config.toml and report.json; `formats` picks writers
 (vtu, adcirc, ugrid, exastencils, pictures). The folder appears whole or not at all; an earlier bsgen folder is
 replaced only with force=True. Returns the files written. Notes (stations moved, files skipped) are issued as

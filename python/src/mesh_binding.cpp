@@ -1,6 +1,8 @@
 // bsgen.read_mesh and bsgen.Mesh (docs/python.md).
 #include <fmt/format.h>
 
+#include <pybind11/stl/filesystem.h>
+
 #include "bsgen/mesh/boundary.hpp"
 #include "commands.hpp"
 #include "python_support.hpp"
@@ -33,8 +35,15 @@ int natural_ibtype(BoundaryKind kind) {
 }
 
 /// An (n, k) C-contiguous array of T from `a`, converted when needed; OptionError naming `what` for another shape.
+/// Node indices must be integers: a float index (1.7) would be cut without a word.
 template <class T>
 py::array_t<T, py::array::c_style | py::array::forcecast> table(const py::handle& a, long k, const char* what) {
+  if constexpr (std::is_integral_v<T>) {
+    const py::array raw = py::array::ensure(a);
+    if (raw && raw.size() > 0 && raw.dtype().kind() != 'i' && raw.dtype().kind() != 'u')
+      throw OptionError(fmt::format("{}: expected integer node indices, got {}", what,
+                                    py::str(raw.dtype()).cast<std::string>()));
+  }
   auto t = py::array_t<T, py::array::c_style | py::array::forcecast>::ensure(a);
   if (!t) throw OptionError(fmt::format("{}: expected a numeric array", what));
   const bool ok = k == 0 ? t.ndim() == 1 : (t.ndim() == 2 && t.shape(1) == k);
@@ -96,7 +105,8 @@ py::dict coordinates_dict(const CoordinateSystem& crs) {
   return d;
 }
 
-std::shared_ptr<MeshObject> read(const std::string& path, const py::kwargs& kwargs) {
+std::shared_ptr<MeshObject> read(const std::filesystem::path& file, const py::kwargs& kwargs) {
+  const std::string path = file.string();
   // The load options of `bsgen info` (those of every command that reads a mesh), so messages name that command.
   CLI::App app;
   cli::Common common;
@@ -118,14 +128,14 @@ std::shared_ptr<MeshObject> read(const std::string& path, const py::kwargs& kwar
     out->mesh = io::load_mesh(path, options, diag);
   }
   out->warnings = diag.warnings;
-  warn_all(out->warnings);
+  warn_all(out->warnings, 1);
   return out;
 }
 
 std::shared_ptr<MeshObject> from_arrays(const py::handle& nodes, const py::handle& triangles, const py::handle& depth,
                                         const py::object& boundaries, std::optional<bool> geographic,
                                         const std::string& title, const std::string& name,
-                                        const std::optional<std::string>& forcing) {
+                                        const std::optional<std::filesystem::path>& forcing) {
   OceanMesh m;
   m.title = title;
   const auto xy = table<double>(nodes, 2, "nodes");
@@ -150,14 +160,14 @@ std::shared_ptr<MeshObject> from_arrays(const py::handle& nodes, const py::handl
   io::LoadOptions options;
   options.geographic = geographic;
   if (forcing) {
-    cli::check_readable_file(*forcing, "forcing");
-    options.forcing = *forcing;
+    cli::check_readable_file(forcing->string(), "forcing");
+    options.forcing = forcing->string();
   }
   auto out = std::make_shared<MeshObject>();
   Diagnostics diag;
   out->mesh = io::load_mesh_arrays(std::move(m), name, options, diag);
   out->warnings = diag.warnings;
-  warn_all(out->warnings);
+  warn_all(out->warnings, 1);
   return out;
 }
 

@@ -2,6 +2,7 @@
 #include "bsgen/core/cancellation.hpp"
 #include "bsgen/core/error.hpp"
 #include "bsgen/core/version.hpp"
+#include "bsgen/io/netcdf_lock.hpp"
 #include "python_support.hpp"
 
 PYBIND11_MODULE(_bsgen, m) {
@@ -30,6 +31,19 @@ PYBIND11_MODULE(_bsgen, m) {
       py::reinterpret_steal<py::object>(PyErr_NewException("bsgen._bsgen.MeshWarning", PyExc_UserWarning, nullptr));
   m.attr("OutputWarning") =
       py::reinterpret_steal<py::object>(PyErr_NewException("bsgen._bsgen.OutputWarning", PyExc_UserWarning, nullptr));
+  // `with _netcdf_lock():` around the package's own netCDF4 calls (Grid.to_xarray): the library's lock of netCDF-C
+  // (io/netcdf_lock.hpp), taken with the GIL released so a run that holds it can finish.
+  struct NetcdfLock {
+    std::unique_lock<std::mutex> lock{bsgen::io::netcdf_mutex(), std::defer_lock};
+  };
+  py::class_<NetcdfLock>(m, "_netcdf_lock")
+      .def(py::init<>())
+      .def("__enter__",
+           [](NetcdfLock& l) {
+             py::gil_scoped_release release;
+             l.lock.lock();
+           })
+      .def("__exit__", [](NetcdfLock& l, const py::args&) { l.lock.unlock(); });
   bsgen::python::bind_mesh(m);
   bsgen::python::bind_grid(m);
   bsgen::python::bind_simulate(m);

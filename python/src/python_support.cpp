@@ -35,6 +35,8 @@ std::vector<std::string> cli_arguments(const py::dict& kwargs, const CLI::App& c
   for (const auto& [k, v] : kwargs) {
     if (v.is_none()) continue;
     const std::string key = py::str(k);
+    if (key == "help" || key == "version" || key == "config")
+      throw py::type_error(key + ": not an option of a run (help(bsgen) and docs/python.md describe them)");
     std::string name = key;
     std::replace(name.begin(), name.end(), '_', '-');
     std::string option = "--" + name;
@@ -51,6 +53,10 @@ std::vector<std::string> cli_arguments(const py::dict& kwargs, const CLI::App& c
     if (negate) {
       value = v.cast<bool>() ? "false" : "true";
     } else if (py::isinstance<py::list>(v) || py::isinstance<py::tuple>(v) || py::hasattr(v, "tolist")) {
+      const CLI::Option* o = cmd.get_option_no_throw(option);
+      if (o && o->get_expected_max() <= 1 && (py::isinstance<py::list>(v) || py::isinstance<py::tuple>(v)))
+        throw py::type_error(key + ": expected one value, got a " +
+                             py::str(v.get_type().attr("__name__")).cast<std::string>());
       const py::object items = py::hasattr(v, "tolist") ? v.attr("tolist")() : py::reinterpret_borrow<py::object>(v);
       if (py::isinstance<py::list>(items) || py::isinstance<py::tuple>(items)) {
         for (const py::handle& item : items)
@@ -86,7 +92,7 @@ PythonProgress::PythonProgress(py::object callback)
 
 void PythonProgress::begin(std::string_view stage) {
   stage_ = stage;
-  last_fraction_ = -1.0;
+  last_fraction_ = 0.0;
   report(0.0, "");
 }
 
@@ -119,14 +125,14 @@ void PythonProgress::rethrow() {
   }
 }
 
-void warn_all(const std::vector<std::string>& warnings) {
+void warn_all(const std::vector<std::string>& warnings, int stacklevel) {
   const py::object warn = py::module_::import("warnings").attr("warn");
   const py::object category = py::module_::import("bsgen._bsgen").attr("MeshWarning");
   const std::size_t shown = std::min<std::size_t>(warnings.size(), 20);
   for (std::size_t i = 0; i < shown; ++i)
-    warn(warnings[i], category, 3);
+    warn(warnings[i], category, stacklevel);
   if (shown < warnings.size())
-    warn(fmt::format("... {} more warnings (Mesh.warnings lists them all)", warnings.size() - shown), category, 3);
+    warn(fmt::format("... {} more warnings (Mesh.warnings lists them all)", warnings.size() - shown), category, stacklevel);
 }
 
 ThreadCount::ThreadCount(int threads) : previous_(omp_get_max_threads()) {

@@ -108,8 +108,9 @@ private:
 };
 
 /// Issues every warning of a reading as a Python warning of category bsgen.MeshWarning (at most 20 and a count, as
-/// the CLI prints them).
-void warn_all(const std::vector<std::string>& warnings);
+/// the CLI prints them), attributed to the Python frame `stacklevel` levels up (1: the caller of a compiled function;
+/// 2: the caller of the package's wrapper of it).
+void warn_all(const std::vector<std::string>& warnings, int stacklevel);
 
 /// The OpenMP thread count for a run (threads > 0), restored afterwards.
 class ThreadCount {

@@ -1,6 +1,8 @@
 // bsgen.simulate's compiled part and bsgen.compare (docs/python.md).
 #include <fmt/format.h>
 
+#include <pybind11/stl/filesystem.h>
+
 #include "bsgen/core/version.hpp"
 #include "bsgen/output/output_folder.hpp"
 #include "bsgen/report/station_comparison.hpp"
@@ -20,9 +22,15 @@ struct SimulationObject {
   std::vector<std::string> warnings;
 };
 
-/// Runs `bsgen simulate PATH` on one process with the CLI's options in `arguments`.
-std::shared_ptr<SimulationObject> simulate(const std::string& path, const py::object& progress,
+/// Runs `bsgen simulate` on one process with the CLI's options in `kwargs`: on `target`, a path (a mesh file or a
+/// generate folder) or a Mesh, which is simulated as it was read (its fort.15 and read options included).
+std::shared_ptr<SimulationObject> simulate(const py::object& target, const py::object& progress,
                                            const py::kwargs& kwargs) {
+  const bool is_mesh = py::isinstance<MeshObject>(target);
+  if (is_mesh && kwargs.contains("forcing") && !kwargs["forcing"].is_none())
+    throw OptionError("forcing: this Mesh has its forcing from reading (give forcing= to read_mesh or from_arrays)");
+  const MeshObject* mesh = is_mesh ? &target.cast<const MeshObject&>() : nullptr; // kept alive by `target`
+  const std::string path = mesh ? mesh->mesh.path : py::str(target).cast<std::string>();
   cli::SimulateArgs args;
   CLI::App app;
   cli::Common common;
@@ -32,7 +40,7 @@ std::shared_ptr<SimulationObject> simulate(const std::string& path, const py::ob
   std::vector<std::string> argv{"simulate", path, "--output=-"};
   argv.insert(argv.end(), arguments.begin(), arguments.end());
   parse_arguments(app, argv);
-  if (!std::filesystem::is_directory(path)) cli::check_readable_file(path, "mesh");
+  if (!is_mesh && !std::filesystem::is_directory(path)) cli::check_readable_file(path, "mesh");
   if (!args.forcing.empty()) cli::check_readable_file(args.forcing, "forcing");
   if (!args.stations.empty()) cli::check_readable_file(args.stations, "station");
   auto out = std::make_shared<SimulationObject>();
@@ -43,7 +51,8 @@ std::shared_ptr<SimulationObject> simulate(const std::string& path, const py::ob
   Diagnostics diag;
   report.run([&] {
     report.begin("load");
-    const SimulationInput input = load_simulation_input(path, args.forcing, diag);
+    const SimulationInput input =
+        mesh ? simulation_input(mesh->mesh, diag) : load_simulation_input(path, args.forcing, diag);
     o.days = cli::simulation_days(o, input);
     if (!args.allow_no_tide) cli::check_tide(input);
     report.end(0.0, fmt::format("{} cells, tide from {}", input.mesh.metric.num_triangles(), input.tide_source));
@@ -58,7 +67,7 @@ std::shared_ptr<SimulationObject> simulate(const std::string& path, const py::ob
     return 0;
   });
   out->warnings = diag.warnings;
-  warn_all(out->warnings);
+  warn_all(out->warnings, 2); // bsgen.simulate → _simulate
   return out;
 }
 
@@ -165,7 +174,7 @@ void bind_simulate(py::module_& m) {
                            s.result.seconds, s.result.kernel);
       });
 
-  m.def("_simulate", &simulate, py::arg("path"), py::arg("progress") = py::none());
+  m.def("_simulate", &simulate, py::arg("target"), py::arg("progress") = py::none());
   m.def("compare", &compare, py::arg("a"), py::arg("b"), py::arg("skip_hours") = 0.0,
         R"(Compares the station series of two runs (SimulationResult objects or stations.csv paths) as `bsgen compare`:
 per station the RMS and largest difference of B against A, and both relative to A's tidal range. Returns the dict

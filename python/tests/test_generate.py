@@ -114,3 +114,16 @@ def test_off_flags_take_the_positive_name(archipelago, tmp_path):
     assert "generate.no-cfl-raise=true" in config and "generate.keep-land-closed=false" in config
     with pytest.raises(TypeError, match="cfl_raise: expected True or False"):
         bsgen.generate(archipelago, blocks=12, cfl_raise="no")
+
+
+def test_values_of_the_wrong_kind_are_refused(archipelago, examples, tmp_path):
+    with pytest.raises(TypeError, match="blocks: expected one value"):
+        bsgen.generate(archipelago, blocks=[4])
+    with pytest.raises(TypeError, match="help"):
+        bsgen.generate(archipelago, blocks=4, help=True)
+    with pytest.raises(bsgen.OptionError, match="integer node indices"):
+        bsgen.Mesh.from_arrays(archipelago.nodes, archipelago.triangles + 0.5, archipelago.depth)
+    g = bsgen.generate(examples / "archipelago.14", blocks=12, block_elements=32)  # a pathlib.Path
+    with pytest.raises(bsgen.OptionError, match="at least one"):
+        g.write(tmp_path / "x", formats=[])
+    assert "grid.vtu" in g.write(tmp_path / "y", formats=["VTU"])

@@ -111,3 +111,49 @@ def test_simulation_gives_the_series_of_the_cli(examples, tmp_path):
     assert c["stations"] and all(s["rms_m"] == 0 for s in c["stations"])
     with pytest.raises(bsgen.OptionError, match="--order"):
         bsgen.simulate(grid, days=0.02, order=3)
+
+
+def test_runs_from_two_threads_at_once(archipelago, tmp_path):
+    """netCDF-C is not thread-safe: writes of grid.nc and to_xarray from two threads must not crash it."""
+    pytest.importorskip("xarray")
+    grids = [bsgen.generate(archipelago, blocks=b, block_elements=32) for b in (20, 24)]
+    errors = []
+
+    def work(k):
+        try:
+            for i in range(4):
+                grids[k].write(str(tmp_path / f"g{k}_{i}"), formats=["ugrid"])
+                assert int(grids[k].to_xarray().mesh2d_mask.sum()) == int(grids[k].mask.sum())
+        except Exception as e:  # noqa: BLE001 - reported below
+            errors.append(e)
+
+    threads = [threading.Thread(target=work, args=(k,)) for k in (0, 1)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert not errors, errors
+    first = [(tmp_path / f"g0_{i}" / "grid.nc").read_bytes() for i in range(4)]
+    assert all(b == first[0] for b in first)
+
+
+def test_simulating_an_unwritten_grid_leaves_no_folder_behind(examples):
+    grid = bsgen.generate(str(examples / "inlet.14"), blocks=40, block_elements=32)
+    a = bsgen.simulate(grid, days=0.005)
+    assert grid.folder is None
+    b = bsgen.simulate(grid, days=0.005)
+    np.testing.assert_array_equal(a.values, b.values)
+
+
+def test_a_mesh_is_simulated_as_it_was_read(examples):
+    """A Mesh object runs with its own forcing and read options, also one built from arrays."""
+    path = examples / "inlet.14"
+    from_file = bsgen.simulate(str(path), days=0.005, kernel="general")
+    m = bsgen.read_mesh(path)
+    a = bsgen.Mesh.from_arrays(m.nodes, m.triangles, m.depth, geographic=False, forcing=path.with_suffix(".15"),
+                               boundaries=[(b["kind"], b["nodes"]) for b in m.boundaries], name="no such file")
+    for mesh in (m, a):
+        run = bsgen.simulate(mesh, days=0.005, kernel="general")
+        np.testing.assert_array_equal(run.values, from_file.values)
+    with pytest.raises(bsgen.OptionError, match="give forcing= to read_mesh"):
+        bsgen.simulate(m, days=0.005, forcing=str(path.with_suffix(".15")))

@@ -18,6 +18,7 @@
 #include "bsgen/core/version.hpp"
 #include "bsgen/geometry/projection.hpp"
 #include "bsgen/io/boundary_codes.hpp"
+#include "bsgen/io/netcdf_lock.hpp"
 #include "bsgen/mesh/topology.hpp"
 
 namespace bsgen::output {
@@ -172,6 +173,7 @@ void put_ugrid(const std::string& path, std::vector<unsigned char>* memory, cons
   }
 
   const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
+  const std::lock_guard<std::mutex> lock(netcdf_mutex()); // before the dataset: released after its close
   TempDataset ds(memory ? std::string() : tmp);
   if (memory)
     check(nc_create_mem(path.c_str(), NC_64BIT_OFFSET, 0, &ds.ncid_), "create in memory", path);

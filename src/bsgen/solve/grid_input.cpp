@@ -10,13 +10,17 @@
 #include <map>
 #include <sstream>
 
+#include "bsgen/io/netcdf_lock.hpp"
+
 namespace bsgen {
 
 namespace fs = std::filesystem;
 
 namespace {
 
+/// A grid.nc open for reading, holding the netCDF lock while open.
 struct NcFile {
+  std::lock_guard<std::mutex> lock{io::netcdf_mutex()};
   int id = -1;
   std::string path;
   explicit NcFile(const std::string& p) : path(p) {
@@ -76,20 +80,23 @@ std::map<std::string, std::vector<double>> read_vtu_point_arrays(const std::stri
 
 } // namespace
 
+SimulationInput simulation_input(io::LoadedMesh mesh, Diagnostics& diag) {
+  SimulationInput in;
+  in.mesh = std::move(mesh);
+  in.tide = node_tide_from_files(in.mesh.input, in.mesh.fort15 ? &*in.mesh.fort15 : nullptr, in.mesh.fort15_path,
+                                 in.mesh.fort17 ? &*in.mesh.fort17 : nullptr, diag);
+  in.tide_source = in.tide.constituents.empty()                           ? "none"
+                   : in.mesh.fort15 && in.mesh.fort15->has_forcing_tables ? "fort.15 tables"
+                   : in.mesh.fort17                                       ? "fort.17"
+                                                                          : "none";
+  return in;
+}
+
 SimulationInput load_simulation_input(const std::string& path, const std::string& forcing, Diagnostics& diag) {
   SimulationInput in;
   io::LoadOptions lo;
   lo.forcing = forcing;
-  if (!fs::is_directory(path)) {
-    in.mesh = io::load_mesh(path, lo, diag);
-    in.tide = node_tide_from_files(in.mesh.input, in.mesh.fort15 ? &*in.mesh.fort15 : nullptr, in.mesh.fort15_path,
-                                   in.mesh.fort17 ? &*in.mesh.fort17 : nullptr, diag);
-    in.tide_source = in.tide.constituents.empty()                           ? "none"
-                     : in.mesh.fort15 && in.mesh.fort15->has_forcing_tables ? "fort.15 tables"
-                     : in.mesh.fort17                                       ? "fort.17"
-                                                                            : "none";
-    return in;
-  }
+  if (!fs::is_directory(path)) return simulation_input(io::load_mesh(path, lo, diag), diag);
   const fs::path dir(path);
   if (!fs::exists(dir / "grid.14")) throw OptionError(path + ": a grid folder needs grid.14 (from bsgen generate)");
   if (lo.forcing.empty() && fs::exists(dir / "grid.15")) lo.forcing = (dir / "grid.15").string();
@@ -148,6 +155,17 @@ SimulationInput load_simulation_input(const std::string& path, const std::string
                      "no EMO/EFA tables, and the grid folder has no grid.vtu/grid.nc with tidal values per node");
   const auto arrays = read_vtu_point_arrays((dir / "grid.vtu").string(), "tide_");
   in.tide.has_value.assign(m.num_nodes(), 0);
+  if (arrays.empty()) {
+    // The input had neither tables nor a fort.17 either: no node has a tide, which the caller refuses or, asked to
+    // run without, holds at η = 0 (as for the input mesh itself).
+    for (const auto& bf : f15->boundary_forcing) {
+      in.tide.constituents.push_back({bf.name, bf.frequency, bf.nodal_factor, bf.equilibrium_arg_deg});
+      in.tide.amplitude.emplace_back(m.num_nodes(), 0.0);
+      in.tide.phase_deg.emplace_back(m.num_nodes(), 0.0);
+    }
+    in.tide_source = "none";
+    return in;
+  }
   for (std::size_t c = 0; c < f15->boundary_forcing.size(); ++c) {
     const auto& bf = f15->boundary_forcing[c];
     in.tide.constituents.push_back({bf.name, bf.frequency, bf.nodal_factor, bf.equilibrium_arg_deg});

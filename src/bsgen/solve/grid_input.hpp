@@ -32,6 +32,10 @@ struct SimulationInput {
   std::string tide_source; ///< "fort.15 tables", "fort.17", "grid.vtu", or "none"
 };
 
+/// The input of a run on a mesh already loaded (the Python module's Mesh): the tide per node from its fort.15 tables
+/// or fort.17. Throws InputError for forcing tables that do not match the mesh.
+SimulationInput simulation_input(io::LoadedMesh mesh, Diagnostics& diag);
+
 /// Loads `path` (a mesh file or a grid folder) with `forcing` (empty: beside the mesh, or grid.15 in a folder).
 /// Throws InputError for unreadable or inconsistent files (grid.nc counts that do not match grid.14, missing tide
 /// arrays for a constituent), OptionError for a folder without grid.14.
