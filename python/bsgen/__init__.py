@@ -28,6 +28,7 @@ from ._bsgen import (  # noqa: F401
     SimulationResult,
     __version__,
     compare,
+    options,
     read_mesh,
 )
 from . import _bsgen
@@ -39,7 +40,7 @@ for _name in ("FeasibilityError", "Grid", "InputError", "Mesh", "MeshWarning", "
 
 __all__ = [
     "FeasibilityError", "Grid", "InputError", "Mesh", "MeshWarning", "OptionError", "OutputWarning",
-    "SimulationResult", "__version__", "compare", "generate", "read_mesh", "simulate",
+    "SimulationResult", "__version__", "compare", "generate", "options", "read_mesh", "simulate",
 ]
 
 
@@ -62,7 +63,8 @@ def generate(mesh, blocks, block_elements=128, ranks=1, masks=True, progress=Non
     forcing=, geographic=, cartesian=, depth=, open_boundary=): exactly ``blocks`` blocks of ``block_elements``
     triangles on ``ranks`` ranks, masked (``masks=False``: every triangle active) and fitted to the coastline,
     measured against the input as report.json is. ``advanced`` takes every other option of ``bsgen generate --help``
-    by its name with '_' (q_hat=, fit_rounds=, balance="active", component="largest", …). ``progress``: called as
+    by its name with '_' (q_hat=, fit_rounds=, balance="active", component="largest", …; bsgen.options() lists
+    them with their defaults and help). ``progress``: called as
     progress(stage, fraction, detail) on the calling thread; an exception from it stops the run; True prints one line
     per stage to stderr. ``threads``: OpenMP
     threads for this run (default all cores); the grid is the same for any count. Returns a bsgen.Grid."""

@@ -41,8 +41,8 @@ py::array_t<T, py::array::c_style | py::array::forcecast> table(const py::handle
   if constexpr (std::is_integral_v<T>) {
     const py::array raw = py::array::ensure(a);
     if (raw && raw.size() > 0 && raw.dtype().kind() != 'i' && raw.dtype().kind() != 'u')
-      throw OptionError(fmt::format("{}: expected integer node indices, got {}", what,
-                                    py::str(raw.dtype()).cast<std::string>()));
+      throw OptionError(
+          fmt::format("{}: expected integer node indices, got {}", what, py::str(raw.dtype()).cast<std::string>()));
   }
   auto t = py::array_t<T, py::array::c_style | py::array::forcecast>::ensure(a);
   if (!t) throw OptionError(fmt::format("{}: expected a numeric array", what));

@@ -44,6 +44,13 @@ PYBIND11_MODULE(_bsgen, m) {
              l.lock.lock();
            })
       .def("__exit__", [](NetcdfLock& l, const py::args&) { l.lock.unlock(); });
+  m.def(
+      "options", [](const std::string& command) { return bsgen::python::option_table(command); },
+      py::arg("command") = "generate",
+      R"(The keyword options of bsgen.generate ("generate"), Grid.write ("write"), bsgen.simulate ("simulate") or
+bsgen.read_mesh ("read"):
+a list of dicts with the Python name, the CLI's option, its default (None when it has none), whether it is a flag,
+its group and help, from the CLI's own option table.)");
   bsgen::python::bind_mesh(m);
   bsgen::python::bind_grid(m);
   bsgen::python::bind_simulate(m);

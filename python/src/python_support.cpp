@@ -8,6 +8,7 @@
 
 #include "bsgen/core/cancellation.hpp"
 #include "commands.hpp"
+#include "simulate_options.hpp"
 
 namespace bsgen::python {
 
@@ -72,6 +73,64 @@ std::vector<std::string> cli_arguments(const py::dict& kwargs, const CLI::App& c
   return out;
 }
 
+py::list option_table(const std::string& command) {
+  CLI::App app;
+  cli::Common common;
+  cli::add_main_options(app, common);
+  cli::GenerateArgs generate;
+  cli::SimulateArgs simulate;
+  CLI::App* cmd = nullptr;
+  const auto write_option = [](const std::string& name) {
+    return name == "stages" || name == "zoom" || name == "outside-stations";
+  };
+  if (command == "generate" || command == "write") {
+    cmd = cli::add_generate_options(app, generate);
+  } else if (command == "simulate") {
+    cmd = cli::add_simulate_options(app, simulate);
+  } else if (command == "read") {
+    cmd = app.add_subcommand("info");
+    cli::add_load_options(cmd, generate.load);
+  } else {
+    throw OptionError("options: '" + command + "' is none of generate, write, simulate, read");
+  }
+  py::list out;
+  for (const CLI::Option* o : cmd->get_options()) {
+    if (o->get_lnames().empty()) continue; // the positional mesh
+    std::string name = o->get_lnames().front();
+    if (name == "output" || name == "force" || name == "help") continue;
+    if (command != "simulate" && command != "read" && write_option(name) != (command == "write")) continue;
+    const bool flag = o->get_expected_max() == 0;
+    py::dict d;
+    d["cli"] = "--" + name;
+    // Flags that turn something off take the positive name in Python (masks=False is --no-masks).
+    const bool negated = flag && name.rfind("no-", 0) == 0;
+    if (negated) name = name.substr(3);
+    std::replace(name.begin(), name.end(), '-', '_');
+    d["name"] = name;
+    d["flag"] = flag;
+    if (flag)
+      d["default"] = negated;
+    else if (o->get_default_str().empty())
+      d["default"] = py::none();
+    else
+      d["default"] = o->get_default_str();
+    d["group"] = o->get_group();
+    d["help"] = o->get_description();
+    out.append(d);
+  }
+  if (command == "generate" || command == "simulate") {
+    py::dict t;
+    t["cli"] = "--threads";
+    t["name"] = "threads";
+    t["flag"] = false;
+    t["default"] = py::none();
+    t["group"] = "Options";
+    t["help"] = "OpenMP threads of this call (default: all cores)";
+    out.append(t);
+  }
+  return out;
+}
+
 void parse_arguments(CLI::App& app, const std::vector<std::string>& arguments) {
   std::vector<std::string> args{"bsgen"};
   args.insert(args.end(), arguments.begin(), arguments.end());
@@ -132,7 +191,8 @@ void warn_all(const std::vector<std::string>& warnings, int stacklevel) {
   for (std::size_t i = 0; i < shown; ++i)
     warn(warnings[i], category, stacklevel);
   if (shown < warnings.size())
-    warn(fmt::format("... {} more warnings (Mesh.warnings lists them all)", warnings.size() - shown), category, stacklevel);
+    warn(fmt::format("... {} more warnings (Mesh.warnings lists them all)", warnings.size() - shown), category,
+         stacklevel);
 }
 
 ThreadCount::ThreadCount(int threads) : previous_(omp_get_max_threads()) {

@@ -67,6 +67,11 @@ template <class T> py::array view(const T* data, std::size_t count, std::size_t 
 /// not know pass through, for the parser to refuse with its message. Throws py::type_error for values of another type.
 std::vector<std::string> cli_arguments(const py::dict& kwargs, const CLI::App& cmd);
 
+/// The options of `command` ("generate", "write" — Grid.write's options of `bsgen generate` —, "simulate" or "read")
+/// as Python sees them: {name, cli, default, flag, group, help} per option, the positional mesh, --output, --force
+/// and --help left out. Throws OptionError for another command.
+py::list option_table(const std::string& command);
+
 /// Parses `arguments` (without the program name) with `app`. Throws OptionError with the CLI's one-line message.
 void parse_arguments(CLI::App& app, const std::vector<std::string>& arguments);
 

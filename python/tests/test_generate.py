@@ -127,3 +127,16 @@ def test_values_of_the_wrong_kind_are_refused(archipelago, examples, tmp_path):
     with pytest.raises(bsgen.OptionError, match="at least one"):
         g.write(tmp_path / "x", formats=[])
     assert "grid.vtu" in g.write(tmp_path / "y", formats=["VTU"])
+
+
+def test_options_lists_what_generate_takes(archipelago):
+    table = {o["name"]: o for o in bsgen.options()}
+    assert table["q_hat"]["cli"] == "--q-hat" and table["q_hat"]["default"] == "0.35"
+    assert table["masks"]["flag"] and table["masks"]["default"] is True and table["masks"]["cli"] == "--no-masks"
+    assert "stages" not in table and "stages" in {o["name"] for o in bsgen.options("write")}
+    assert {"days", "friction", "coriolis"} <= {o["name"] for o in bsgen.options("simulate")}
+    # The defaults listed are values generate takes back.
+    for name in ("q_hat", "masks", "cfl_raise", "keep_land_closed", "balance"):
+        bsgen.generate(archipelago, blocks=6, block_elements=32, **{name: table[name]["default"]})
+    with pytest.raises(bsgen.OptionError, match="none of"):
+        bsgen.options("blocks")
