@@ -7,6 +7,10 @@ pybind11_add_module(bsgen_python MODULE NO_EXTRAS ${BSGEN_PY_SOURCES})
 target_link_libraries(bsgen_python PRIVATE bsgen_cli)
 set(BSGEN_PY_PACKAGE ${CMAKE_BINARY_DIR}/python/bsgen)
 set_target_properties(bsgen_python PROPERTIES OUTPUT_NAME _bsgen LIBRARY_OUTPUT_DIRECTORY ${BSGEN_PY_PACKAGE})
+if(BSGEN_UNITY)
+  # pybind11's headers are most of each file's compile time: one translation unit (CI: 35 s of CPU instead of 70).
+  set_target_properties(bsgen_python PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
+endif()
 
 # The pure-Python part, copied beside the extension on every build.
 file(GLOB BSGEN_PY_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bsgen/*.py)
@@ -31,6 +35,7 @@ if(BSGEN_BUILD_TESTS)
   # pytest (python3-pytest) on python/tests with the package of this build tree.
   add_test(NAME python_module COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
                                       ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-  set_tests_properties(python_module PROPERTIES TIMEOUT 600 ENVIRONMENT
+  # COST: a fresh build tree has no test timings, and started last this 20 s suite would run alone at the end.
+  set_tests_properties(python_module PROPERTIES TIMEOUT 600 COST 60 ENVIRONMENT
                        "PYTHONPATH=${CMAKE_BINARY_DIR}/python;BSGEN_CLI=$<TARGET_FILE:bsgen>;BSGEN_BUILD_DIR=${CMAKE_BINARY_DIR};OMP_NUM_THREADS=2")
 endif()

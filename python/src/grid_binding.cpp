@@ -102,7 +102,7 @@ std::vector<std::string> write(GridObject& g, const std::filesystem::path& folde
   std::vector<std::string> argv{"generate", g.mesh->mesh.path, "--output=" + folder};
   argv.insert(argv.end(), g.arguments.begin(), g.arguments.end());
   for (const std::string& a : cli_arguments(extra, *gen))
-    if (a != "--stages=false") argv.push_back(a);
+    argv.push_back(a);
   parse_arguments(app, argv);
   output::OutputContext ctx;
   ctx.zoom = cli::zoom_box(args.zoom);

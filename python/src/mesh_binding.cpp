@@ -70,6 +70,9 @@ std::vector<BoundarySegment> segments_from(const py::object& boundaries) {
       kind = d["kind"];
       nodes = d["nodes"];
     } else {
+      if (!py::isinstance<py::tuple>(item) && !py::isinstance<py::list>(item))
+        throw OptionError("boundaries: expected a list of (kind, nodes) pairs or {'kind', 'nodes'} dicts, found " +
+                          py::str(item.get_type().attr("__name__")).cast<std::string>());
       const py::tuple t = py::tuple(py::reinterpret_borrow<py::object>(item));
       if (t.size() != 2) throw OptionError("boundaries: expected (kind, nodes) pairs");
       kind = t[0];

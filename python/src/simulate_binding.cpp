@@ -26,6 +26,10 @@ struct SimulationObject {
 /// generate folder) or a Mesh, which is simulated as it was read (its fort.15 and read options included).
 std::shared_ptr<SimulationObject> simulate(const py::object& target, const py::object& progress,
                                            const py::kwargs& kwargs) {
+  for (const char* k : {"output", "force"})
+    if (kwargs.contains(k))
+      throw py::type_error(
+          fmt::format("simulate() does not take '{}': write the result with SimulationResult.write", k));
   const bool is_mesh = py::isinstance<MeshObject>(target);
   if (is_mesh && kwargs.contains("forcing") && !kwargs["forcing"].is_none())
     throw OptionError("forcing: this Mesh has its forcing from reading (give forcing= to read_mesh or from_arrays)");
@@ -75,6 +79,9 @@ std::shared_ptr<SimulationObject> simulate(const py::object& target, const py::o
 StationSeries series_of(const py::handle& run, const std::string& label) {
   if (py::isinstance<py::str>(run) || py::hasattr(run, "__fspath__"))
     return read_station_series(py::str(py::isinstance<py::str>(run) ? run : run.attr("__fspath__")()));
+  if (!py::isinstance<SimulationObject>(run))
+    throw py::type_error("compare: expected a bsgen.SimulationResult or the path of a stations.csv, got " +
+                         py::str(run.get_type().attr("__name__")).cast<std::string>());
   const SimulationObject& s = run.cast<const SimulationObject&>();
   StationSeries out;
   out.file = label;

@@ -79,6 +79,8 @@ def test_from_arrays_refuses_bad_arrays():
         bsgen.Mesh.from_arrays(nodes, [[0, 1, 2]], np.ones(2))
     with pytest.raises(bsgen.OptionError, match=r"nodes: expected shape \(n, 2\)"):
         bsgen.Mesh.from_arrays(np.zeros(6), [[0, 1, 2]], np.ones(3))
+    with pytest.raises(bsgen.OptionError, match="list of \\(kind, nodes\\) pairs"):
+        bsgen.Mesh.from_arrays(nodes, [[0, 1, 2]], np.ones(3), boundaries=np.arange(3))
     with pytest.raises(bsgen.OptionError, match="unknown kind 'coast'"):
         bsgen.Mesh.from_arrays(nodes, [[0, 1, 2]], np.ones(3), boundaries=[("coast", [0, 1])])
 

@@ -157,3 +157,10 @@ def test_a_mesh_is_simulated_as_it_was_read(examples):
         np.testing.assert_array_equal(run.values, from_file.values)
     with pytest.raises(bsgen.OptionError, match="give forcing= to read_mesh"):
         bsgen.simulate(m, days=0.005, forcing=str(path.with_suffix(".15")))
+
+
+def test_simulate_and_compare_refuse_what_they_do_not_take(examples):
+    with pytest.raises(TypeError, match="SimulationResult.write"):
+        bsgen.simulate(str(examples / "inlet.14"), days=0.01, output="x")
+    with pytest.raises(TypeError, match="stations.csv, got int"):
+        bsgen.compare(42, str(examples / "inlet.14"))
