@@ -18,8 +18,6 @@ namespace bsgen::python {
 
 namespace {
 
-/// The options of Grid.write: `bsgen generate` has them, generate() refuses them.
-constexpr const char* kWriteOptions[] = {"output", "force", "stages", "zoom", "outside_stations"};
 constexpr const char* kLoadOptions[] = {"forcing", "geographic", "cartesian", "depth", "open_boundary"};
 
 /// The mesh to grid: a Mesh, or a path read with the load options among `kwargs`.
@@ -31,17 +29,7 @@ std::shared_ptr<const MeshObject> mesh_of(const py::object& mesh_or_path, const 
                         "to bsgen.read_mesh (the mesh is read already)");
     return mesh_or_path.cast<std::shared_ptr<MeshObject>>();
   }
-  cli::check_readable_file(args.mesh, "mesh");
-  auto out = std::make_shared<MeshObject>();
-  Diagnostics diag;
-  const io::LoadOptions options = cli::load_options(args.load);
-  {
-    py::gil_scoped_release release;
-    out->mesh = io::load_mesh(args.mesh, options, diag);
-  }
-  out->warnings = diag.warnings;
-  warn_all(out->warnings, 2); // bsgen.generate → _generate
-  return out;
+  return read_mesh_object(args.mesh, args.load, 2); // bsgen.generate → _generate
 }
 
 /// The path of a str or os.PathLike argument, or "" for anything else.
@@ -52,9 +40,9 @@ std::string path_of(const py::object& o) {
 }
 
 std::shared_ptr<GridObject> generate(const py::object& mesh_or_path, const py::object& progress, py::kwargs kwargs) {
-  for (const char* k : kWriteOptions)
-    if (kwargs.contains(k))
-      throw py::type_error(fmt::format("generate() does not take '{}': it is an option of Grid.write", k));
+  for (const auto& [k, v] : kwargs)
+    if (const std::string key = py::str(k); key == "output" || key == "force" || is_write_option(key))
+      throw py::type_error(fmt::format("generate() does not take '{}': it is an option of Grid.write", key));
   if (kwargs.contains("config")) throw py::type_error("generate() does not take 'config': give the options by keyword");
   bool load_given = false;
   for (const char* k : kLoadOptions)

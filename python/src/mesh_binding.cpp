@@ -110,29 +110,16 @@ py::dict coordinates_dict(const CoordinateSystem& crs) {
 
 std::shared_ptr<MeshObject> read(const std::filesystem::path& file, const py::kwargs& kwargs) {
   const std::string path = file.string();
-  // The load options of `bsgen info` (those of every command that reads a mesh), so messages name that command.
   CLI::App app;
   cli::Common common;
   cli::add_main_options(app, common);
-  CLI::App* info = app.add_subcommand("info");
   cli::LoadArgs args;
   std::string mesh;
-  info->add_option("mesh", mesh)->required();
-  cli::add_load_options(info, args);
+  CLI::App* info = add_read_options(app, mesh, args);
   std::vector<std::string> argv = cli_arguments(kwargs, *info);
   argv.insert(argv.begin(), {"info", path});
   parse_arguments(app, argv);
-  cli::check_readable_file(path, "mesh");
-  auto out = std::make_shared<MeshObject>();
-  Diagnostics diag;
-  const io::LoadOptions options = cli::load_options(args);
-  {
-    py::gil_scoped_release release;
-    out->mesh = io::load_mesh(path, options, diag);
-  }
-  out->warnings = diag.warnings;
-  warn_all(out->warnings, 1);
-  return out;
+  return read_mesh_object(path, args, 1);
 }
 
 std::shared_ptr<MeshObject> from_arrays(const py::handle& nodes, const py::handle& triangles, const py::handle& depth,

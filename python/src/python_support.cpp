@@ -80,33 +80,32 @@ py::list option_table(const std::string& command) {
   cli::GenerateArgs generate;
   cli::SimulateArgs simulate;
   CLI::App* cmd = nullptr;
-  const auto write_option = [](const std::string& name) {
-    return name == "stages" || name == "zoom" || name == "outside-stations";
-  };
+  std::string mesh;
   if (command == "generate" || command == "write") {
     cmd = cli::add_generate_options(app, generate);
   } else if (command == "simulate") {
     cmd = cli::add_simulate_options(app, simulate);
   } else if (command == "read") {
-    cmd = app.add_subcommand("info");
-    cli::add_load_options(cmd, generate.load);
+    cmd = add_read_options(app, mesh, generate.load);
   } else {
     throw OptionError("options: '" + command + "' is none of generate, write, simulate, read");
   }
+  std::vector<CLI::Option*> options = cmd->get_options();
+  if (command == "generate" || command == "simulate") options.push_back(app.get_option("--threads"));
   py::list out;
-  for (const CLI::Option* o : cmd->get_options()) {
+  for (const CLI::Option* o : options) {
     if (o->get_lnames().empty()) continue; // the positional mesh
     std::string name = o->get_lnames().front();
     if (name == "output" || name == "force" || name == "help") continue;
-    if (command != "simulate" && command != "read" && write_option(name) != (command == "write")) continue;
+    std::string python_name = name;
+    std::replace(python_name.begin(), python_name.end(), '-', '_');
+    if ((command == "generate" || command == "write") && is_write_option(python_name) != (command == "write")) continue;
     const bool flag = o->get_expected_max() == 0;
     py::dict d;
     d["cli"] = "--" + name;
     // Flags that turn something off take the positive name in Python (masks=False is --no-masks).
-    const bool negated = flag && name.rfind("no-", 0) == 0;
-    if (negated) name = name.substr(3);
-    std::replace(name.begin(), name.end(), '-', '_');
-    d["name"] = name;
+    const bool negated = flag && python_name.rfind("no_", 0) == 0;
+    d["name"] = negated ? python_name.substr(3) : python_name;
     d["flag"] = flag;
     if (flag)
       d["default"] = negated;
@@ -118,16 +117,31 @@ py::list option_table(const std::string& command) {
     d["help"] = o->get_description();
     out.append(d);
   }
-  if (command == "generate" || command == "simulate") {
-    py::dict t;
-    t["cli"] = "--threads";
-    t["name"] = "threads";
-    t["flag"] = false;
-    t["default"] = py::none();
-    t["group"] = "Options";
-    t["help"] = "OpenMP threads of this call (default: all cores)";
-    out.append(t);
+  return out;
+}
+
+bool is_write_option(std::string_view python_name) {
+  return python_name == "stages" || python_name == "zoom" || python_name == "outside_stations";
+}
+
+CLI::App* add_read_options(CLI::App& app, std::string& mesh, cli::LoadArgs& args) {
+  CLI::App* info = app.add_subcommand("info");
+  info->add_option("mesh", mesh)->required();
+  cli::add_load_options(info, args);
+  return info;
+}
+
+std::shared_ptr<MeshObject> read_mesh_object(const std::string& path, const cli::LoadArgs& args, int stacklevel) {
+  cli::check_readable_file(path, "mesh");
+  auto out = std::make_shared<MeshObject>();
+  Diagnostics diag;
+  const io::LoadOptions options = cli::load_options(args);
+  {
+    py::gil_scoped_release release;
+    out->mesh = io::load_mesh(path, options, diag);
   }
+  out->warnings = diag.warnings;
+  warn_all(out->warnings, stacklevel);
   return out;
 }
 

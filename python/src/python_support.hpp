@@ -72,6 +72,18 @@ std::vector<std::string> cli_arguments(const py::dict& kwargs, const CLI::App& c
 /// and --help left out. Throws OptionError for another command.
 py::list option_table(const std::string& command);
 
+/// Whether a generate option (by its Python name) belongs to Grid.write: stages, zoom, outside_stations. generate()
+/// refuses them; options("write") lists them.
+bool is_write_option(std::string_view python_name);
+
+/// `bsgen info`'s mesh argument and load options (those of every command that reads a mesh, so messages name that
+/// command) as the subcommand "info" of `app`, bound to `mesh` and `args`.
+CLI::App* add_read_options(CLI::App& app, std::string& mesh, cli::LoadArgs& args);
+
+/// Reads the mesh at `path` with the parsed load options `args`, the GIL released; its warnings issued as Python
+/// warnings `stacklevel` frames up (warn_all).
+std::shared_ptr<MeshObject> read_mesh_object(const std::string& path, const cli::LoadArgs& args, int stacklevel);
+
 /// Parses `arguments` (without the program name) with `app`. Throws OptionError with the CLI's one-line message.
 void parse_arguments(CLI::App& app, const std::vector<std::string>& arguments);
 
