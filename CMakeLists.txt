@@ -84,6 +84,13 @@ target_compile_definitions(bsgen_lib PUBLIC _USE_MATH_DEFINES)
 # The project version reaches the code through one file (core/version.cpp), outside the unity group.
 set_source_files_properties(src/bsgen/core/version.cpp PROPERTIES COMPILE_DEFINITIONS BSGEN_VERSION="${PROJECT_VERSION}"
                                                                    SKIP_UNITY_BUILD_INCLUSION ON)
+# The solver's vector rows (solve/shallow_water_rows.cpp): each lane must give the scalar code's bits, so no fused
+# multiply-adds; std::sqrt without errno, and no trapping or rounding-mode assumptions (CGAL asks for
+# -frounding-math), so that sqrt, divisions and selects become vector instructions. None of these changes a value.
+set_source_files_properties(
+  src/bsgen/solve/shallow_water_rows.cpp
+  PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno;-fno-trapping-math;-fno-rounding-math"
+             SKIP_UNITY_BUILD_INCLUSION ON)
 if(BSGEN_UNITY)
   # One translation unit per stage folder (names private to a file only need to differ within its folder); CGAL's
   # files stay alone: merged, they would take most of the memory and none of the savings.

@@ -1,6 +1,6 @@
 // The solver's lattice kernel (solve/lattice.hpp) against the general kernel on generated grids with masks: the same
 // scheme at both orders (the second-order reconstruction from the lattice neighbours), so the same states to
-// round-off, and the refusals where a lattice does not apply.
+// round-off, the vector rows' builds against each other, and the refusals where a lattice does not apply.
 
 #include <gtest/gtest.h>
 
@@ -90,6 +90,79 @@ TEST(SolveLattice, MatchesTheGeneralKernelOnAMaskedGrid) {
       EXPECT_LT(max_difference(general.state().qx, lattice.state().qx), 1e-9 * q_scale) << order << " " << linear;
       EXPECT_LT(max_difference(general.state().qy, lattice.state().qy), 1e-9 * q_scale) << order << " " << linear;
     }
+}
+
+TEST(SolveLattice, VectorRowsGiveTheGeneralKernelsStates) {
+  // The vector rows (nonlinear): a masked archipelago grid (walls inside fragments) and the tidal inlet (open sea, a
+  // shallow throat with fronts), both orders, quadratic, hybrid, linear and no friction, viscosity, Coriolis. The
+  // lattice kernel's states equal the general kernel's (the grids' cells have their sides in lattice order, so to
+  // the bit), and every build of the rows (AVX-512, AVX2, generic) gives the same bits.
+  struct Case {
+    const char* example;
+    double size;
+    int blocks, n;
+  };
+  for (const Case& k : {Case{"archipelago", 3000.0, 40, 9}, Case{"inlet", 100.0, 16, 9}}) {
+    const GridCase c = grid_case(k.example, k.size, k.blocks, k.n);
+    const Distribution serial(c.sw);
+    const LatticeKernel lk(c.sw, c.layout, serial);
+    const EdgeTide tide(c.sw, uniform_tide(c.sw, {"M2", 2.0 * M_PI / 44712.0, 1.0, 0.0}, 1.0, 30.0), 0.0, 0.0, 600.0);
+    struct Physics {
+      int order;
+      FrictionLaw friction;
+      double viscosity;
+    };
+    for (const Physics ph : {Physics{1, FrictionLaw::Quadratic, 0.0}, Physics{2, FrictionLaw::Quadratic, 0.0},
+                             Physics{2, FrictionLaw::Hybrid, 0.0}, Physics{1, FrictionLaw::None, 0.0},
+                             Physics{2, FrictionLaw::Quadratic, 5.0}, Physics{1, FrictionLaw::Linear, 5.0}}) {
+      SolverOptions o;
+      o.order = ph.order;
+      o.friction = ph.friction;
+      o.tau = 1e-4;
+      o.viscosity = ph.viscosity;
+      o.coriolis = 1e-4;
+      ShallowWaterSolver general(c.sw, tide, o);
+      general.advance_to(900.0);
+      double eta_scale = 0.0;
+      for (double e : general.state().eta)
+        eta_scale = std::max(eta_scale, std::abs(e));
+      ASSERT_GT(eta_scale, 0.05) << k.example << ": the tide has come in";
+      std::vector<SwState> by_isa;
+      for (const int simd : {-1, 0, 1, 2}) {
+        o.simd = simd;
+        ShallowWaterSolver lattice(c.sw, tide, o, nullptr, &lk);
+        EXPECT_STRNE(lattice.lattice_path(), "scalar");
+        lattice.advance_to(900.0);
+        by_isa.push_back(lattice.state());
+      }
+      const double de = max_difference(general.state().eta, by_isa[0].eta);
+      std::printf("%s order %d friction %d viscosity %g: max |general - rows| eta %.2g of %.2g m\n", k.example,
+                  ph.order, static_cast<int>(ph.friction), ph.viscosity, de, eta_scale);
+      EXPECT_LE(de, 1e-12 * eta_scale) << k.example << " order " << ph.order;
+      EXPECT_LE(max_difference(general.state().qx, by_isa[0].qx), 1e-12) << k.example << " order " << ph.order;
+      for (std::size_t i = 1; i < by_isa.size(); ++i) {
+        EXPECT_EQ(by_isa[i].eta, by_isa[0].eta) << k.example << " build " << i;
+        EXPECT_EQ(by_isa[i].qx, by_isa[0].qx) << k.example << " build " << i;
+        EXPECT_EQ(by_isa[i].qy, by_isa[0].qy) << k.example << " build " << i;
+      }
+    }
+  }
+}
+
+TEST(SolveLattice, TakesItsScalarLoopsWhereTheRowsDoNotApply) {
+  const GridCase c = grid_case("harbour", 0.0, 12, 5);
+  const Distribution serial(c.sw);
+  const LatticeKernel lk(c.sw, c.layout, serial);
+  const EdgeTide tide(c.sw, uniform_tide(c.sw, {"M2", 2.0 * M_PI / 44712.0, 1.0, 0.0}, 0.5, 30.0), 0.0, 0.0, 600.0);
+  SolverOptions o;
+  EXPECT_STRNE(ShallowWaterSolver(c.sw, tide, o, nullptr, &lk).lattice_path(), "scalar");
+  EXPECT_STREQ(ShallowWaterSolver(c.sw, tide, o).lattice_path(), "");
+  o.linear = true;
+  EXPECT_STREQ(ShallowWaterSolver(c.sw, tide, o, nullptr, &lk).lattice_path(), "scalar");
+  o.linear = false;
+  o.order = 1;
+  o.friction = FrictionLaw::Hybrid;
+  EXPECT_STREQ(ShallowWaterSolver(c.sw, tide, o, nullptr, &lk).lattice_path(), "scalar");
 }
 
 TEST(SolveLattice, RefusesALayoutThatIsNotTheMeshs) {

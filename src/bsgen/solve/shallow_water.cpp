@@ -65,12 +65,12 @@ ShallowWaterSolver::ShallowWaterSolver(const SwMesh& mesh, const EdgeTide& tide,
       if (c >= 0) near_.push_back(c);
   std::sort(near_.begin(), near_.end());
   near_.erase(std::unique(near_.begin(), near_.end()), near_.end());
+  neighbours_.resize(3 * n);
+  for (std::size_t c = 0; c < n; ++c)
+    for (int k = 0; k < 3; ++k)
+      neighbours_[3 * c + k] = mesh.neighbour(static_cast<int>(c), mesh.cell_edges[c][k]);
   if (opt_.order == 2) {
     geo_ = reconstruction_geometry(mesh);
-    neighbours_.resize(3 * n);
-    for (std::size_t c = 0; c < n; ++c)
-      for (int k = 0; k < 3; ++k)
-        neighbours_[3 * c + k] = mesh.neighbour(static_cast<int>(c), mesh.cell_edges[c][k]);
     face_.assign(12 * n, 0.0);
     wet_depth_ = std::max(opt_.dry_depth, opt_.min_depth);
     if (!opt_.linear) {
@@ -117,6 +117,7 @@ ShallowWaterSolver::ShallowWaterSolver(const SwMesh& mesh, const EdgeTide& tide,
       if (ed.right >= 0) visc_sum_[ed.right] += visc_coef_[e];
     }
   }
+  if (lattice_) lattice_setup();
 }
 
 void ShallowWaterSolver::set_state(const SwState& s) {

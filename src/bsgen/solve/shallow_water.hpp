@@ -44,6 +44,7 @@
 // usual for MUSCL. Measured orders: docs/results.md.
 
 #include <cmath>
+#include <memory>
 #include <vector>
 
 #include "bsgen/solve/distribution.hpp"
@@ -56,6 +57,9 @@
 namespace bsgen {
 
 class LatticeKernel;
+namespace sw {
+struct CellState;
+}
 
 enum class FrictionLaw { None, Linear, Quadratic, Hybrid };
 
@@ -78,6 +82,9 @@ struct SolverOptions {
                             ///< second-order reconstruction falls back to first order where h ≤ min_depth nearby
   double dry_depth = 1e-6;  ///< h below this: no velocity (fort.15 NOLIFA = 2: H0)
   bool floor_depth = false; ///< nonlinear: depths below min_depth raised to it, no drying (fort.15 NOLIFA = 1)
+  /// The lattice kernel's vector rows: −1 the best this CPU has, 0 the generic build, 1 AVX2, 2 AVX-512 (tests
+  /// compare them; a choice the CPU lacks falls back to the next lower one). Results do not depend on it.
+  int simd = -1;
 };
 
 struct SwState {
@@ -111,6 +118,10 @@ public:
   /// Water column h = η + d of a cell (0 when dry).
   double column(int cell) const;
   const Distribution& distribution() const { return *dist_; }
+  /// How the lattice kernel computes: "avx512", "avx2" or "generic" (its vector rows, and which build of them), or
+  /// "scalar" (its loops over single edges and cells: the linear equations, hybrid friction at order 1); "" for the
+  /// general kernel.
+  const char* lattice_path() const;
 
   /// The steps advance_to took (their CFL step, before an interval's last step is shortened) and the cell that set the
   /// smallest CFL bound so far: the lowest cell index where the bound is attained, the same for any process count.
@@ -141,10 +152,16 @@ private:
   bool parallel_ = false; ///< OpenMP loops only for large meshes (thread start-up dominates below)
 
   const LatticeKernel* lattice_ = nullptr;
+  /// The lattice kernel's vector rows (nonlinear; hybrid friction at order 2 only; else its scalar loops): the
+  /// fragments' static fields in lattice order, built once, and per fragment the planes of its cells' states and
+  /// sources and its slots' fluxes that lattice_prepare leaves for lattice_update (shallow_water_rows.cpp).
+  struct LatticeRows;
+  std::shared_ptr<const LatticeRows> rows_;
+  std::vector<double> lattice_planes_;
   const TidalPotential* potential_ = nullptr;
   HybridFrictionFactor hybrid_;
   ReconstructionGeometry geo_;    ///< order 2
-  std::vector<int> neighbours_;   ///< order 2: per cell its neighbour per side (−1: boundary)
+  std::vector<int> neighbours_;   ///< per cell its neighbour per side (−1: boundary)
   std::vector<double> face_;      ///< order 2: per cell 3 sides × (η, qx, qy, d) at the side midpoints
   std::vector<double> bottom_;    ///< order 2, nonlinear: per cell the limited depth at its 3 side midpoints
   std::vector<double> src_;       ///< per cell (x, y): momentum sources times area, added to the flux sums
@@ -159,6 +176,12 @@ private:
   void general_update(const SwState& in, double dt, SwState& out);
   void lattice_stage(const SwState& in, double dt, SwState& out);
   void lattice_reconstruct(const SwState& in);
+  /// The vector rows (rows_): lattice_setup builds them where they apply; lattice_prepare (before the face values'
+  /// exchange) reconstructs the fragments' cells and computes their interior fluxes; lattice_update takes the
+  /// special slots from their solver edges and updates every cell.
+  void lattice_setup();
+  void lattice_prepare(const SwState& in);
+  void lattice_update(const SwState& in, double dt, SwState& out);
   void reconstruct(const SwState& in);
   /// Limited face values (face_) and the η-gradient source (src_) of owned cell c; nb: its neighbour per side (−1:
   /// boundary, the ghost from the side's edge). Inline, in shallow_water_detail.hpp: both kernels' hot loops call it.
@@ -169,6 +192,8 @@ private:
   /// The flux of solver edge e (5 values, as flux_) for state s; tide_eta_ (and face_ at order 2) must hold the
   /// stage's values. Inline, in shallow_water_detail.hpp: both kernels' hot loops call it.
   inline void edge_flux(const SwState& s, int e, double* f) const;
+  /// The two states edge_flux gives the Riemann solver (left, right or ghost), for the normal of edge e.
+  inline void edge_states(const SwState& s, int e, sw::CellState& L, sw::CellState& R) const;
 };
 
 } // namespace bsgen

@@ -27,9 +27,15 @@ template <class F> inline void for_each_parallel(const std::vector<int>& items, 
 
 inline void ShallowWaterSolver::edge_flux(const SwState& s, int e, double* f) const {
   const SwEdge& ed = mesh_.edges[e];
+  sw::CellState L, R;
+  edge_states(s, e, L, R);
+  sw::riemann_flux(L, R, ed.normal.x, ed.normal.y, opt_, f);
+}
+
+inline void ShallowWaterSolver::edge_states(const SwState& s, int e, sw::CellState& L, sw::CellState& R) const {
+  const SwEdge& ed = mesh_.edges[e];
   const double nx = ed.normal.x, ny = ed.normal.y;
   const int l = ed.left;
-  sw::CellState L, R;
   if (opt_.order == 2) {
     const double* a = &face_[12 * static_cast<std::size_t>(l) + 4 * ed.left_side];
     L = {a[0], a[1], a[2], a[3]};
@@ -48,7 +54,6 @@ inline void ShallowWaterSolver::edge_flux(const SwState& s, int e, double* f) co
     const int slot = tide_.slot_of_edge()[e];
     R = sw::ghost_state(L, nx, ny, ed.kind, slot >= 0 ? tide_eta_[slot] : 0.0, opt_.order == 2 ? &opt_ : nullptr);
   }
-  sw::riemann_flux(L, R, nx, ny, opt_, f);
 }
 
 inline void ShallowWaterSolver::reconstruct_cell(const SwState& s, int c, const int* nb) {

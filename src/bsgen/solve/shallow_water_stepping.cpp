@@ -25,10 +25,8 @@ double ShallowWaterSolver::stable_dt() {
   // speeds), viscosity added; infinite for still, dry water without viscosity.
   const auto bound = [&](int c) {
     double lam = speed_[c];
-    for (int k = 0; k < 3; ++k) {
-      const int nb = mesh_.neighbour(c, mesh_.cell_edges[c][k]);
-      if (nb >= 0) lam = std::max(lam, speed_[nb]);
-    }
+    for (int k = 0; k < 3; ++k)
+      if (const int nb = neighbours_[3 * static_cast<std::size_t>(c) + k]; nb >= 0) lam = std::max(lam, speed_[nb]);
     if (!visc_sum_.empty()) return mesh_.area[c] / (mesh_.perimeter[c] * lam + visc_sum_[c]);
     return lam > 0.0 ? mesh_.area[c] / (mesh_.perimeter[c] * lam) : INFINITY;
   };
@@ -57,6 +55,13 @@ double ShallowWaterSolver::stable_dt() {
 
 void ShallowWaterSolver::euler_stage(const SwState& in, double t, double dt, SwState& out) {
   tide_.elevations(t, tide_eta_);
+  if (rows_) {
+    lattice_prepare(in);
+    if (opt_.order == 2) dist_->exchange({&face_}, 12);
+    if (!visc_coef_.empty() || potential_) add_sources(in, t);
+    lattice_update(in, dt, out);
+    return;
+  }
   if (opt_.order == 2) {
     if (lattice_)
       lattice_reconstruct(in);

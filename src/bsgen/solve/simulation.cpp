@@ -324,6 +324,7 @@ SimulationResult run_simulation(const SimulationInput& input, const SimulationOp
 
   ShallowWaterSolver solver(mesh, tide, res.solver, &dist, lattice ? &*lattice : nullptr,
                             potential ? &*potential : nullptr);
+  res.kernel_path = solver.lattice_path();
   const double seconds = run_time_loop(solver, dist, o, rank, res);
   record_run_figures(solver, dist, mesh, seconds, res);
   return res;
@@ -338,6 +339,7 @@ void write_simulation_outputs(const std::filesystem::path& dir, const Simulation
   j["steps"] = r.steps;
   j["partition"] = r.partition;
   j["kernel"] = r.kernel;
+  if (!r.kernel_path.empty()) j["kernel_path"] = r.kernel_path;
   j["processes"] = r.ranks.size();
   nlohmann::json ranks = nlohmann::json::array();
   double max_s = 0.0, mean_cells = 0.0;

@@ -75,8 +75,9 @@ struct SimulationResult {
   long steps = 0;
   double seconds = 0.0; ///< wall time of the time loop (rank 0)
   std::vector<RankFigures> ranks;
-  std::string partition; ///< "grid", "grid (merged)", "metis", "serial"
-  std::string kernel;    ///< "general" or "lattice"
+  std::string partition;   ///< "grid", "grid (merged)", "metis", "serial"
+  std::string kernel;      ///< "general" or "lattice"
+  std::string kernel_path; ///< the lattice kernel's ShallowWaterSolver::lattice_path ("" general)
   SolverOptions solver;
   std::size_t cells = 0;
   std::vector<std::string> fort15_ignored;  ///< IgnoredSetting names (each also warned about)
