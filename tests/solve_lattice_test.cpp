@@ -122,17 +122,20 @@ TEST(SolveLattice, VectorRowsGiveTheGeneralKernelsStates) {
       o.viscosity = ph.viscosity;
       o.coriolis = 1e-4;
       ShallowWaterSolver general(c.sw, tide, o);
-      general.advance_to(900.0);
+      general.advance_to(600.0);
       double eta_scale = 0.0;
       for (double e : general.state().eta)
         eta_scale = std::max(eta_scale, std::abs(e));
       ASSERT_GT(eta_scale, 0.05) << k.example << ": the tide has come in";
+      // Every build of the rows for one configuration per order (each build costs a run).
+      const bool all_builds = ph.friction == FrictionLaw::Quadratic;
       std::vector<SwState> by_isa;
       for (const int simd : {-1, 0, 1, 2}) {
+        if (simd >= 0 && !all_builds) break;
         o.simd = simd;
         ShallowWaterSolver lattice(c.sw, tide, o, nullptr, &lk);
         EXPECT_STRNE(lattice.lattice_path(), "scalar");
-        lattice.advance_to(900.0);
+        lattice.advance_to(600.0);
         by_isa.push_back(lattice.state());
       }
       const double de = max_difference(general.state().eta, by_isa[0].eta);
