@@ -16,12 +16,12 @@
 //    then every cell's update (viscosity and tidal potential: their sources from add_sources, between the two).
 // The vector units' dividers are the limit, so the limiter takes one division where at most one of its two clipping
 // branches applies; the few cells where both do are reconstructed again by reconstruct_cell, and the few lanes with
-// stiff friction (Δt τ > ½) are updated again in scalar code. Masked cells are lanes whose results are not stored. Every lane evaluates the scalar kernel's expressions in the
-// same order (sw_physics.hpp, reconstruction.hpp), selects instead of branches, and this file is built without
-// contraction into fused multiply-adds: a lane gives the bits the scalar code gives, so the result does not depend on
-// the vector width, the thread or process count, and equals the general kernel's (to the bit where the cells' sides
-// are in lattice order, as in the grids bsgen writes; else to round-off: the reconstruction sums its three sides in
-// lattice order).
+// stiff friction (Δt τ > ½) are updated again in scalar code. Masked cells are lanes whose results are not stored.
+// Every lane evaluates the scalar kernel's expressions in the same order (sw_physics.hpp, reconstruction.hpp), selects
+// instead of branches, and this file is built without contraction into fused multiply-adds: a lane gives the bits the
+// scalar code gives, so the result does not depend on the vector width, the thread or process count, and equals the
+// general kernel's (to the bit where the cells' sides are in lattice order, as in the grids bsgen writes; else to
+// round-off: the reconstruction sums its three sides in lattice order).
 //
 // The plane functions are compiled three times (AVX-512, AVX2, generic x86-64) and chosen at run time, like the
 // DMO's sweeps.
@@ -74,20 +74,20 @@ struct Limited {
 
 /// One fragment's planes for the plane functions (all of `plane` entries, index P).
 struct Frag {
-  int m, stride, plane;
-  const double* st;     ///< state: (t · 4 + v) plane, v = η, qx, qy, h (h for the front test; +∞ for a ghost)
-  double* face;         ///< order 2: ((t · 3 + s) · 4 + v) plane, v = η, qx, qy, d at lattice side s
-  double* src;          ///< (t · 2 + xy) plane
-  double* out;          ///< (t · 3 + v) plane
-  const double* hyb;    ///< t · plane: hybrid friction factors (order 2, hybrid friction), else null
-  const double* fields; ///< the static planes (Field, kStatic)
-  double* flux;         ///< (F · 5 + v) plane, v = 0 … 4 (sw::riemann_flux's f)
-  double* clip;         ///< t · plane: flags (scratch)
-  const SolverOptions* o;
-  double beta, wet, dt;
-  const int* cell;                     ///< t · plane: the solver cell, −1 masked or pad
-  const double *eta, *qx, *qy, *depth; ///< the input state and depths, per solver cell
-  double *eta_out, *qx_out, *qy_out;   ///< the output state, per solver cell
+  int m = 0, stride = 0, plane = 0;
+  double* st = nullptr;           ///< state: (t · 4 + v) plane, v = η, qx, qy, h (front test; +∞ for a ghost)
+  double* face = nullptr;         ///< order 2: ((t · 3 + s) · 4 + v) plane, v = η, qx, qy, d at lattice side s
+  double* src = nullptr;          ///< (t · 2 + xy) plane
+  double* out = nullptr;          ///< (t · 3 + v) plane
+  const double* hyb = nullptr;    ///< t · plane: hybrid friction factors (order 2, hybrid friction), else null
+  const double* fields = nullptr; ///< the static planes (Field, kStatic)
+  double* flux = nullptr;         ///< (F · 5 + v) plane, v = 0 … 4 (sw::riemann_flux's f)
+  double* clip = nullptr;         ///< t · plane: flags (scratch)
+  const SolverOptions* o = nullptr;
+  double beta = 0.0, wet = 0.0, dt = 0.0;
+  const int* cell = nullptr; ///< t · plane: the solver cell, −1 masked or pad
+  const double *eta = nullptr, *qx = nullptr, *qy = nullptr, *depth = nullptr; ///< input state, depths, per cell
+  double *eta_out = nullptr, *qx_out = nullptr, *qy_out = nullptr;             ///< output state, per cell
   const double* field(int k) const { return fields + static_cast<std::size_t>(k) * plane; }
   int first() const { return stride + 1; }           ///< P(0, 0)
   int count() const { return (m - 1) * stride + m; } ///< P(0, 0) … P(m−1, m−1)
@@ -385,7 +385,7 @@ struct Batch {
   const int Q = f.plane;
   for (int t = 0; t < 2; ++t) {
     const int* cell = f.cell + t * Q;
-    double* st = const_cast<double*>(f.st) + t * 4 * Q;
+    double* st = f.st + t * 4 * Q;
 #pragma omp simd
     for (int P = 0; P < Q; ++P) {
       const bool ok = cell[P] >= 0;
@@ -630,29 +630,24 @@ void ShallowWaterSolver::lattice_prepare(const SwState& in) {
     for (long k = 0; k < nf; ++k) {
       const std::size_t base = 2 * static_cast<std::size_t>(k) * mm;
       double* planes = lattice_planes_.data() + static_cast<std::size_t>(k) * kDynamic * Q;
-      const rows::Frag f{m,
-                         S,
-                         Q,
-                         planes,
-                         b.face.data(),
-                         planes + 8 * Q,
-                         b.out.data(),
-                         nullptr,
-                         R.fields.data() + static_cast<std::size_t>(k) * rows::kStatic * Q,
-                         planes + 12 * Q,
-                         b.clip.data(),
-                         &opt_,
-                         limiter_beta(opt_.limiter),
-                         wet_depth_,
-                         0.0,
-                         R.cell_plane.data() + 2 * static_cast<std::size_t>(k) * Q,
-                         in.eta.data(),
-                         in.qx.data(),
-                         in.qy.data(),
-                         depth_.data(),
-                         nullptr,
-                         nullptr,
-                         nullptr};
+      const rows::Frag f{.m = m,
+                         .stride = S,
+                         .plane = Q,
+                         .st = planes,
+                         .face = b.face.data(),
+                         .src = planes + 8 * Q,
+                         .out = b.out.data(),
+                         .fields = R.fields.data() + static_cast<std::size_t>(k) * rows::kStatic * Q,
+                         .flux = planes + 12 * Q,
+                         .clip = b.clip.data(),
+                         .o = &opt_,
+                         .beta = limiter_beta(opt_.limiter),
+                         .wet = wet_depth_,
+                         .cell = R.cell_plane.data() + 2 * static_cast<std::size_t>(k) * Q,
+                         .eta = in.eta.data(),
+                         .qx = in.qx.data(),
+                         .qy = in.qy.data(),
+                         .depth = depth_.data()};
       // The cells' states into the planes (h for the neighbours' front test), then the pads.
       rows::run_isa(R.isa, rows::Op::Gather, f);
       if (second) {
@@ -663,14 +658,11 @@ void ShallowWaterSolver::lattice_prepare(const SwState& in) {
             st[3 * Q] = in.eta[pd.nb] + depth_[pd.nb];
             continue;
           }
+          // A wall's or radiation ghost (never open sea: those cells are not regular), as reconstruct_cell sees it.
           const SwEdge& ed = mesh_.edges[pd.edge];
-          const double qx = in.qx[pd.cell], qy = in.qy[pd.cell];
-          st[0] = in.eta[pd.cell], st[Q] = qx, st[2 * Q] = qy, st[3 * Q] = INFINITY;
-          if (ed.kind != BoundaryKind::Radiation) { // walls: the normal discharge mirrored (reconstruct_cell)
-            const double qn = qx * ed.normal.x + qy * ed.normal.y;
-            st[Q] = qx - 2.0 * qn * ed.normal.x;
-            st[2 * Q] = qy - 2.0 * qn * ed.normal.y;
-          }
+          const sw::CellState g = sw::ghost_state({in.eta[pd.cell], in.qx[pd.cell], in.qy[pd.cell], depth_[pd.cell]},
+                                                  ed.normal.x, ed.normal.y, ed.kind, 0.0);
+          st[0] = g.eta, st[Q] = g.qx, st[2 * Q] = g.qy, st[3 * Q] = INFINITY;
         }
         rows::run_isa(R.isa, rows::Op::Reconstruct, f);
         // The cells the planes cannot reconstruct, and those whose limiter took both branches, by reconstruct_cell.
@@ -777,29 +769,26 @@ void ShallowWaterSolver::lattice_update(const SwState& in, double dt, SwState& o
                 b.hyb[t * Q + (i + 1) * S + j + 1] =
                     hybrid_(std::max(std::max(in.eta[c] + depth_[c], opt_.min_depth), opt_.min_depth));
             }
-      const rows::Frag f{m,
-                         S,
-                         Q,
-                         planes,
-                         nullptr,
-                         planes + 8 * Q,
-                         b.out.data(),
-                         hybrid ? b.hyb.data() : nullptr,
-                         R.fields.data() + static_cast<std::size_t>(k) * rows::kStatic * Q,
-                         flux,
-                         b.clip.data(),
-                         &opt_,
-                         0.0,
-                         0.0,
-                         dt,
-                         R.cell_plane.data() + 2 * static_cast<std::size_t>(k) * Q,
-                         in.eta.data(),
-                         in.qx.data(),
-                         in.qy.data(),
-                         depth_.data(),
-                         out.eta.data(),
-                         out.qx.data(),
-                         out.qy.data()};
+      const rows::Frag f{.m = m,
+                         .stride = S,
+                         .plane = Q,
+                         .st = planes,
+                         .src = planes + 8 * Q,
+                         .out = b.out.data(),
+                         .hyb = hybrid ? b.hyb.data() : nullptr,
+                         .fields = R.fields.data() + static_cast<std::size_t>(k) * rows::kStatic * Q,
+                         .flux = flux,
+                         .clip = b.clip.data(),
+                         .o = &opt_,
+                         .dt = dt,
+                         .cell = R.cell_plane.data() + 2 * static_cast<std::size_t>(k) * Q,
+                         .eta = in.eta.data(),
+                         .qx = in.qx.data(),
+                         .qy = in.qy.data(),
+                         .depth = depth_.data(),
+                         .eta_out = out.eta.data(),
+                         .qx_out = out.qx.data(),
+                         .qy_out = out.qy.data()};
       rows::run_isa(R.isa, second ? rows::Op::Update2 : has_src_ ? rows::Op::Update1S : rows::Op::Update1, f);
       rows::run_isa(R.isa, rows::Op::Scatter, f);
     }
